@@ -1,0 +1,12 @@
+add_executable(hoi
+  cli/main.cpp
+  cli/command_info.cpp
+  cli/command_synth.cpp
+)
+target_include_directories(hoi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hoi PRIVATE hoi_core CLI11::CLI11 fmt::fmt)
+target_compile_options(hoi PRIVATE ${HOI_WARNINGS})
+
+if(HOI_BUILD_GUI)
+  add_subdirectory(workbench)
+endif()

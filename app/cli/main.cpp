@@ -1,0 +1,38 @@
+// hoi: the command line of the hand-object interaction workbench.
+#include <fmt/core.h>
+
+#include <map>
+
+#include "cli/commands.h"
+#include "io/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hoi: reconstruct hand-object interaction from RGB-D with physics (Hu et al. 2022)"};
+  app.set_version_flag("--version", std::string("hoi 0.1.0"));
+  app.require_subcommand(1);
+  std::map<CLI::App*, hoi::cli::CommandRunner> runners;
+  auto add = [&](const char* name, const char* description, auto registrar) {
+    CLI::App* sub = app.add_subcommand(name, description);
+    runners[sub] = registrar(*sub);
+  };
+  add("info", "Check every frame of a sequence and print its cameras, size and streams",
+      hoi::cli::registerInfoCommand);
+  add("synth", "Generate a sequence folder from a scripted scenario", hoi::cli::registerSynthCommand);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? hoi::cli::kExitOk : hoi::cli::kExitInputError;
+  }
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) return run();
+  } catch (const hoi::InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return hoi::cli::kExitInputError;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "internal error: {}\n", e.what());
+    return hoi::cli::kExitInternalError;
+  }
+  return hoi::cli::kExitOk;
+}

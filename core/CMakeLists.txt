@@ -1,0 +1,21 @@
+# hoi_core: everything that computes. Headless: no Qt, no VTK.
+add_library(hoi_core
+  geometry/camera.cpp
+  geometry/rigid_transform.cpp
+  io/error.cpp
+  io/json_io.cpp
+  io/sequence_info.cpp
+  io/sequence_folder.cpp
+  io/openni_source.cpp
+  io/open_frame_source.cpp
+  tracking/depth_preprocessing.cpp
+  synth/primitive_scene.cpp
+  synth/sr300_cameras.cpp
+  synth/demo_scenario.cpp
+  synth/scenario_writer.cpp
+)
+target_include_directories(hoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hoi_core
+  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::OPENNI2)
+target_compile_options(hoi_core PRIVATE ${HOI_WARNINGS})

@@ -1,0 +1,118 @@
+#include "io/json_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+#include "io/error.h"
+
+namespace hoi {
+namespace fs = std::filesystem;
+
+nlohmann::json readJsonFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    throw InputError(path.string(), "file not found", "check the path");
+  if (fs::is_directory(path, ec))
+    throw InputError(path.string(), "is a folder, expected a JSON file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot be opened for reading", "check its permissions");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path.string(), "read error");
+  try {
+    return nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string(), std::string("malformed JSON: ") + e.what(),
+                     "fix or regenerate the file");
+  }
+}
+
+void writeFileAtomically(const fs::path& path, const std::string& contents) {
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  const fs::path temp = dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(temp.string(), "cannot be created", "check that the folder is writable");
+    out << contents;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(temp, ignored);
+      throw InputError(temp.string(), "write failed", "check free disk space");
+    }
+  }
+  // fsync so that a crash after rename cannot leave an empty file.
+  if (FILE* f = std::fopen(temp.c_str(), "rb")) {
+    ::fsync(fileno(f));
+    std::fclose(f);
+  }
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    throw InputError(path.string(), "cannot be replaced: " + ec.message());
+  }
+}
+
+void writeJsonFileAtomically(const fs::path& path, const nlohmann::json& json) {
+  writeFileAtomically(path, json.dump(2) + "\n");
+}
+
+const nlohmann::json& requireField(const nlohmann::json& object, const std::string& key,
+                                   const std::string& context) {
+  if (!object.is_object()) throw InputError(context, "must be a JSON object");
+  const auto it = object.find(key);
+  if (it == object.end()) throw InputError(context + ": " + key, "missing field");
+  return *it;
+}
+
+double requireNumber(const nlohmann::json& object, const std::string& key,
+                     const std::string& context) {
+  const auto& value = requireField(object, key, context);
+  if (!value.is_number()) throw InputError(context + ": " + key, "must be a number");
+  const double number = value.get<double>();
+  if (!std::isfinite(number)) throw InputError(context + ": " + key, "must be finite");
+  return number;
+}
+
+int requireInt(const nlohmann::json& object, const std::string& key, const std::string& context) {
+  const auto& value = requireField(object, key, context);
+  if (!value.is_number_integer()) throw InputError(context + ": " + key, "must be an integer");
+  return value.get<int>();
+}
+
+std::string requireString(const nlohmann::json& object, const std::string& key,
+                          const std::string& context) {
+  const auto& value = requireField(object, key, context);
+  if (!value.is_string()) throw InputError(context + ": " + key, "must be a string");
+  return value.get<std::string>();
+}
+
+nlohmann::json matrixToJson(const Eigen::Matrix4d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return rows;
+}
+
+Eigen::Matrix4d matrixFromJson(const nlohmann::json& json, const std::string& context) {
+  if (!json.is_array() || json.size() != 4)
+    throw InputError(context, "must be a list of 4 rows of 4 numbers");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    const auto& row = json[r];
+    if (!row.is_array() || row.size() != 4)
+      throw InputError(context, "row " + std::to_string(r) + " must have 4 numbers");
+    for (int c = 0; c < 4; ++c) {
+      if (!row[c].is_number())
+        throw InputError(context, "entry (" + std::to_string(r) + "," + std::to_string(c) +
+                                      ") is not a number");
+      m(r, c) = row[c].get<double>();
+    }
+  }
+  return m;
+}
+
+}  // namespace hoi

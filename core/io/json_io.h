@@ -1,0 +1,30 @@
+#pragma once
+// Reading and writing JSON files with errors that name the file, and atomic writes.
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace hoi {
+
+// Parses a JSON file; throws InputError naming the file (missing, unreadable, malformed + line).
+nlohmann::json readJsonFile(const std::filesystem::path& path);
+
+// Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed.
+void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
+void writeJsonFileAtomically(const std::filesystem::path& path, const nlohmann::json& json);
+
+// Typed field access that names "source: field" on a missing key or a wrong type.
+const nlohmann::json& requireField(const nlohmann::json& object, const std::string& key,
+                                   const std::string& context);
+double requireNumber(const nlohmann::json& object, const std::string& key,
+                     const std::string& context);
+int requireInt(const nlohmann::json& object, const std::string& key, const std::string& context);
+std::string requireString(const nlohmann::json& object, const std::string& key,
+                          const std::string& context);
+
+// 4x4 matrices as a list of four rows.
+nlohmann::json matrixToJson(const Eigen::Matrix4d& m);
+Eigen::Matrix4d matrixFromJson(const nlohmann::json& json, const std::string& context);
+
+}  // namespace hoi

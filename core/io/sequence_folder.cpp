@@ -1,0 +1,182 @@
+#include "io/sequence_folder.h"
+
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <system_error>
+
+#include "io/error.h"
+#include "io/json_io.h"
+
+namespace hoi {
+namespace fs = std::filesystem;
+
+std::string frameFileName(int index, const std::string& extension) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.%s", index, extension.c_str());
+  return name;
+}
+
+namespace {
+
+cv::Mat readImageFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string(), "frame file is missing");
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string(), std::string("cannot be decoded: ") + e.what());
+  }
+  if (image.empty())
+    throw InputError(path.string(), "cannot be read or decoded as an image",
+                     "the file is corrupt or unreadable; re-export the frame");
+  return image;
+}
+
+std::string describeType(const cv::Mat& image) {
+  const int bits = image.depth() == CV_8U ? 8 : image.depth() == CV_16U ? 16 : 32;
+  return std::to_string(bits) + "-bit, " + std::to_string(image.channels()) + " channel(s)";
+}
+
+}  // namespace
+
+SequenceFolderSource::SequenceFolderSource(fs::path folder) : folder_(std::move(folder)) {
+  std::error_code ec;
+  if (!fs::exists(folder_, ec))
+    throw InputError(folder_.string(), "sequence folder not found", "check the path");
+  if (!fs::is_directory(folder_, ec))
+    throw InputError(folder_.string(), "is not a folder",
+                     "give a sequence folder containing sequence.json");
+  const fs::path json_path = folder_ / "sequence.json";
+  if (!fs::exists(json_path, ec))
+    throw InputError(json_path.string(), "missing",
+                     "a sequence folder needs sequence.json; see docs/formats.md");
+  info_ = sequenceInfoFromJson(readJsonFile(json_path), json_path.string());
+  if (info_.frame_count < 1)
+    throw InputError(json_path.string() + ": frame_count", "must be at least 1 for a folder");
+  for (int i = 0; i < info_.frame_count; ++i) {
+    if (!fs::exists(depthPath(i), ec))
+      throw InputError(depthPath(i).string(),
+                       "frame " + std::to_string(i) + " of " + std::to_string(info_.frame_count) +
+                           " is missing",
+                       "restore the file or fix frame_count in sequence.json");
+    if (info_.hasColor() && !fs::exists(colorPath(i), ec))
+      throw InputError(colorPath(i).string(),
+                       "colour frame " + std::to_string(i) + " is missing",
+                       "restore the file or remove \"color\" from sequence.json");
+  }
+}
+
+fs::path SequenceFolderSource::depthPath(int index) const {
+  return folder_ / "depth" / frameFileName(index, "png");
+}
+
+fs::path SequenceFolderSource::colorPath(int index) const {
+  return folder_ / "color" / frameFileName(index, info_.color_extension);
+}
+
+Frame SequenceFolderSource::read(int index) {
+  if (index < 0 || index >= info_.frame_count)
+    throw InputError(folder_.string(), "frame " + std::to_string(index) + " is out of range 0.." +
+                                           std::to_string(info_.frame_count - 1));
+  Frame frame;
+  frame.index = index;
+  frame.timestamp_s = index / info_.fps;
+  const fs::path depth_path = depthPath(index);
+  frame.depth = readImageFile(depth_path);
+  if (frame.depth.type() != CV_16UC1)
+    throw InputError(depth_path.string(),
+                     "depth must be a 16-bit single-channel PNG, got " + describeType(frame.depth),
+                     "re-export the depth as 16-bit");
+  const auto& dk = info_.cameras.depth;
+  if (frame.depth.cols != dk.width || frame.depth.rows != dk.height)
+    throw InputError(depth_path.string(),
+                     "size " + std::to_string(frame.depth.cols) + "x" +
+                         std::to_string(frame.depth.rows) + " differs from sequence.json depth " +
+                         std::to_string(dk.width) + "x" + std::to_string(dk.height));
+  if (info_.hasColor()) {
+    const fs::path color_path = colorPath(index);
+    cv::Mat color = readImageFile(color_path);
+    if (color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 4 && color.channels() != 1))
+      throw InputError(color_path.string(),
+                       "colour must be an 8-bit image, got " + describeType(color));
+    if (color.channels() == 4) cv::cvtColor(color, color, cv::COLOR_BGRA2BGR);
+    if (color.channels() == 1) cv::cvtColor(color, color, cv::COLOR_GRAY2BGR);
+    const auto& ck = *info_.cameras.color;
+    if (color.cols != ck.width || color.rows != ck.height)
+      throw InputError(color_path.string(),
+                       "size " + std::to_string(color.cols) + "x" + std::to_string(color.rows) +
+                           " differs from sequence.json color " + std::to_string(ck.width) + "x" +
+                           std::to_string(ck.height));
+    frame.color = color;
+  }
+  return frame;
+}
+
+std::optional<Frame> SequenceFolderSource::next() {
+  if (next_index_ >= info_.frame_count) return std::nullopt;
+  return read(next_index_++);
+}
+
+std::string SequenceFolderSource::describe() const { return "sequence folder " + folder_.string(); }
+
+void SequenceFolderSource::verifyAllFrames(const std::function<void(int, int)>& progress) {
+  for (int i = 0; i < info_.frame_count; ++i) {
+    read(i);
+    if (progress) progress(i + 1, info_.frame_count);
+  }
+}
+
+SequenceFolderWriter::SequenceFolderWriter(fs::path folder, SequenceInfo info, bool overwrite)
+    : folder_(std::move(folder)), info_(std::move(info)) {
+  info_.validate("sequence to write");
+  std::error_code ec;
+  if (fs::exists(folder_ / "sequence.json", ec) && !overwrite)
+    throw InputError(folder_.string(), "already holds a sequence",
+                     "choose another output folder or pass --overwrite");
+  fs::create_directories(folder_ / "depth", ec);
+  if (ec) throw InputError(folder_.string(), "cannot be created: " + ec.message());
+  if (info_.hasColor()) fs::create_directories(folder_ / "color", ec);
+  if (ec) throw InputError((folder_ / "color").string(), "cannot be created: " + ec.message());
+}
+
+SequenceFolderWriter::~SequenceFolderWriter() {
+  if (finished_) return;
+  try {
+    finish();
+  } catch (...) {
+    // A destructor must not throw; the caller who needs the error calls finish() itself.
+  }
+}
+
+int SequenceFolderWriter::write(const Frame& frame) {
+  const auto& dk = info_.cameras.depth;
+  if (frame.depth.type() != CV_16UC1 || frame.depth.cols != dk.width || frame.depth.rows != dk.height)
+    throw InputError("depth frame " + std::to_string(frames_written_),
+                     "must be 16-bit single channel " + std::to_string(dk.width) + "x" +
+                         std::to_string(dk.height));
+  const int index = frames_written_;
+  const fs::path depth_path = folder_ / "depth" / frameFileName(index, "png");
+  if (!cv::imwrite(depth_path.string(), frame.depth))
+    throw InputError(depth_path.string(), "cannot be written", "check free disk space");
+  if (info_.hasColor()) {
+    const auto& ck = *info_.cameras.color;
+    if (frame.color.type() != CV_8UC3 || frame.color.cols != ck.width || frame.color.rows != ck.height)
+      throw InputError("colour frame " + std::to_string(index),
+                       "must be 8-bit BGR " + std::to_string(ck.width) + "x" + std::to_string(ck.height));
+    const fs::path color_path = folder_ / "color" / frameFileName(index, info_.color_extension);
+    if (!cv::imwrite(color_path.string(), frame.color))
+      throw InputError(color_path.string(), "cannot be written", "check free disk space");
+  }
+  ++frames_written_;
+  return index;
+}
+
+void SequenceFolderWriter::finish() {
+  info_.frame_count = frames_written_;
+  writeJsonFileAtomically(folder_ / "sequence.json", sequenceInfoToJson(info_));
+  finished_ = true;
+}
+
+}  // namespace hoi

@@ -1,0 +1,51 @@
+#pragma once
+// Depth preprocessing for Stage I (paper Sec. 4.1 input): range gating, edge-preserving
+// smoothing and back-projection to an organised point cloud with normals.
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+#include "geometry/camera.h"
+
+namespace hoi {
+
+struct DepthPreprocessOptions {
+  double min_depth_m = 0.15;              // SR300 minimum range
+  double max_depth_m = 1.2;               // beyond the working volume of a hand
+  int bilateral_radius_px = 2;            // window (2r+1)^2; 0 disables smoothing
+  double bilateral_sigma_space_px = 1.5;  // spatial Gaussian
+  double bilateral_sigma_depth_m = 0.01;  // range Gaussian: steps above ~3 sigma are kept sharp
+  int normal_step_px = 1;                 // neighbour offset of the central-difference normals
+  double max_normal_depth_jump_m = 0.02;  // no normal across a depth discontinuity larger than this
+
+  // Throws InputError naming "preprocess.<field>" and its range.
+  void validate() const;
+};
+
+// Raw 16-bit depth -> metres (CV_32FC1), 0 where out of [min, max] range or missing.
+cv::Mat depthToMetres(const cv::Mat& raw_depth, double depth_scale_m,
+                      const DepthPreprocessOptions& options);
+
+// Bilateral filter that ignores missing pixels (value 0) instead of blending them in, which
+// cv::bilateralFilter would do and which pulls silhouettes towards the camera.
+cv::Mat bilateralFilterDepth(const cv::Mat& depth_m, const DepthPreprocessOptions& options);
+
+// Organised point cloud: one entry per valid pixel, with its pixel, camera-frame point and unit
+// normal facing the camera (zero where the neighbourhood does not allow one).
+struct DepthPointCloud {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3f> normals;
+  std::vector<Eigen::Vector2i> pixels;
+  size_t size() const { return points.size(); }
+};
+
+DepthPointCloud backProjectDepth(const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics,
+                                 const DepthPreprocessOptions& options);
+
+// The whole chain: metres, range gate, bilateral filter, back-projection.
+DepthPointCloud preprocessDepth(const cv::Mat& raw_depth, double depth_scale_m,
+                                const PinholeIntrinsics& intrinsics,
+                                const DepthPreprocessOptions& options);
+
+}  // namespace hoi
