@@ -12,38 +12,19 @@
 namespace hoi {
 namespace {
 
-// OpenNI2 keeps library-wide state; initialise it once per process user and shut it down with
-// the last one. This counter guards that library state, it is not state of ours.
-std::mutex& openniMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-int& openniUsers() {
-  static int users = 0;
-  return users;
-}
-
-void acquireOpenNI() {
-  std::lock_guard<std::mutex> lock(openniMutex());
-  if (openniUsers() == 0) {
-    if (openni::OpenNI::initialize() != openni::STATUS_OK)
-      throw InputError("OpenNI2", std::string("cannot initialise: ") +
-                                      openni::OpenNI::getExtendedError(),
-                       "check that libopenni2-0 and its drivers are installed");
-  }
-  ++openniUsers();
-}
-
-void releaseOpenNI() {
-  std::lock_guard<std::mutex> lock(openniMutex());
-  if (--openniUsers() == 0) openni::OpenNI::shutdown();
+// OpenNI2 keeps library-wide state (its loaded drivers). It is initialised on first use and
+// left up until the process ends: OpenNI::shutdown() unloads the drivers while they still own
+// memory, and initialize() is cheap to call again (it returns at once when already up).
+void ensureOpenNIInitialised() {
+  static std::mutex mutex;  // guards OpenNI2's own global state, not ours
+  std::lock_guard<std::mutex> lock(mutex);
+  if (openni::OpenNI::initialize() != openni::STATUS_OK)
+    throw InputError("OpenNI2", std::string("cannot initialise: ") + openni::OpenNI::getExtendedError(),
+                     "check that libopenni2-0 and its drivers are installed");
 }
 
 struct OpenNIUser {
-  OpenNIUser() { acquireOpenNI(); }
-  ~OpenNIUser() { releaseOpenNI(); }
-  OpenNIUser(const OpenNIUser&) = delete;
-  OpenNIUser& operator=(const OpenNIUser&) = delete;
+  OpenNIUser() { ensureOpenNIInitialised(); }
 };
 
 PinholeIntrinsics intrinsicsFromStream(const openni::VideoStream& stream) {

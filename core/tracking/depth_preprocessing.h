@@ -43,9 +43,35 @@ struct DepthPointCloud {
 DepthPointCloud backProjectDepth(const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics,
                                  const DepthPreprocessOptions& options);
 
+// The same three steps writing into caller-owned buffers, so that a per-frame loop does not
+// allocate (fresh multi-megabyte buffers cost more in page faults than the filtering itself).
+void depthToMetresInto(const cv::Mat& raw_depth, double depth_scale_m,
+                       const DepthPreprocessOptions& options, cv::Mat& out);
+void bilateralFilterDepthInto(const cv::Mat& depth_m, const DepthPreprocessOptions& options,
+                              cv::Mat& out);
+void backProjectDepthInto(const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics,
+                          const DepthPreprocessOptions& options, DepthPointCloud& out);
+
 // The whole chain: metres, range gate, bilateral filter, back-projection.
 DepthPointCloud preprocessDepth(const cv::Mat& raw_depth, double depth_scale_m,
                                 const PinholeIntrinsics& intrinsics,
                                 const DepthPreprocessOptions& options);
+
+// The chain with buffers kept between frames (what the tracker and the workbench use).
+class DepthPreprocessor {
+ public:
+  explicit DepthPreprocessor(DepthPreprocessOptions options = {});  // validates the options
+  const DepthPointCloud& process(const cv::Mat& raw_depth, double depth_scale_m,
+                                 const PinholeIntrinsics& intrinsics);
+  const DepthPreprocessOptions& options() const { return options_; }
+  const cv::Mat& filteredDepthMetres() const { return filtered_; }
+  const DepthPointCloud& cloud() const { return cloud_; }
+
+ private:
+  DepthPreprocessOptions options_;
+  cv::Mat metres_;
+  cv::Mat filtered_;
+  DepthPointCloud cloud_;
+};
 
 }  // namespace hoi

@@ -1,0 +1,13 @@
+find_package(Qt5 REQUIRED COMPONENTS Widgets)
+find_package(VTK REQUIRED COMPONENTS GUISupportQt)
+set(CMAKE_AUTOMOC ON)
+# The window as a library, so that the GUI tests drive the same code as the executable.
+add_library(hoi_workbench_window main_window.cpp main_window.h)
+target_include_directories(hoi_workbench_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(hoi_workbench_window PUBLIC hoi_widgets Qt5::Widgets)
+target_compile_options(hoi_workbench_window PRIVATE ${HOI_WARNINGS})
+
+add_executable(hoi-workbench main.cpp)
+target_link_libraries(hoi-workbench PRIVATE hoi_workbench_window ${VTK_LIBRARIES})
+target_compile_options(hoi-workbench PRIVATE ${HOI_WARNINGS})
+vtk_module_autoinit(TARGETS hoi-workbench MODULES ${VTK_LIBRARIES})

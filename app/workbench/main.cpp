@@ -1,0 +1,65 @@
+// hoi-workbench: inspect RGB-D sequences frame by frame.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+#include <cstdio>
+
+#include "widgets/session.h"
+#include "workbench/main_window.h"
+
+int main(int argc, char** argv) {
+  // VTK 9.1 with Qt: the default surface format must be set before QApplication exists.
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("hoi-workbench");
+  QApplication::setApplicationVersion("0.1.0");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription("Hand-object interaction workbench");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("SEQ", "sequence folder, .oni file or 'device' to open");
+  QCommandLineOption frame_option("frame", "frame to show first", "N", "0");
+  QCommandLineOption screenshot_option("screenshot", "render, write the window image to OUT.png and exit",
+                                       "OUT.png");
+  parser.addOption(frame_option);
+  parser.addOption(screenshot_option);
+  parser.process(app);
+
+  const bool batch = parser.isSet(screenshot_option);
+  bool frame_ok = false;
+  const int frame = parser.value(frame_option).toInt(&frame_ok);
+  if (!frame_ok || frame < 0) {
+    std::fprintf(stderr, "error: --frame: must be a non-negative integer, got '%s'\n",
+                 parser.value(frame_option).toLocal8Bit().constData());
+    return 2;
+  }
+
+  hoi::Session session;
+  hoi::MainWindow window(&session, !batch);
+  window.show();
+  const QStringList positional = parser.positionalArguments();
+  if (!positional.isEmpty()) {
+    const bool opened = window.openSequence(positional.first());
+    if (!opened && batch) return 2;
+    if (opened && frame > 0) {
+      if (frame >= session.frameCount()) {
+        std::fprintf(stderr, "error: --frame: %d is past the last frame %d\n", frame,
+                     session.frameCount() - 1);
+        if (batch) return 2;
+      } else if (!session.setCurrentFrame(frame) && batch) {
+        return 2;
+      }
+    }
+  } else if (batch) {
+    std::fprintf(stderr, "error: --screenshot needs a sequence to open\n");
+    return 2;
+  }
+  if (batch) {
+    // Let the window lay out and paint once before grabbing it.
+    QTimer::singleShot(200, &app, [&] { app.exit(window.saveScreenshot(parser.value(screenshot_option)) ? 0 : 2); });
+  }
+  return app.exec();
+}

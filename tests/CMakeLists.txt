@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Core tests: mirror core/. Labelled "core" so the sanitizer build can run exactly these.
+add_executable(hoi_core_tests
+  core/test_support.cpp
+  core/geometry/camera_test.cpp
+  core/geometry/rigid_transform_test.cpp
+  core/io/sequence_folder_test.cpp
+  core/io/sequence_info_test.cpp
+  core/io/openni_source_test.cpp
+  core/io/json_io_test.cpp
+  core/tracking/depth_preprocessing_test.cpp
+  core/synth/primitive_scene_test.cpp
+  core/synth/scenario_writer_test.cpp
+)
+target_include_directories(hoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hoi_core_tests PRIVATE hoi_core GTest::gtest GTest::gtest_main)
+target_compile_options(hoi_core_tests PRIVATE ${HOI_WARNINGS})
+gtest_discover_tests(hoi_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+# The command line, run as a user runs it.
+add_executable(hoi_cli_tests app/cli_test.cpp)
+target_link_libraries(hoi_cli_tests PRIVATE hoi_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(hoi_cli_tests PRIVATE HOI_CLI_PATH="$<TARGET_FILE:hoi>")
+target_compile_options(hoi_cli_tests PRIVATE ${HOI_WARNINGS})
+add_dependencies(hoi_cli_tests hoi)
+gtest_discover_tests(hoi_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+
+if(HOI_BUILD_GUI)
+  add_subdirectory(gui)
+endif()
+
+if(HOI_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(hoi-bench bench/hoi_bench.cpp)
+  target_link_libraries(hoi-bench PRIVATE hoi_core benchmark::benchmark)
+  target_compile_options(hoi-bench PRIVATE ${HOI_WARNINGS})
+endif()

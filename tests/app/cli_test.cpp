@@ -1,0 +1,160 @@
+// Runs the `hoi` executable as a user would and checks exit codes and messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <sstream>
+
+#include "io/sequence_folder.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device device;
+    dir_ = fs::temp_directory_path() / ("hoi_cli_" + std::to_string(device()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CliResult run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string command =
+        std::string(HOI_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(command.c_str());
+    CliResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = slurp(out);
+    result.err = slurp(err);
+    return result;
+  }
+
+  fs::path makeDemo(int frames = 3) {
+    const fs::path seq = dir_ / "demo";
+    const CliResult r = run("synth --scenario demo --frames " + std::to_string(frames) + " --out " + seq.string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return seq;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CliTest, HelpListsTheCommands) {
+  const CliResult r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  EXPECT_NE(r.out.find("synth"), std::string::npos);
+  const CliResult sub = run("info --help");
+  EXPECT_EQ(sub.exit_code, 0);
+  EXPECT_NE(sub.out.find("SEQ"), std::string::npos);
+}
+
+TEST_F(CliTest, SynthThenInfo) {
+  const fs::path seq = makeDemo(3);
+  const CliResult r = run("info " + seq.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames         3 (all checked)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("320x240"), std::string::npos);
+  EXPECT_NE(r.out.find("640x480"), std::string::npos);
+  EXPECT_NE(r.out.find("fx 236.60"), std::string::npos);
+  EXPECT_NE(r.out.find("depth, color"), std::string::npos);
+}
+
+TEST_F(CliTest, MissingFolderExitsTwoNamingIt) {
+  const CliResult r = run("info " + (dir_ / "nowhere").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir_ / "nowhere").string()), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, MalformedSequenceJsonExitsTwo) {
+  const fs::path seq = makeDemo(2);
+  std::ofstream(seq / "sequence.json") << "{ not json";
+  const CliResult r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sequence.json"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, MissingSequenceJsonExitsTwo) {
+  const fs::path seq = makeDemo(2);
+  fs::remove(seq / "sequence.json");
+  const CliResult r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sequence.json"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, EightBitDepthExitsTwoNamingTheFrame) {
+  const fs::path seq = makeDemo(3);
+  cv::imwrite((seq / "depth" / "000002.png").string(), cv::Mat(240, 320, CV_8UC1, cv::Scalar(9)));
+  const CliResult r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("000002.png"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("16-bit"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, WrongSizeDepthExitsTwo) {
+  const fs::path seq = makeDemo(2);
+  cv::imwrite((seq / "depth" / "000001.png").string(), cv::Mat(480, 640, CV_16UC1, cv::Scalar(9)));
+  const CliResult r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("000001.png"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, MissingMiddleFrameExitsTwoNamingIt) {
+  const fs::path seq = makeDemo(3);
+  fs::remove(seq / "depth" / "000001.png");
+  const CliResult r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("000001.png"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, UnreadableFileExitsTwo) {
+  const fs::path seq = makeDemo(2);
+  std::ofstream(seq / "color" / "000001.png") << "garbage that is not a PNG";
+  const CliResult r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("color/000001.png"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, MissingOniExitsTwo) {
+  const CliResult r = run("info " + (dir_ / "take1.oni").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("take1.oni"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, NoDeviceExitsTwo) {
+  const CliResult r = run("info device");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no OpenNI2 device connected"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, UnknownScenarioAndBadOptionsExitTwo) {
+  EXPECT_EQ(run("synth --scenario juggle --out " + (dir_ / "j").string()).exit_code, 2);
+  EXPECT_EQ(run("synth --out " + (dir_ / "j").string() + " --frames -4").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+}
+
+TEST_F(CliTest, SynthRefusesToOverwriteWithoutFlag) {
+  const fs::path seq = makeDemo(2);
+  const CliResult r = run("synth --scenario demo --frames 2 --out " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -1,0 +1,23 @@
+# GUI tests (QtTest). They need a display: ctest runs them through xvfb-run when there is none.
+find_package(Qt5 REQUIRED COMPONENTS Widgets Test)
+find_package(VTK REQUIRED COMPONENTS GUISupportQt)
+set(CMAKE_AUTOMOC ON)
+add_executable(hoi_workbench_tests workbench_test.cpp)
+target_link_libraries(hoi_workbench_tests PRIVATE hoi_workbench_window Qt5::Test ${VTK_LIBRARIES})
+target_compile_options(hoi_workbench_tests PRIVATE ${HOI_WARNINGS})
+vtk_module_autoinit(TARGETS hoi_workbench_tests MODULES ${VTK_LIBRARIES})
+
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  set(HOI_GUI_TEST_LAUNCHER ${XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+endif()
+add_test(NAME workbench_gui COMMAND ${HOI_GUI_TEST_LAUNCHER} $<TARGET_FILE:hoi_workbench_tests>)
+set_tests_properties(workbench_gui PROPERTIES LABELS gui TIMEOUT 300)
+
+# The screenshot command of the executable, end to end.
+add_test(NAME workbench_screenshot_command
+  COMMAND ${CMAKE_COMMAND}
+    -DHOI=$<TARGET_FILE:hoi> -DWORKBENCH=$<TARGET_FILE:hoi-workbench>
+    -DXVFB_RUN=${XVFB_RUN} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/screenshot_command
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_command_test.cmake)
+set_tests_properties(workbench_screenshot_command PROPERTIES LABELS gui TIMEOUT 300)

@@ -1,0 +1,35 @@
+#include "widgets/image_conversion.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace hoi {
+
+QImage qimageFromBgr(const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) return {};
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return QImage(rgb.data, rgb.cols, rgb.rows, static_cast<int>(rgb.step), QImage::Format_RGB888).copy();
+}
+
+QImage qimageFromDepth(const cv::Mat& raw_depth, double depth_scale_m, double near_m, double far_m) {
+  if (raw_depth.empty() || raw_depth.type() != CV_16UC1) return {};
+  cv::Mat gray(raw_depth.size(), CV_8UC1);
+  cv::Mat valid(raw_depth.size(), CV_8UC1);
+  const double span = std::max(1e-6, far_m - near_m);
+  for (int v = 0; v < raw_depth.rows; ++v) {
+    const uint16_t* src = raw_depth.ptr<uint16_t>(v);
+    uint8_t* g = gray.ptr<uint8_t>(v);
+    uint8_t* m = valid.ptr<uint8_t>(v);
+    for (int u = 0; u < raw_depth.cols; ++u) {
+      const double z = src[u] * depth_scale_m;
+      m[u] = src[u] != 0 ? 255 : 0;
+      g[u] = static_cast<uint8_t>(std::clamp(255.0 * (far_m - z) / span, 0.0, 255.0));
+    }
+  }
+  cv::Mat coloured;
+  cv::applyColorMap(gray, coloured, cv::COLORMAP_TURBO);
+  coloured.setTo(cv::Scalar(0, 0, 0), valid == 0);
+  return qimageFromBgr(coloured);
+}
+
+}  // namespace hoi

@@ -1,0 +1,33 @@
+#include "widgets/image_view.h"
+
+#include <QPainter>
+
+namespace hoi {
+
+ImageView::ImageView(const QString& caption, QWidget* parent) : QWidget(parent), caption_(caption) {
+  setMinimumSize(160, 120);
+  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+}
+
+void ImageView::setImage(const QImage& image) {
+  image_ = image;
+  update();
+}
+
+void ImageView::paintEvent(QPaintEvent*) {
+  QPainter painter(this);
+  painter.fillRect(rect(), QColor(30, 30, 34));
+  if (!image_.isNull()) {
+    const QSize fitted = image_.size().scaled(size(), Qt::KeepAspectRatio);
+    const QRect target(QPoint((width() - fitted.width()) / 2, (height() - fitted.height()) / 2), fitted);
+    painter.setRenderHint(QPainter::SmoothPixmapTransform);
+    painter.drawImage(target, image_);
+  } else {
+    painter.setPen(QColor(150, 150, 150));
+    painter.drawText(rect(), Qt::AlignCenter, tr("no image"));
+  }
+  painter.setPen(Qt::white);
+  painter.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignTop | Qt::AlignLeft, caption_);
+}
+
+}  // namespace hoi
