@@ -8,6 +8,7 @@ add_library(hoi_core
   io/sequence_folder.cpp
   io/openni_source.cpp
   io/open_frame_source.cpp
+  hand/hand_model.cpp
   tracking/depth_preprocessing.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp

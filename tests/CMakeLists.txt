@@ -10,11 +10,15 @@ add_executable(hoi_core_tests
   core/io/sequence_info_test.cpp
   core/io/openni_source_test.cpp
   core/io/json_io_test.cpp
+  core/hand/hand_model_test.cpp
   core/tracking/depth_preprocessing_test.cpp
   core/synth/primitive_scene_test.cpp
   core/synth/scenario_writer_test.cpp
 )
 target_include_directories(hoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Reference data beside the project (absent in a plain clone: the tests that need it skip).
+get_filename_component(HOI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+target_compile_definitions(hoi_core_tests PRIVATE HOI_SHARED_DATA_DIR="${HOI_SHARED_DATA_DIR}")
 target_link_libraries(hoi_core_tests PRIVATE hoi_core GTest::gtest GTest::gtest_main)
 target_compile_options(hoi_core_tests PRIVATE ${HOI_WARNINGS})
 gtest_discover_tests(hoi_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
