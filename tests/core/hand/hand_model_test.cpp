@@ -183,7 +183,7 @@ TEST(HandModel, ProportionsMatchThePublishedHand) {
 
   const HandModel hand = HandModel::makeDefaultRightHand();
   const PosedHand posed = hand.pose(HandPose::Zero());
-  auto tipReach = [&](int f) {
+  auto tipReach = [&](int f) -> Eigen::Vector3d {
     const int s = hand.fingertipSphere(f);
     return posed.centres[s] + Eigen::Vector3d(0, hand.spheres()[s].radius, 0);
   };
