@@ -9,6 +9,8 @@ add_library(hoi_core
   io/openni_source.cpp
   io/open_frame_source.cpp
   hand/hand_model.cpp
+  object/triangle_mesh.cpp
+  object/object_shape.cpp
   tracking/depth_preprocessing.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp
@@ -18,5 +20,6 @@ add_library(hoi_core
 target_include_directories(hoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hoi_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OPENNI2)
+  PRIVATE PkgConfig::OPENNI2 ${PCL_LIBRARIES})
+target_include_directories(hoi_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_options(hoi_core PRIVATE ${HOI_WARNINGS})

@@ -11,6 +11,7 @@ add_executable(hoi_core_tests
   core/io/openni_source_test.cpp
   core/io/json_io_test.cpp
   core/hand/hand_model_test.cpp
+  core/object/object_shape_test.cpp
   core/tracking/depth_preprocessing_test.cpp
   core/synth/primitive_scene_test.cpp
   core/synth/scenario_writer_test.cpp

@@ -1,0 +1,97 @@
+#include "object/triangle_mesh.h"
+
+#include <pcl/PolygonMesh.h>
+#include <pcl/conversions.h>
+#include <pcl/io/obj_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/error.h"
+
+namespace hoi {
+
+std::vector<Eigen::Vector3d> TriangleMesh::vertexNormals() const {
+  std::vector<Eigen::Vector3d> normals(vertices.size(), Eigen::Vector3d::Zero());
+  for (const auto& f : faces) {
+    const Eigen::Vector3d n = (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]);
+    for (int k = 0; k < 3; ++k) normals[f[k]] += n;  // |n| = twice the area: area weighting
+  }
+  for (auto& n : normals) {
+    const double len = n.norm();
+    if (len > 0) n /= len;
+  }
+  return normals;
+}
+
+void TriangleMesh::append(const TriangleMesh& other) {
+  const int base = static_cast<int>(vertices.size());
+  vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (const auto& f : other.faces) faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+}
+
+void TriangleMesh::validate(const std::string& source) const {
+  if (faces.empty()) throw InputError(source, "mesh has no triangles");
+  for (size_t i = 0; i < vertices.size(); ++i)
+    if (!vertices[i].allFinite())
+      throw InputError(source, "vertex " + std::to_string(i) + " is NaN or infinite");
+  const int n = static_cast<int>(vertices.size());
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (faces[i][k] < 0 || faces[i][k] >= n)
+        throw InputError(source, "face " + std::to_string(i) + " uses vertex " + std::to_string(faces[i][k]) +
+                                     " of " + std::to_string(n));
+}
+
+TriangleMesh loadTriangleMesh(const std::filesystem::path& path, double scale_to_m) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "mesh file not found");
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  pcl::PolygonMesh polygon_mesh;
+  int status = -1;
+  try {
+    if (ext == ".ply")
+      status = pcl::io::loadPLYFile(path.string(), polygon_mesh);
+    else if (ext == ".obj")
+      status = pcl::io::loadOBJFile(path.string(), polygon_mesh);
+    else
+      throw InputError(path.string(), "unknown mesh extension \"" + ext + "\"", "use .ply or .obj");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path.string(), std::string("cannot be parsed: ") + e.what());
+  }
+  if (status < 0) throw InputError(path.string(), "cannot be parsed as " + ext.substr(1) + " mesh");
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::fromPCLPointCloud2(polygon_mesh.cloud, cloud);
+  TriangleMesh mesh;
+  mesh.vertices.reserve(cloud.size());
+  for (const auto& p : cloud.points) mesh.vertices.emplace_back(p.x * scale_to_m, p.y * scale_to_m, p.z * scale_to_m);
+  for (const auto& polygon : polygon_mesh.polygons) {
+    const auto& v = polygon.vertices;
+    for (size_t k = 1; k + 1 < v.size(); ++k)  // fan-triangulate polygons
+      mesh.faces.push_back({static_cast<int>(v[0]), static_cast<int>(v[k]), static_cast<int>(v[k + 1])});
+  }
+  mesh.validate(path.string());
+  return mesh;
+}
+
+MassProperties hollowMassProperties(const std::vector<Eigen::Vector3d>& vertices, double mass_kg) {
+  if (vertices.empty()) throw InputError("object model", "has no surface vertices", "the model is empty");
+  if (!(mass_kg > 0.0) || !std::isfinite(mass_kg)) throw InputError("object.mass_kg", "must be positive");
+  MassProperties props;
+  props.mass_kg = mass_kg;
+  for (const auto& v : vertices) props.centre_of_mass += v;
+  props.centre_of_mass /= static_cast<double>(vertices.size());
+  for (const auto& v : vertices) {
+    const Eigen::Vector3d r = v - props.centre_of_mass;
+    props.inertia += r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();  // Eq. 4
+  }
+  props.inertia *= mass_kg / static_cast<double>(vertices.size());
+  return props;
+}
+
+}  // namespace hoi
