@@ -9,17 +9,25 @@ add_library(hoi_core
   io/openni_source.cpp
   io/open_frame_source.cpp
   hand/hand_model.cpp
+  hand/hand_mesh.cpp
   object/triangle_mesh.cpp
   object/object_shape.cpp
+  physics/friction_cone.cpp
+  physics/contact_wrench.cpp
+  physics/tip_ik.cpp
   tracking/depth_preprocessing.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp
   synth/demo_scenario.cpp
+  synth/mesh_renderer.cpp
+  synth/scenario.cpp
+  synth/ground_truth.cpp
+  synth/sensor_noise.cpp
   synth/scenario_writer.cpp
 )
 target_include_directories(hoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hoi_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OPENNI2 ${PCL_LIBRARIES})
+  PRIVATE PkgConfig::OPENNI2 Ceres::ceres ${PCL_LIBRARIES})
 target_include_directories(hoi_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_options(hoi_core PRIVATE ${HOI_WARNINGS})

@@ -15,6 +15,8 @@ add_executable(hoi_core_tests
   core/tracking/depth_preprocessing_test.cpp
   core/synth/primitive_scene_test.cpp
   core/synth/scenario_writer_test.cpp
+  core/synth/scenario_test.cpp
+  core/synth/mesh_renderer_test.cpp
 )
 target_include_directories(hoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Reference data beside the project (absent in a plain clone: the tests that need it skip).

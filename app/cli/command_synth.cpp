@@ -18,6 +18,10 @@ CommandRunner registerSynthCommand(CLI::App& app) {
   app.add_option("--out", *out, "output sequence folder")->required();
   app.add_option("--frames", options->frame_count, "number of frames (0: the scenario's length)")
       ->check(CLI::Range(0, 100000));
+  app.add_option("--seed", options->seed, "seed of the sensor noise (same seed, same bytes)")->capture_default_str();
+  app.add_option("--noise", options->noise, "sensor model: sr300 or none")
+      ->check(CLI::IsMember({"sr300", "none"}))
+      ->capture_default_str();
   app.add_flag("--overwrite", options->overwrite, "replace a sequence already in --out");
   return [options, out]() {
     const bool tty = ::isatty(fileno(stderr));

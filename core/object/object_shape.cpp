@@ -86,39 +86,6 @@ TriangleMesh revolveProfile(const std::vector<Vec2>& profile, int segments) {
   return mesh;
 }
 
-TriangleMesh icosphere(const Vec3& centre, double radius, int subdivisions) {
-  TriangleMesh mesh;
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  for (const auto& v : {Vec3(-1, t, 0), Vec3(1, t, 0), Vec3(-1, -t, 0), Vec3(1, -t, 0), Vec3(0, -1, t),
-                        Vec3(0, 1, t), Vec3(0, -1, -t), Vec3(0, 1, -t), Vec3(t, 0, -1), Vec3(t, 0, 1),
-                        Vec3(-t, 0, -1), Vec3(-t, 0, 1)})
-    mesh.vertices.push_back(v.normalized());
-  mesh.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int s = 0; s < subdivisions; ++s) {
-    std::map<std::pair<int, int>, int> midpoints;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = midpoints.find(key);
-      if (it != midpoints.end()) return it->second;
-      mesh.vertices.push_back((mesh.vertices[a] + mesh.vertices[b]).normalized());
-      return midpoints[key] = static_cast<int>(mesh.vertices.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> faces;
-    for (const auto& f : mesh.faces) {
-      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
-      faces.push_back({f[0], a, c});
-      faces.push_back({f[1], b, a});
-      faces.push_back({f[2], c, b});
-      faces.push_back({a, b, c});
-    }
-    mesh.faces = faces;
-  }
-  for (auto& v : mesh.vertices) v = centre + radius * v;
-  return mesh;
-}
-
 // Torus about the y axis through `centre`: major radius R, minor radius r.
 TriangleMesh torusMesh(const Vec3& centre, double R, double r, int major_segments, int minor_segments) {
   TriangleMesh mesh;
@@ -220,7 +187,7 @@ class ToyShape : public ObjectShape {
  public:
   explicit ToyShape(double s) : s_(s) {
     if (!(s > 0.2 && s < 5.0)) throw InputError("toy.scale", "must be in (0.2, 5)");
-    TriangleMesh parts[3] = {icosphere(body_c(), body_r(), 3), icosphere(head_c(), head_r(), 3),
+    TriangleMesh parts[3] = {makeIcosphere(body_c(), body_r(), 3), makeIcosphere(head_c(), head_r(), 3),
                              torusMesh(ring_c(), ring_R(), ring_r(), 32, 12)};
     // Keep only triangles that are not buried inside another part.
     for (int k = 0; k < 3; ++k) {

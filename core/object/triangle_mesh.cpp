@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "io/error.h"
 
@@ -79,6 +80,40 @@ TriangleMesh loadTriangleMesh(const std::filesystem::path& path, double scale_to
   return mesh;
 }
 
+TriangleMesh makeIcosphere(const Eigen::Vector3d& centre, double radius, int subdivisions) {
+  TriangleMesh mesh;
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  for (const auto& v : {Eigen::Vector3d(-1, t, 0), Eigen::Vector3d(1, t, 0), Eigen::Vector3d(-1, -t, 0), Eigen::Vector3d(1, -t, 0), Eigen::Vector3d(0, -1, t),
+                        Eigen::Vector3d(0, 1, t), Eigen::Vector3d(0, -1, -t), Eigen::Vector3d(0, 1, -t), Eigen::Vector3d(t, 0, -1), Eigen::Vector3d(t, 0, 1),
+                        Eigen::Vector3d(-t, 0, -1), Eigen::Vector3d(-t, 0, 1)})
+    mesh.vertices.push_back(v.normalized());
+  mesh.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (int s = 0; s < subdivisions; ++s) {
+    std::map<std::pair<int, int>, int> midpoints;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = midpoints.find(key);
+      if (it != midpoints.end()) return it->second;
+      mesh.vertices.push_back((mesh.vertices[a] + mesh.vertices[b]).normalized());
+      return midpoints[key] = static_cast<int>(mesh.vertices.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> faces;
+    for (const auto& f : mesh.faces) {
+      const int a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      faces.push_back({f[0], a, c});
+      faces.push_back({f[1], b, a});
+      faces.push_back({f[2], c, b});
+      faces.push_back({a, b, c});
+    }
+    mesh.faces = faces;
+  }
+  for (auto& v : mesh.vertices) v = centre + radius * v;
+  return mesh;
+}
+
+
 MassProperties hollowMassProperties(const std::vector<Eigen::Vector3d>& vertices, double mass_kg) {
   if (vertices.empty()) throw InputError("object model", "has no surface vertices", "the model is empty");
   if (!(mass_kg > 0.0) || !std::isfinite(mass_kg)) throw InputError("object.mass_kg", "must be positive");
@@ -94,4 +129,20 @@ MassProperties hollowMassProperties(const std::vector<Eigen::Vector3d>& vertices
   return props;
 }
 
+}  // namespace hoi
+
+namespace hoi {
+void saveTriangleMeshPly(const TriangleMesh& mesh, const std::filesystem::path& path) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const auto& v : mesh.vertices) cloud.push_back(pcl::PointXYZ(float(v.x()), float(v.y()), float(v.z())));
+  pcl::PolygonMesh polygon_mesh;
+  pcl::toPCLPointCloud2(cloud, polygon_mesh.cloud);
+  for (const auto& f : mesh.faces) {
+    pcl::Vertices face;
+    face.vertices = {static_cast<std::uint32_t>(f[0]), static_cast<std::uint32_t>(f[1]), static_cast<std::uint32_t>(f[2])};
+    polygon_mesh.polygons.push_back(face);
+  }
+  if (pcl::io::savePLYFileBinary(path.string(), polygon_mesh) < 0)
+    throw InputError(path.string(), "cannot be written", "check that the folder is writable");
+}
 }  // namespace hoi

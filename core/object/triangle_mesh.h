@@ -22,6 +22,9 @@ struct TriangleMesh {
   void validate(const std::string& source) const;
 };
 
+// A sphere tessellated by subdividing an icosahedron (20 * 4^subdivisions triangles).
+TriangleMesh makeIcosphere(const Eigen::Vector3d& centre, double radius, int subdivisions);
+
 // Reads a PLY or OBJ file (by extension). Coordinates are scaled by `scale_to_m` (e.g. 0.001 for
 // millimetres). Throws InputError naming the file when it is missing, unreadable or has no faces.
 TriangleMesh loadTriangleMesh(const std::filesystem::path& path, double scale_to_m = 1.0);
@@ -35,4 +38,9 @@ struct MassProperties {
 };
 MassProperties hollowMassProperties(const std::vector<Eigen::Vector3d>& surface_vertices, double mass_kg);
 
+}  // namespace hoi
+
+namespace hoi {
+// Writes a binary PLY (through PCL), coordinates in metres. Throws InputError naming the file.
+void saveTriangleMeshPly(const TriangleMesh& mesh, const std::filesystem::path& path);
 }  // namespace hoi

@@ -1,0 +1,107 @@
+#include "physics/tip_ik.h"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+
+#include "io/error.h"
+
+namespace hoi {
+namespace {
+
+// Residuals: for each active finger, (centre_f(theta) - target_f); then the weighted departure
+// from the reference, sqrt(w) (theta - theta_ref), one per DOF.
+class TipIkCost : public ceres::CostFunction {
+ public:
+  TipIkCost(const HandModel& hand, const HandPose& reference,
+            const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets, const TipIkOptions& options)
+      : hand_(hand), reference_(reference), targets_(targets) {
+    for (int f = 0; f < kFingerCount; ++f)
+      if (targets[f]) active_.push_back(f);
+    for (int i = 0; i < kHandDofCount; ++i)
+      sqrt_weight_[i] = std::sqrt(i < 3 ? options.regularization_trans_weight : options.regularization_rad_weight);
+    set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount);
+    mutable_parameter_block_sizes()->push_back(kHandDofCount);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const HandPose theta = Eigen::Map<const HandPose>(parameters[0]);
+    if (!theta.allFinite()) return false;
+    const PosedHand posed = hand_.pose(theta);
+    const int rows = num_residuals();
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kHandDofCount, Eigen::RowMajor>> J(
+        jacobians && jacobians[0] ? jacobians[0] : nullptr, jacobians && jacobians[0] ? rows : 0, kHandDofCount);
+    if (jacobians && jacobians[0]) J.setZero();
+    for (size_t k = 0; k < active_.size(); ++k) {
+      const int f = active_[k];
+      const Eigen::Vector3d centre = posed.centres[hand_.fingertipSphere(f)];
+      Eigen::Map<Eigen::Vector3d>(residuals + 3 * k) = centre - *targets_[f];
+      if (jacobians && jacobians[0])
+        J.block<3, kHandDofCount>(3 * k, 0) = hand_.pointJacobian(posed, hand_.fingertipJoint(f), centre);
+    }
+    const int base = static_cast<int>(3 * active_.size());
+    for (int i = 0; i < kHandDofCount; ++i) {
+      residuals[base + i] = sqrt_weight_[i] * (theta[i] - reference_[i]);
+      if (jacobians && jacobians[0]) J(base + i, i) = sqrt_weight_[i];
+    }
+    return true;
+  }
+
+ private:
+  const HandModel& hand_;
+  HandPose reference_;
+  std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets_;
+  std::vector<int> active_;
+  double sqrt_weight_[kHandDofCount];
+};
+
+}  // namespace
+
+void TipIkOptions::validate() const {
+  if (!(regularization_rad_weight >= 0) || !std::isfinite(regularization_rad_weight))
+    throw InputError("ik.regularization_rad_weight", "must be >= 0");
+  if (!(regularization_trans_weight >= 0) || !std::isfinite(regularization_trans_weight))
+    throw InputError("ik.regularization_trans_weight", "must be >= 0");
+  if (max_iterations < 1 || max_iterations > 1000) throw InputError("ik.max_iterations", "must be in 1..1000");
+}
+
+TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
+                       const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
+                       const TipIkOptions& options) {
+  if (!initial.allFinite()) throw InputError("ik initial theta", "contains NaN or infinity");
+  if (!reference.allFinite()) throw InputError("ik reference theta", "contains NaN or infinity");
+  for (int f = 0; f < kFingerCount; ++f)
+    if (targets[f] && !targets[f]->allFinite())
+      throw InputError("ik target of " + fingerNames()[f], "contains NaN or infinity");
+  TipIkResult result;
+  result.theta = hand.limits().clamp(initial);
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options), nullptr, result.theta.data());
+  for (int i = 0; i < kHandDofCount; ++i) {
+    if (hand.limits().lower[i] > -100.0) problem.SetParameterLowerBound(result.theta.data(), i, hand.limits().lower[i]);
+    if (hand.limits().upper[i] < 100.0) problem.SetParameterUpperBound(result.theta.data(), i, hand.limits().upper[i]);
+  }
+  ceres::Solver::Options solver;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-12;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size());
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  const PosedHand posed = hand.pose(result.theta);
+  for (int f = 0; f < kFingerCount; ++f)
+    if (targets[f])
+      result.max_target_error_m =
+          std::max(result.max_target_error_m, (posed.centres[hand.fingertipSphere(f)] - *targets[f]).norm());
+  return result;
+}
+
+}  // namespace hoi

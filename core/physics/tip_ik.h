@@ -1,0 +1,34 @@
+#pragma once
+// Tip inverse kinematics (paper Sec. 4.3, last step): theta such that fingertip sphere centres
+// reach their targets, within joint limits, staying near a reference pose (theta_kin). Solved by
+// Ceres Levenberg-Marquardt with the hand's analytic Jacobians and box bounds on theta.
+#include <array>
+#include <optional>
+#include <string>
+
+#include "hand/hand_model.h"
+
+namespace hoi {
+
+struct TipIkOptions {
+  double regularization_rad_weight = 1e-4;    // m^2 per rad^2 of departure from the reference pose
+  double regularization_trans_weight = 1e-2;  // m^2 per m^2 of wrist translation departure
+  int max_iterations = 30;
+  double function_tolerance = 1e-12;
+  void validate() const;
+};
+
+struct TipIkResult {
+  HandPose theta = HandPose::Zero();
+  double max_target_error_m = 0.0;  // over the active fingers
+  int iterations = 0;
+  bool converged = false;
+};
+
+// targets[f]: the world position the centre of fingertip sphere f must reach, or nullopt for a
+// finger left free (held near the reference). The solve starts from `initial`.
+TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
+                       const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
+                       const TipIkOptions& options = {});
+
+}  // namespace hoi

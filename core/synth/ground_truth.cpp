@@ -1,0 +1,121 @@
+#include "synth/ground_truth.h"
+
+#include <nlohmann/json.hpp>
+
+#include "io/error.h"
+#include "io/json_io.h"
+
+namespace hoi {
+namespace {
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d vec3(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
+    throw InputError(where, "must be 3 numbers");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+}  // namespace
+
+nlohmann::json groundTruthToJson(const GroundTruth& t) {
+  nlohmann::json j;
+  j["format"] = kGroundTruthFormatTag;
+  j["sequence"] = t.sequence;
+  j["fingertips"] = fingerNames();
+  j["object"] = {{"name", t.object_name}, {"mesh", t.object_mesh_file}, {"mass_kg", t.object_mass_kg}};
+  j["hand_model"] = t.hand_model_file;
+  j["friction_mu"] = t.friction_mu;
+  j["gravity_m_s2"] = vec(t.gravity);
+  nlohmann::json frames = nlohmann::json::array();
+  for (const auto& f : t.frames) {
+    nlohmann::json jf;
+    jf["index"] = f.index;
+    if (f.has_theta) jf["theta"] = std::vector<double>(f.theta.data(), f.theta.data() + kHandDofCount);
+    for (int i = 0; i < kFingerCount; ++i) {
+      jf["tips_m"].push_back(vec(f.tips_m[i]));
+      jf["tips_px"].push_back({f.tips_px[i].x(), f.tips_px[i].y()});
+      jf["tips_visible"].push_back(f.tips_visible[i]);
+      const auto& c = f.contacts[i];
+      jf["contacts"].push_back({{"finger", fingerNames()[i]}, {"in_contact", c.in_contact}, {"loaded", c.loaded},
+                                {"point_m", vec(c.point)}, {"normal", vec(c.normal)}, {"force_n", vec(c.force)}});
+    }
+    jf["object_pose"] = matrixToJson(f.object_pose);
+    jf["held"] = f.held;
+    jf["object_linear_acceleration_m_s2"] = vec(f.object_linear_acceleration);
+    jf["object_angular_velocity_rad_s"] = vec(f.object_angular_velocity);
+    jf["object_angular_acceleration_rad_s2"] = vec(f.object_angular_acceleration);
+    frames.push_back(jf);
+  }
+  j["frames"] = frames;
+  return j;
+}
+
+GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& source) {
+  GroundTruth t;
+  if (requireString(j, "format", source) != kGroundTruthFormatTag)
+    throw InputError(source + ": format", std::string("expected \"") + kGroundTruthFormatTag + "\"");
+  t.sequence = j.value("sequence", std::string());
+  if (j.contains("object")) {
+    t.object_name = j["object"].value("name", std::string());
+    t.object_mesh_file = j["object"].value("mesh", std::string());
+    t.object_mass_kg = j["object"].value("mass_kg", 0.2);
+  }
+  t.hand_model_file = j.value("hand_model", std::string());
+  t.friction_mu = j.value("friction_mu", 0.7);
+  if (j.contains("gravity_m_s2")) t.gravity = vec3(j["gravity_m_s2"], source + ": gravity_m_s2");
+  const auto& frames = requireField(j, "frames", source);
+  if (!frames.is_array()) throw InputError(source + ": frames", "must be a list");
+  int previous = -1;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const auto& jf = frames[k];
+    const std::string where = source + ": frames[" + std::to_string(k) + "]";
+    GroundTruthFrame f;
+    f.index = requireInt(jf, "index", where);
+    if (f.index <= previous) throw InputError(where + ".index", "indices must increase");
+    previous = f.index;
+    if (jf.contains("theta")) {
+      const auto theta = jf["theta"].get<std::vector<double>>();
+      if (theta.size() != kHandDofCount) throw InputError(where + ".theta", "must have 28 values");
+      f.theta = Eigen::Map<const HandPose>(theta.data());
+      f.has_theta = true;
+    }
+    const auto& tips = requireField(jf, "tips_m", where);
+    const auto& px = requireField(jf, "tips_px", where);
+    if (tips.size() != kFingerCount || px.size() != kFingerCount) throw InputError(where, "needs 5 fingertips");
+    for (int i = 0; i < kFingerCount; ++i) {
+      f.tips_m[i] = vec3(tips[i], where + ".tips_m");
+      f.tips_px[i] = Eigen::Vector2d(px[i].at(0).get<double>(), px[i].at(1).get<double>());
+      f.tips_visible[i] = jf.contains("tips_visible") ? jf["tips_visible"].at(i).get<bool>() : true;
+      if (jf.contains("contacts")) {
+        const auto& c = jf["contacts"].at(i);
+        f.contacts[i].in_contact = c.value("in_contact", false);
+        f.contacts[i].loaded = c.value("loaded", false);
+        f.contacts[i].point = vec3(c.at("point_m"), where + ".contacts.point_m");
+        f.contacts[i].normal = vec3(c.at("normal"), where + ".contacts.normal");
+        f.contacts[i].force = vec3(c.at("force_n"), where + ".contacts.force_n");
+      }
+    }
+    f.object_pose = matrixFromJson(requireField(jf, "object_pose", where), where + ".object_pose");
+    f.held = jf.value("held", false);
+    if (jf.contains("object_linear_acceleration_m_s2"))
+      f.object_linear_acceleration = vec3(jf["object_linear_acceleration_m_s2"], where);
+    if (jf.contains("object_angular_velocity_rad_s"))
+      f.object_angular_velocity = vec3(jf["object_angular_velocity_rad_s"], where);
+    if (jf.contains("object_angular_acceleration_rad_s2"))
+      f.object_angular_acceleration = vec3(jf["object_angular_acceleration_rad_s2"], where);
+    t.frames.push_back(f);
+  }
+  return t;
+}
+
+void writeGroundTruth(const GroundTruth& truth, const std::filesystem::path& path) {
+  writeJsonFileAtomically(path, groundTruthToJson(truth));
+}
+
+GroundTruth readGroundTruth(const std::filesystem::path& path) {
+  try {
+    return groundTruthFromJson(readJsonFile(path), path.string());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), std::string("malformed ground truth: ") + e.what());
+  }
+}
+
+}  // namespace hoi
