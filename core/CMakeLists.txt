@@ -22,6 +22,7 @@ add_library(hoi_core
   synth/mesh_renderer.cpp
   synth/scenario.cpp
   synth/ground_truth.cpp
+  synth/ijcv16_import.cpp
   synth/sensor_noise.cpp
   synth/scenario_writer.cpp
 )

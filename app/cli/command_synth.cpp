@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "io/error.h"
+#include "synth/ijcv16_import.h"
 #include "synth/scenario_writer.h"
 
 namespace hoi::cli {
@@ -12,6 +14,8 @@ namespace hoi::cli {
 CommandRunner registerSynthCommand(CLI::App& app) {
   auto options = std::make_shared<SynthesisOptions>();
   auto out = std::make_shared<std::string>();
+  auto ijcv16 = std::make_shared<std::string>();
+  auto sequence = std::make_shared<int>(20);
   app.add_option("--scenario", options->scenario, "scenario to generate")
       ->check(CLI::IsMember(knownScenarios()))
       ->capture_default_str();
@@ -23,11 +27,26 @@ CommandRunner registerSynthCommand(CLI::App& app) {
       ->check(CLI::IsMember({"sr300", "none"}))
       ->capture_default_str();
   app.add_flag("--overwrite", options->overwrite, "replace a sequence already in --out");
-  return [options, out]() {
+  app.add_option("--ijcv16", *ijcv16, "render recorded motion from this ijcv16 folder instead of a scenario");
+  app.add_option("--sequence", *sequence, "ijcv16 sequence (15 ball, 20 cube)")->capture_default_str();
+  return [options, out, ijcv16, sequence]() {
     const bool tty = ::isatty(fileno(stderr));
-    const int written = synthesizeScenario(*options, *out, [&](int done, int total) {
+    auto progress = [&](int done, int total) {
       if (tty) fmt::print(stderr, "\rrendering {}/{}", done, total);
-    });
+    };
+    if (!ijcv16->empty()) {
+      Ijcv16ImportOptions import;
+      import.sequence = *sequence;
+      import.frame_count = options->frame_count;
+      import.seed = options->seed;
+      import.noise = options->noise;
+      import.overwrite = options->overwrite;
+      const int written = importIjcv16Sequence(*ijcv16, import, *out, progress);
+      if (tty) fmt::print(stderr, "\n");
+      fmt::print("wrote {} frames of ijcv16 sequence {} to {}\n", written, *sequence, *out);
+      return kExitOk;
+    }
+    const int written = synthesizeScenario(*options, *out, progress);
     if (tty) fmt::print(stderr, "\n");
     fmt::print("wrote {} frames of scenario '{}' to {}\n", written, options->scenario, *out);
     return kExitOk;

@@ -150,6 +150,25 @@ TEST_F(CliTest, UnknownScenarioAndBadOptionsExitTwo) {
   EXPECT_EQ(run("frobnicate").exit_code, 2);
 }
 
+TEST_F(CliTest, BenchmarkScenarioIsDeterministicUnderASeed) {
+  ASSERT_EQ(run("synth --scenario movebox --frames 4 --seed 5 --out " + (dir_ / "a").string()).exit_code, 0);
+  ASSERT_EQ(run("synth --scenario movebox --frames 4 --seed 5 --out " + (dir_ / "b").string()).exit_code, 0);
+  ASSERT_EQ(run("synth --scenario movebox --frames 4 --seed 6 --out " + (dir_ / "c").string()).exit_code, 0);
+  for (const char* file : {"depth/000003.png", "color/000003.png", "ground_truth.json"})
+    EXPECT_EQ(slurp(dir_ / "a" / file), slurp(dir_ / "b" / file)) << file;
+  EXPECT_NE(slurp(dir_ / "a" / "depth/000003.png"), slurp(dir_ / "c" / "depth/000003.png"));
+  const CliResult info = run("info " + (dir_ / "a").string());
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_NE(info.out.find("ground truth"), std::string::npos) << info.out;
+  EXPECT_EQ(run("synth --scenario movebox --noise fog --out " + (dir_ / "d").string()).exit_code, 2);
+}
+
+TEST_F(CliTest, MissingIjcv16FolderExitsTwo) {
+  const CliResult r = run("synth --ijcv16 " + (dir_ / "noijcv").string() + " --sequence 20 --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("noijcv"), std::string::npos) << r.err;
+}
+
 TEST_F(CliTest, SynthRefusesToOverwriteWithoutFlag) {
   const fs::path seq = makeDemo(2);
   const CliResult r = run("synth --scenario demo --frames 2 --out " + seq.string());

@@ -1,0 +1,91 @@
+#include "synth/ijcv16_import.h"
+
+#include <gtest/gtest.h>
+
+#include "core/test_support.h"
+#include "io/error.h"
+#include "io/sequence_folder.h"
+#include "synth/ground_truth.h"
+
+namespace hoi {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path ijcv16Dir() { return fs::path(HOI_SHARED_DATA_DIR) / "ijcv16"; }
+
+TEST(Ijcv16Import, SkinnedHandFollowsTheRecordedMotion) {
+  if (!fs::exists(ijcv16Dir() / "Models" / "20")) GTEST_SKIP() << "reference data not found at " << ijcv16Dir();
+  const SkinnedModel hand = loadSkinnedModel(ijcv16Dir() / "Models" / "20", "Model_Hand_R");
+  EXPECT_EQ(hand.rest_mesh.vertices.size(), 10002u);
+  EXPECT_EQ(hand.rest_mesh.faces.size(), 20000u);
+  EXPECT_EQ(hand.bones.size(), 20u);
+  EXPECT_EQ(hand.frameCount(), 187);
+  // Frame 0 is the rest pose: skinning reproduces the rest mesh.
+  const auto rest = hand.posedVertices(0);
+  for (size_t v = 0; v < rest.size(); v += 97) EXPECT_LT((rest[v] - hand.rest_mesh.vertices[v]).norm(), 1e-6);
+  // Later frames are in front of the Kinect (z between 0.3 and 1.2 m).
+  const auto posed = hand.posedVertices(100);
+  for (size_t v = 0; v < posed.size(); v += 97) {
+    EXPECT_GT(posed[v].z(), 0.3);
+    EXPECT_LT(posed[v].z(), 1.2);
+  }
+}
+
+TEST(Ijcv16Import, RendersASequenceWithContactsAndGroundTruth) {
+  if (!fs::exists(ijcv16Dir() / "Models" / "20")) GTEST_SKIP() << "reference data not found at " << ijcv16Dir();
+  test::TempDir dir;
+  Ijcv16ImportOptions options;
+  options.frame_count = 0;
+  options.noise = "none";
+  const int frames = importIjcv16Sequence(ijcv16Dir(), options, dir / "seq");
+  EXPECT_EQ(frames, 186);
+  SequenceFolderSource source(dir / "seq");
+  const GroundTruth truth = readGroundTruth(dir / "seq" / "ground_truth.json");
+  ASSERT_EQ(truth.frames.size(), 186u);
+  int contact_frames = 0;
+  for (const auto& f : truth.frames) {
+    int contacts = 0;
+    for (const auto& c : f.contacts) contacts += c.in_contact;
+    contact_frames += contacts >= 2;
+  }
+  EXPECT_GT(contact_frames, 50);  // a real grasp-and-carry
+  // Visible fingertips project onto hand pixels of the depth image.
+  const Frame frame = source.read(100);
+  const auto& gt = truth.frames[100];
+  for (int t = 0; t < 5; ++t) {
+    if (!gt.tips_visible[t]) continue;
+    const Eigen::Vector2d px = source.info().cameras.depth.project(gt.tips_m[t]);
+    const double z = frame.depth.at<uint16_t>(std::lround(px.y()), std::lround(px.x())) * source.info().depth_scale_m;
+    EXPECT_NEAR(z, gt.tips_m[t].z(), 0.006) << "tip " << t;
+  }
+}
+
+TEST(Ijcv16Import, MissingFileIsNamed) {
+  if (!fs::exists(ijcv16Dir() / "Models" / "20")) GTEST_SKIP() << "reference data not found at " << ijcv16Dir();
+  test::TempDir dir;
+  const fs::path models = dir / "ijcv16" / "Models" / "20";
+  fs::create_directories(models);
+  for (const auto& entry : fs::directory_iterator(ijcv16Dir() / "Models" / "20"))
+    if (entry.path().filename() != "Model_Hand_R.SKIN") fs::create_symlink(entry.path(), models / entry.path().filename());
+  try {
+    importIjcv16Sequence(dir / "ijcv16", Ijcv16ImportOptions(), dir / "out");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Model_Hand_R.SKIN"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(importIjcv16Sequence(dir / "nowhere", Ijcv16ImportOptions(), dir / "out"), InputError);
+  Ijcv16ImportOptions other;
+  other.sequence = 99;
+  EXPECT_THROW(importIjcv16Sequence(dir / "ijcv16", other, dir / "out"), InputError);
+}
+
+TEST(Ijcv16Import, MalformedMotionIsNamed) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "M.OFF", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  test::writeTextFile(dir / "M.MOTION", "Bone\n1 0 0 0 1 0 0 0 1 0 0 0\n1 0 0 0 1 0 0\n");
+  test::writeTextFile(dir / "M.SKIN", "1\nBone\n1\n1\n1\n");
+  EXPECT_THROW(loadSkinnedModel(dir.path(), "M"), InputError);
+}
+
+}  // namespace
+}  // namespace hoi
