@@ -15,6 +15,10 @@
 #include <vtkRenderer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkFloatArray.h>
+#include <vtkGlyph3D.h>
+#include <vtkSphereSource.h>
+#include <vtkTransform.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
@@ -31,7 +35,51 @@ struct PointCloudView::Impl {
   vtkNew<vtkActor> actor;
   vtkNew<vtkTextActor> caption;
   bool camera_placed = false;
+  // Overlays.
+  vtkNew<vtkPolyData> hand;
+  vtkNew<vtkActor> hand_actor;
+  vtkNew<vtkPolyData> object;
+  vtkNew<vtkActor> object_actor;
+  vtkNew<vtkPolyData> tips;
+  vtkNew<vtkGlyph3D> tip_glyphs;
+  vtkNew<vtkActor> tip_actor;
 };
+
+namespace {
+// Triangle mesh -> vtkPolyData (optionally with point normals).
+void fillPolyData(vtkPolyData* out, const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>* normals,
+                  const Eigen::Isometry3d& pose) {
+  vtkNew<vtkPoints> points;
+  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.vertices.size()));
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d p = pose * mesh.vertices[i];
+    points->SetPoint(static_cast<vtkIdType>(i), p.x(), p.y(), p.z());
+  }
+  vtkNew<vtkCellArray> triangles;
+  for (const auto& f : mesh.faces) {
+    const vtkIdType ids[3] = {f[0], f[1], f[2]};
+    triangles->InsertNextCell(3, ids);
+  }
+  out->SetPoints(points);
+  out->SetPolys(triangles);
+  if (normals && normals->size() == mesh.vertices.size()) {
+    vtkNew<vtkFloatArray> n;
+    n->SetNumberOfComponents(3);
+    n->SetNumberOfTuples(static_cast<vtkIdType>(normals->size()));
+    for (size_t i = 0; i < normals->size(); ++i) {
+      const Eigen::Vector3d v = pose.linear() * (*normals)[i];
+      n->SetTuple3(static_cast<vtkIdType>(i), v.x(), v.y(), v.z());
+    }
+    out->GetPointData()->SetNormals(n);
+  } else {
+    out->GetPointData()->SetNormals(nullptr);
+  }
+  out->Modified();
+}
+
+const double kFingerColours[5][3] = {{0.95, 0.30, 0.30}, {0.95, 0.75, 0.20}, {0.35, 0.85, 0.35},
+                                     {0.30, 0.65, 0.95}, {0.75, 0.40, 0.95}};
+}  // namespace
 
 PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   auto* layout = new QVBoxLayout(this);
@@ -47,6 +95,34 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
   impl_->actor->SetMapper(impl_->mapper);
   impl_->actor->GetProperty()->SetPointSize(2.0);
   impl_->renderer->AddActor(impl_->actor);
+  // Overlay layers: hand sphere-mesh (skin, translucent), object (blue), fingertip markers.
+  vtkNew<vtkPolyDataMapper> hand_mapper;
+  hand_mapper->SetInputData(impl_->hand);
+  impl_->hand_actor->SetMapper(hand_mapper);
+  impl_->hand_actor->GetProperty()->SetColor(0.93, 0.72, 0.60);
+  impl_->hand_actor->GetProperty()->SetOpacity(0.55);
+  impl_->renderer->AddActor(impl_->hand_actor);
+  vtkNew<vtkPolyDataMapper> object_mapper;
+  object_mapper->SetInputData(impl_->object);
+  impl_->object_actor->SetMapper(object_mapper);
+  impl_->object_actor->GetProperty()->SetColor(0.25, 0.50, 0.90);
+  impl_->object_actor->GetProperty()->SetOpacity(0.45);
+  impl_->renderer->AddActor(impl_->object_actor);
+  vtkNew<vtkSphereSource> marker;
+  marker->SetRadius(0.004);
+  marker->SetThetaResolution(12);
+  marker->SetPhiResolution(12);
+  impl_->tip_glyphs->SetSourceConnection(marker->GetOutputPort());
+  impl_->tip_glyphs->SetInputData(impl_->tips);
+  impl_->tip_glyphs->SetColorModeToColorByScalar();
+  impl_->tip_glyphs->SetScaleModeToDataScalingOff();
+  vtkNew<vtkPolyDataMapper> tip_mapper;
+  tip_mapper->SetInputConnection(impl_->tip_glyphs->GetOutputPort());
+  tip_mapper->SetScalarModeToUsePointData();
+  impl_->tip_actor->SetMapper(tip_mapper);
+  impl_->renderer->AddActor(impl_->tip_actor);
+  clearOverlays();
+
   impl_->caption->SetInput("3D: depth point cloud");
   impl_->caption->GetTextProperty()->SetFontSize(14);
   impl_->caption->SetDisplayPosition(8, 8);
@@ -84,6 +160,38 @@ void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, doubl
   impl_->cloud->Modified();
   if (!impl_->camera_placed && cloud.size() > 0) resetCamera();
   impl_->widget->update();
+}
+
+void PointCloudView::setHandSurface(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals) {
+  fillPolyData(impl_->hand, mesh, &normals, Eigen::Isometry3d::Identity());
+  impl_->hand_actor->SetVisibility(!mesh.empty());
+}
+
+void PointCloudView::setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose) {
+  fillPolyData(impl_->object, mesh, nullptr, pose);
+  impl_->object_actor->SetVisibility(!mesh.empty());
+}
+
+void PointCloudView::setFingertips(const std::vector<Eigen::Vector3d>& tips) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents(3);
+  colours->SetName("finger");
+  for (size_t i = 0; i < tips.size(); ++i) {
+    points->InsertNextPoint(tips[i].x(), tips[i].y(), tips[i].z());
+    const double* c = kFingerColours[i % 5];
+    colours->InsertNextTuple3(255 * c[0], 255 * c[1], 255 * c[2]);
+  }
+  impl_->tips->SetPoints(points);
+  impl_->tips->GetPointData()->SetScalars(colours);
+  impl_->tips->Modified();
+  impl_->tip_actor->SetVisibility(!tips.empty());
+}
+
+void PointCloudView::clearOverlays() {
+  setHandSurface(TriangleMesh(), {});
+  setObjectSurface(TriangleMesh(), Eigen::Isometry3d::Identity());
+  setFingertips({});
 }
 
 void PointCloudView::resetCamera(double azimuth_deg) {

@@ -4,6 +4,7 @@
 
 #include "io/error.h"
 #include "io/open_frame_source.h"
+#include "io/sequence_folder.h"
 
 namespace hoi {
 
@@ -14,10 +15,44 @@ void Session::openSequence(const QString& spec) {
   auto source = openFrameSource(spec.toStdString());  // throws InputError; state unchanged
   source_ = std::move(source);
   spec_ = spec;
+  loadGroundTruth();
   current_index_ = -1;
   current_frame_ = Frame();
   emit sequenceOpened();
   setCurrentFrame(0);
+}
+
+void Session::loadGroundTruth() {
+  ground_truth_.reset();
+  hand_model_.reset();
+  object_mesh_ = TriangleMesh();
+  ground_truth_warning_.clear();
+  const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
+  if (!folder) return;
+  const std::filesystem::path gt_path = folder->folder() / "ground_truth.json";
+  if (!std::filesystem::exists(gt_path)) return;
+  try {
+    ground_truth_ = readGroundTruth(gt_path);
+    if (!ground_truth_->hand_model_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->hand_model_file))
+      hand_model_ = HandModel::load(folder->folder() / ground_truth_->hand_model_file);
+    if (!ground_truth_->object_mesh_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->object_mesh_file))
+      object_mesh_ = loadTriangleMesh(folder->folder() / ground_truth_->object_mesh_file);
+  } catch (const InputError& e) {
+    ground_truth_.reset();
+    hand_model_.reset();
+    object_mesh_ = TriangleMesh();
+    ground_truth_warning_ = QString::fromStdString(e.what());
+  }
+}
+
+const GroundTruthFrame* Session::groundTruthFrame(int index) const {
+  if (!ground_truth_) return nullptr;
+  const auto& frames = ground_truth_->frames;
+  // Frames are stored in increasing index order, usually one per frame.
+  if (index >= 0 && index < static_cast<int>(frames.size()) && frames[index].index == index) return &frames[index];
+  for (const auto& f : frames)
+    if (f.index == index) return &f;
+  return nullptr;
 }
 
 const SequenceInfo& Session::info() const {

@@ -5,7 +5,12 @@
 #include <QString>
 #include <memory>
 
+#include <optional>
+
+#include "hand/hand_model.h"
 #include "io/frame_source.h"
+#include "object/triangle_mesh.h"
+#include "synth/ground_truth.h"
 #include "tracking/depth_preprocessing.h"
 
 namespace hoi {
@@ -33,17 +38,32 @@ class Session : public QObject {
   const DepthPointCloud& currentCloud() const { return preprocessor_.cloud(); }
   const DepthPreprocessOptions& preprocessOptions() const { return preprocessor_.options(); }
 
+  // Ground truth of a generated sequence (ground_truth.json, hand.json, object.ply beside the
+  // frames), when present. groundTruthFrame() is null for frames it does not cover.
+  bool hasGroundTruth() const { return ground_truth_.has_value(); }
+  const GroundTruthFrame* groundTruthFrame(int index) const;
+  const std::optional<HandModel>& handModel() const { return hand_model_; }
+  const TriangleMesh& objectMesh() const { return object_mesh_; }
+  // Problems met while loading the optional ground truth (shown, not fatal).
+  const QString& groundTruthWarning() const { return ground_truth_warning_; }
+
  signals:
   void sequenceOpened();
   void currentFrameChanged(int index);
   void errorOccurred(const QString& message);
 
  private:
+  void loadGroundTruth();
+
   std::unique_ptr<FrameSource> source_;
   QString spec_;
   int current_index_ = -1;
   Frame current_frame_;
   DepthPreprocessor preprocessor_;  // holds the current frame's cloud
+  std::optional<GroundTruth> ground_truth_;
+  std::optional<HandModel> hand_model_;
+  TriangleMesh object_mesh_;
+  QString ground_truth_warning_;
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };
 

@@ -13,6 +13,7 @@
 #include <QVBoxLayout>
 #include <cstdio>
 
+#include "hand/hand_mesh.h"
 #include "io/error.h"
 #include "widgets/image_conversion.h"
 #include "widgets/image_view.h"
@@ -30,7 +31,9 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   layout->setContentsMargins(2, 2, 2, 2);
   auto* splitter = new QSplitter(Qt::Horizontal, central);
   depth_view_ = new ImageView(tr("Depth"), splitter);
+  depth_view_->setObjectName("depth_view");
   color_view_ = new ImageView(tr("Colour"), splitter);
+  color_view_->setObjectName("color_view");
   cloud_view_ = new PointCloudView(splitter);
   cloud_view_->setObjectName("cloud_view");
   splitter->addWidget(depth_view_);
@@ -118,6 +121,8 @@ void MainWindow::showSequence() {
   timeline_->setFrameCount(session_->frameCount(), info.fps);
   cloud_view_->resetCameraOnNextCloud();
   setWindowTitle(tr("hoi workbench - %1").arg(session_->sequenceSpec()));
+  if (!session_->groundTruthWarning().isEmpty())
+    reportError(tr("Ground truth not shown"), session_->groundTruthWarning());
 }
 
 void MainWindow::showFrame(int index) {
@@ -128,12 +133,46 @@ void MainWindow::showFrame(int index) {
                                         options.max_depth_m));
   color_view_->setImage(qimageFromBgr(frame.color));
   cloud_view_->setCloud(session_->currentCloud(), options.min_depth_m, options.max_depth_m);
+  showGroundTruth(index);
   timeline_->setCurrentFrame(index);
   statusBar()->showMessage(tr("frame %1 of %2   %3 points   t = %4 s")
                                .arg(index)
                                .arg(session_->frameCount())
                                .arg(session_->currentCloud().size())
                                .arg(frame.timestamp_s, 0, 'f', 3));
+}
+
+void MainWindow::showGroundTruth(int index) {
+  static const QColor kFingerColours[5] = {QColor(242, 77, 77), QColor(242, 191, 51), QColor(89, 217, 89),
+                                           QColor(77, 166, 242), QColor(191, 102, 242)};
+  const GroundTruthFrame* gt = session_->groundTruthFrame(index);
+  if (!gt) {
+    cloud_view_->clearOverlays();
+    depth_view_->setMarkers({});
+    color_view_->setMarkers({});
+    return;
+  }
+  const auto& hand = session_->handModel();
+  if (hand && gt->has_theta) {
+    const HandSurfaceMesh surface = tessellateHand(*hand, hand->pose(gt->theta), 1, 12);
+    cloud_view_->setHandSurface(surface.mesh, surface.normals);
+  } else {
+    cloud_view_->setHandSurface(TriangleMesh(), {});
+  }
+  Eigen::Isometry3d object_pose;
+  object_pose.matrix() = gt->object_pose;
+  cloud_view_->setObjectSurface(session_->objectMesh(), object_pose);
+  cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(gt->tips_m.begin(), gt->tips_m.end()));
+  std::vector<ImageView::Marker> color_markers, depth_markers;
+  const SequenceInfo& info = session_->info();
+  for (int f = 0; f < kFingerCount; ++f) {
+    const QString name = QString::fromStdString(fingerNames()[f]);
+    color_markers.push_back({QPointF(gt->tips_px[f].x(), gt->tips_px[f].y()), kFingerColours[f], name, !gt->tips_visible[f]});
+    const Eigen::Vector2d d = info.cameras.depth.project(gt->tips_m[f]);
+    depth_markers.push_back({QPointF(d.x(), d.y()), kFingerColours[f], QString(), !gt->tips_visible[f]});
+  }
+  color_view_->setMarkers(color_markers);
+  depth_view_->setMarkers(depth_markers);
 }
 
 void MainWindow::reportError(const QString& title, const QString& message) {

@@ -28,6 +28,7 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void showSequence();
   void showFrame(int index);
+  void showGroundTruth(int index);
   void reportError(const QString& title, const QString& message);
   void chooseFolder();
   void chooseOniFile();

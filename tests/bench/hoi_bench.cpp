@@ -2,7 +2,11 @@
 // docs/benchmarks.md; compare ratios measured in the same run.
 #include <benchmark/benchmark.h>
 
+#include "hand/hand_mesh.h"
 #include "synth/demo_scenario.h"
+#include "synth/mesh_renderer.h"
+#include "synth/scenario.h"
+#include "synth/sensor_noise.h"
 #include "synth/primitive_scene.h"
 #include "synth/sr300_cameras.h"
 #include "tracking/depth_preprocessing.h"
@@ -61,6 +65,29 @@ void BM_RenderDemoDepth320x240(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(renderDepth(scene, rig.depth).depth_m.data);
 }
 BENCHMARK(BM_RenderDemoDepth320x240)->Unit(benchmark::kMillisecond);
+
+// One generated benchmark frame: hand tessellation, z-buffered depth at 320x240, SR300 noise and
+// quantisation (what `hoi synth` does per frame, without the colour image and the PNG encoding).
+void BM_RenderScenarioDepth320x240WithNoise(benchmark::State& state) {
+  static const Scenario scenario = buildScenario("movebox", 480);
+  const ScenarioFrame& frame = scenario.frames[250];
+  const RgbdCameraRig rig = sr300CameraRig();
+  const std::vector<Eigen::Vector3d> object_normals = scenario.object->mesh().vertexNormals();
+  SensorNoiseOptions noise;
+  int index = 0;
+  for (auto _ : state) {
+    const HandSurfaceMesh hand = tessellateHand(scenario.hand, scenario.hand.pose(frame.theta));
+    const std::vector<MeshInstance> instances = {
+        {&scenario.object->mesh(), &object_normals, frame.object_pose, SceneLabel::kObject, {}},
+        {&hand.mesh, &hand.normals, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
+    MeshRenderOptions options;
+    options.with_color = false;
+    const MeshRenderedView view = renderMeshes(instances, rig.depth, Eigen::Isometry3d::Identity(), options);
+    const cv::Mat raw = quantizeDepth(applyDepthNoise(view.depth_m, view.normals, rig.depth, noise, 1, index++), kSr300DepthScaleM);
+    benchmark::DoNotOptimize(raw.data);
+  }
+}
+BENCHMARK(BM_RenderScenarioDepth320x240WithNoise)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hoi

@@ -7,6 +7,7 @@
 #include <QtTest>
 
 #include "synth/scenario_writer.h"
+#include "widgets/image_view.h"
 #include "widgets/session.h"
 #include "workbench/main_window.h"
 
@@ -88,6 +89,31 @@ class WorkbenchTest : public QObject {
       const QRect region(third * w / 3 + 20, h / 4, w / 3 - 40, h / 2);
       QVERIFY2(distinctColours(shot, region) > 8, qPrintable(QString("view %1 looks blank").arg(third)));
     }
+  }
+
+  void groundTruthIsDrawnForAGeneratedSequence() {
+    QTemporaryDir dir;
+    SynthesisOptions options;
+    options.scenario = "movebox";
+    options.frame_count = 40;
+    const QString seq = dir.filePath("movebox");
+    QCOMPARE(synthesizeScenario(options, seq.toStdString()), 40);
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1280, 640);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(seq));
+    QVERIFY(session.hasGroundTruth());
+    QVERIFY(session.handModel().has_value());
+    QVERIFY(!session.objectMesh().empty());
+    QVERIFY(session.setCurrentFrame(25));
+    auto* color = window.findChild<ImageView*>("color_view");
+    QVERIFY(color);
+    QCOMPARE(static_cast<int>(color->markers().size()), 5);
+    // The markers sit where the ground truth projects the fingertips.
+    QCOMPARE(color->markers()[0].pixel.x(), session.groundTruthFrame(25)->tips_px[0].x());
+    QVERIFY(window.saveScreenshot(dir.filePath("gt.png")));
   }
 
   void badSequenceIsReportedAndPreviousStaysOpen() {
