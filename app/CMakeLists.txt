@@ -2,6 +2,9 @@ add_executable(hoi
   cli/main.cpp
   cli/command_info.cpp
   cli/command_synth.cpp
+  cli/command_run.cpp
+  cli/command_eval.cpp
+  cli/command_params.cpp
 )
 target_include_directories(hoi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hoi PRIVATE hoi_core CLI11::CLI11 fmt::fmt)

@@ -15,6 +15,16 @@ add_library(hoi_core
   physics/friction_cone.cpp
   physics/contact_wrench.cpp
   physics/tip_ik.cpp
+  physics/physics_options.cpp
+  physics/contact_status.cpp
+  physics/contact_optimizer.cpp
+  physics/slide_prevention.cpp
+  pipeline/parameter_registry.cpp
+  pipeline/pipeline_options.cpp
+  pipeline/physics_refiner.cpp
+  pipeline/perturbed_ground_truth.cpp
+  pipeline/results_io.cpp
+  eval/metrics.cpp
   tracking/depth_preprocessing.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp

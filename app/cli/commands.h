@@ -10,6 +10,9 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner registerInfoCommand(CLI::App& app);
 CommandRunner registerSynthCommand(CLI::App& app);
+CommandRunner registerRunCommand(CLI::App& app);
+CommandRunner registerEvalCommand(CLI::App& app);
+CommandRunner registerParamsCommand(CLI::App& app);
 
 // Exit codes of the CLI.
 inline constexpr int kExitOk = 0;

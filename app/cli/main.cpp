@@ -17,7 +17,10 @@ int main(int argc, char** argv) {
   };
   add("info", "Check every frame of a sequence and print its cameras, size and streams",
       hoi::cli::registerInfoCommand);
-  add("synth", "Generate a sequence folder from a scripted scenario", hoi::cli::registerSynthCommand);
+  add("synth", "Generate a sequence folder from a scripted scenario or recorded motion", hoi::cli::registerSynthCommand);
+  add("run", "Run the physics refinement on a sequence and write results.json", hoi::cli::registerRunCommand);
+  add("eval", "The paper's Tables 1-2 for results against ground truth", hoi::cli::registerEvalCommand);
+  add("params", "List every parameter of the registry with its default and range", hoi::cli::registerParamsCommand);
 
   try {
     app.parse(argc, argv);

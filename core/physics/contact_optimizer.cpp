@@ -1,0 +1,140 @@
+#include "physics/contact_optimizer.h"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+
+#include "io/error.h"
+
+namespace hoi {
+namespace {
+
+// E_f and E_m (Eqs. 6-8) over the five tips' cone coefficients.
+struct WrenchResidual {
+  std::array<FrictionConeBasis, kFingerCount> cones;
+  std::array<Eigen::Vector3d, kFingerCount> levers;  // p_i - c_o
+  Eigen::Vector3d required_force, required_torque;
+  double sqrt_wf, sqrt_wm;
+
+  template <typename T>
+  bool operator()(const T* f0, const T* f1, const T* f2, const T* f3, const T* f4, T* residual) const {
+    const T* f[kFingerCount] = {f0, f1, f2, f3, f4};
+    Eigen::Matrix<T, 3, 1> force = Eigen::Matrix<T, 3, 1>::Zero(), torque = Eigen::Matrix<T, 3, 1>::Zero();
+    for (int i = 0; i < kFingerCount; ++i) {
+      Eigen::Matrix<T, 3, 1> fi = Eigen::Matrix<T, 3, 1>::Zero();
+      for (int e = 0; e < 4; ++e) fi += cones[i].col(e).template cast<T>() * f[i][e];
+      force += fi;
+      torque += levers[i].template cast<T>().cross(fi);
+    }
+    for (int a = 0; a < 3; ++a) {
+      residual[a] = T(sqrt_wf) * (force[a] - T(required_force[a]));
+      residual[3 + a] = T(sqrt_wm) * (torque[a] - T(required_torque[a]));
+    }
+    return true;
+  }
+};
+
+// E_reg and E_tac (Eqs. 9-10) of one tip: sqrt(w_reg) f and sqrt(w_tac) d~ f.
+struct TipForceResidual {
+  double sqrt_wreg, sqrt_wtac;
+  template <typename T>
+  bool operator()(const T* f, const T* d, T* residual) const {
+    for (int e = 0; e < 4; ++e) {
+      residual[e] = T(sqrt_wreg) * f[e];
+      residual[4 + e] = T(sqrt_wtac) * d[0] * f[e];
+    }
+    return true;
+  }
+};
+
+// E_smo (Eq. 11): sqrt(w_smo) (d~ - d), distances in the energy's unit.
+struct SmoothResidual {
+  double sqrt_wsmo, kinematic_distance;
+  template <typename T>
+  bool operator()(const T* d, T* residual) const {
+    residual[0] = T(sqrt_wsmo) * (d[0] - T(kinematic_distance));
+    return true;
+  }
+};
+
+}  // namespace
+
+ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,
+                                           const ObjectDynamics& dynamics, const ContactOptimizerOptions& options) {
+  for (int i = 0; i < kFingerCount; ++i)
+    if (!candidates[i].surface_point.allFinite() || !candidates[i].push_normal.allFinite() ||
+        !std::isfinite(candidates[i].distance_m))
+      throw InputError("contact candidate " + fingerNames()[i], "is NaN", "check the hand pose and object pose");
+  if (!dynamics.required_force.allFinite() || !dynamics.required_torque.allFinite())
+    throw InputError("object dynamics", "is NaN", "check the object poses");
+
+  const double unit = options.distance_unit_m;
+  WrenchResidual wrench;
+  for (int i = 0; i < kFingerCount; ++i) {
+    wrench.cones[i] = frictionConeBasis(candidates[i].push_normal, options.friction_mu);
+    wrench.levers[i] = candidates[i].surface_point - dynamics.centre_of_mass;
+  }
+  wrench.required_force = dynamics.required_force;
+  wrench.required_torque = dynamics.required_torque;
+  wrench.sqrt_wf = std::sqrt(options.weight_force);
+  wrench.sqrt_wm = std::sqrt(options.weight_torque);
+
+  std::array<Eigen::Vector4d, kFingerCount> f;
+  std::array<double, kFingerCount> d;
+  // Start from an even share of the required force and the kinematic distances.
+  const double share = dynamics.required_force.norm() / (kFingerCount * 4.0);
+  for (int i = 0; i < kFingerCount; ++i) {
+    f[i].setConstant(share);
+    d[i] = candidates[i].distance_m / unit;
+  }
+  ceres::Problem problem;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WrenchResidual, 6, 4, 4, 4, 4, 4>(new WrenchResidual(wrench)),
+                           nullptr, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data());
+  for (int i = 0; i < kFingerCount; ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TipForceResidual, 8, 4, 1>(new TipForceResidual{
+                                 std::sqrt(options.weight_regularization), std::sqrt(options.weight_tactile)}),
+                             nullptr, f[i].data(), &d[i]);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothResidual, 1, 1>(
+                                 new SmoothResidual{std::sqrt(options.weight_smooth), candidates[i].distance_m / unit}),
+                             nullptr, &d[i]);
+    for (int e = 0; e < 4; ++e) problem.SetParameterLowerBound(f[i].data(), e, 0.0);  // f_i >= 0
+    problem.SetParameterLowerBound(&d[i], 0, 0.0);                                      // d~_i >= 0
+  }
+  ceres::Solver::Options solver;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  solver.function_tolerance = 1e-10;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+
+  ContactOptimizationResult result;
+  result.iterations = static_cast<int>(summary.iterations.size());
+  Eigen::Vector3d total_force = Eigen::Vector3d::Zero(), total_torque = Eigen::Vector3d::Zero();
+  for (int i = 0; i < kFingerCount; ++i) {
+    OptimizedContact& c = result.contacts[i];
+    c.cone = wrench.cones[i];
+    c.cone_coefficients = f[i].cwiseMax(0.0);
+    c.force = c.cone * c.cone_coefficients;
+    c.normal_force_n = candidates[i].push_normal.dot(c.force);
+    c.distance_before_m = candidates[i].distance_m;
+    c.distance_after_m = std::max(0.0, d[i]) * unit;
+    c.refined_tip = candidates[i].surface_point - c.distance_after_m * candidates[i].push_normal;  // off the surface
+    total_force += c.force;
+    total_torque += wrench.levers[i].cross(c.force);
+    result.energies.regularization += options.weight_regularization * c.cone_coefficients.squaredNorm();
+    result.energies.tactile += options.weight_tactile * std::pow(d[i], 2) * c.cone_coefficients.squaredNorm();
+    result.energies.smooth += options.weight_smooth * std::pow(d[i] - candidates[i].distance_m / unit, 2);
+  }
+  result.residual_force = total_force - dynamics.required_force;
+  result.residual_torque = total_torque - dynamics.required_torque;
+  result.energies.force = options.weight_force * result.residual_force.squaredNorm();
+  result.energies.torque = options.weight_torque * result.residual_torque.squaredNorm();
+  return result;
+}
+
+}  // namespace hoi

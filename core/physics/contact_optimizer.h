@@ -1,0 +1,41 @@
+#pragma once
+// Contact status optimisation (paper Eqs. 5-11): over the cone coefficients f_i >= 0 and the
+// distances d~_i >= 0 of the five fingertips, minimise
+//   w_f |sum A_i f_i + m g - m dv/dt|^2 + w_m |sum (p_i - c) x A_i f_i - tau|^2
+//   + w_reg sum |f_i|^2 + w_tac sum |d~_i f_i|^2 + w_smo sum (d~_i - d_i)^2
+// by Levenberg-Marquardt (Ceres, automatic derivatives, box bounds).
+#include <array>
+
+#include "hand/hand_model.h"
+#include "physics/contact_status.h"
+#include "physics/friction_cone.h"
+
+namespace hoi {
+
+struct ContactEnergies {
+  double force = 0.0, torque = 0.0, regularization = 0.0, tactile = 0.0, smooth = 0.0;
+  double total() const { return force + torque + regularization + tactile + smooth; }
+};
+
+struct OptimizedContact {
+  Eigen::Vector4d cone_coefficients = Eigen::Vector4d::Zero();  // f_i
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();              // F_i = A_i f_i (N, on the object)
+  double normal_force_n = 0.0;                                  // F_N,i = n_i^T A_i f_i
+  double distance_before_m = 0.0;                               // d_i
+  double distance_after_m = 0.0;                                // d~_i
+  Eigen::Vector3d refined_tip = Eigen::Vector3d::Zero();        // T^(r)_i = p_i + d~_i (outward normal)
+  FrictionConeBasis cone = FrictionConeBasis::Zero();
+};
+
+struct ContactOptimizationResult {
+  std::array<OptimizedContact, kFingerCount> contacts;
+  ContactEnergies energies;  // at the solution, weighted
+  Eigen::Vector3d residual_force = Eigen::Vector3d::Zero();   // sum F - (m a - m g)
+  Eigen::Vector3d residual_torque = Eigen::Vector3d::Zero();  // sum (p - c) x F - tau
+  int iterations = 0;
+};
+
+ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,
+                                           const ObjectDynamics& dynamics, const ContactOptimizerOptions& options);
+
+}  // namespace hoi

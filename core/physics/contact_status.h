@@ -1,0 +1,44 @@
+#pragma once
+// Initial contact status (paper Eq. 3) and object dynamics (Sec. 4.2 item 2, Eq. 4).
+#include <array>
+#include <Eigen/Geometry>
+
+#include "hand/hand_model.h"
+#include "object/object_shape.h"
+#include "physics/physics_options.h"
+
+namespace hoi {
+
+struct TipContactCandidate {
+  Eigen::Vector3d tip_point = Eigen::Vector3d::Zero();       // T: point of the tip sphere nearest the object
+  Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();   // p_i: T projected onto the surface
+  Eigen::Vector3d push_normal = Eigen::Vector3d::Zero();     // n_i: unit normal at p_i pointing into the object
+  double distance_m = 0.0;                                   // d_i >= 0: tip-to-surface distance
+};
+
+// Eq. 3: sample the tip sphere's surface, evaluate the object's signed distance (live -> canonical
+// through W^-1), take the smallest, project it onto the surface along the normal.
+std::array<TipContactCandidate, kFingerCount> computeContactStatus(const HandModel& hand, const PosedHand& posed,
+                                                                    const ObjectShape& object,
+                                                                    const Eigen::Isometry3d& object_pose,
+                                                                    const ContactStatusOptions& options);
+
+struct ObjectDynamics {
+  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();        // c_o^t, camera frame
+  Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();       // v
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();   // dv/dt
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();      // w
+  Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();  // dw/dt
+  Eigen::Matrix3d inertia_world = Eigen::Matrix3d::Zero();         // R I R^T (Eq. 4 rotated)
+  Eigen::Vector3d required_force = Eigen::Vector3d::Zero();        // m dv/dt - m g  (what the contacts supply)
+  Eigen::Vector3d required_torque = Eigen::Vector3d::Zero();       // tau = I dw/dt + w x I w (Eq. 8)
+};
+
+// Second-order backward differences of W^{t-2}, W^{t-1}, W^t (exact for quadratic motion):
+// v = (3c_t - 4c_{t-1} + c_{t-2}) / 2dt, dv/dt = (c_t - 2c_{t-1} + c_{t-2}) / dt^2; w from the
+// relative rotations likewise. Throws InputError for NaN poses or dt <= 0.
+ObjectDynamics computeObjectDynamics(const Eigen::Isometry3d& w_t2, const Eigen::Isometry3d& w_t1,
+                                     const Eigen::Isometry3d& w_t, double dt_s, const MassProperties& mass,
+                                     const ObjectDynamicsOptions& options);
+
+}  // namespace hoi

@@ -1,0 +1,49 @@
+#pragma once
+// Options of the physics stages (paper Secs. 4.2-4.3) with the paper's defaults. Units are in the
+// field names. Each validate() names the bad field and its range.
+namespace hoi {
+
+struct ContactStatusOptions {
+  int tip_surface_samples = 64;  // Eq. 3: points sampled on each fingertip sphere
+  void validate() const;
+};
+
+struct ObjectDynamicsOptions {
+  double object_mass_kg = 0.2;  // paper: m_o = 0.2 kg
+  double gravity_m_s2 = 9.81;   // along +y of the camera (y down; the camera looks horizontally)
+  void validate() const;
+};
+
+// Eqs. 5-11. The paper gives no weights and no distance unit; docs/method.md records how these
+// defaults were chosen.
+struct ContactOptimizerOptions {
+  double friction_mu = 0.7;        // paper: mu = 0.7
+  double weight_force = 30.0;      // E_f, per N^2
+  double weight_torque = 3000.0;   // E_m, per (N m)^2 (x100 of E_f: lever arms are centimetres)
+  double weight_regularization = 0.05;  // E_reg
+  double weight_tactile = 1.0;     // E_tac, per (mm N)^2 with the default unit
+  double weight_smooth = 0.001;    // E_smo, per mm^2 with the default unit
+  double distance_unit_m = 0.001;  // distances enter E_tac and E_smo in millimetres
+  int max_iterations = 30;
+  void validate() const;
+};
+
+struct ConfidenceOptions {
+  int saturation_points = 75;        // Eq. 12: N_s = 75
+  double surface_band_m = 0.003;     // Eq. 12: points within 3 mm of the tip sphere's surface
+  void validate() const;
+};
+
+struct SlidePreventionOptions {
+  double alpha = 0.3;      // Eq. 14: F_N >= alpha G_o marks a loaded contact
+  double beta_m = 0.005;   // Eq. 14: beta = 5 mm
+  double gamma = 0.5;      // Eq. 14: smoothed slide blend
+  void validate() const;
+};
+
+struct ContactEvaluationOptions {
+  double contact_eps_m = 0.004;  // a tip within this distance of the surface is in contact (Table 2)
+  void validate() const;
+};
+
+}  // namespace hoi

@@ -1,0 +1,46 @@
+#pragma once
+// What the pipeline produces for one frame: everything the CLI writes and the workbench shows.
+#include <array>
+#include <string>
+
+#include "hand/hand_model.h"
+#include "physics/contact_optimizer.h"
+#include "physics/slide_prevention.h"
+
+namespace hoi {
+
+enum class RefinementMode { kBaseline, kContactStatus, kContactStatusFriction, kFull };
+// "bl", "cso", "cso+fri", "full" (= cso+fri+conf). Throws InputError for other names.
+RefinementMode parseRefinementMode(const std::string& name);
+std::string refinementModeName(RefinementMode mode);
+
+struct TipResult {
+  TipContactCandidate candidate;      // Eq. 3, from theta_kin
+  OptimizedContact optimized;         // Eqs. 5-11 (zero in bl)
+  ConfidenceMeasure confidence;       // Eq. 12
+  SlideDecision slide;                // Eqs. 13-14
+  Eigen::Vector3d final_tip = Eigen::Vector3d::Zero();  // T^(f): contact candidate after IK
+  double final_distance_m = 0.0;      // tip-to-surface distance after IK
+  bool in_contact = false;            // final distance <= eval.contact_eps_m
+};
+
+struct FrameResult {
+  int index = 0;
+  RefinementMode mode = RefinementMode::kBaseline;
+  bool physics_active = false;
+  HandPose theta_kinematic = HandPose::Zero();
+  HandPose theta = HandPose::Zero();  // refined (= kinematic in bl)
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
+  std::array<Eigen::Vector3d, kFingerCount> tips_m;   // fingertip sphere centres (camera frame)
+  std::array<Eigen::Vector2d, kFingerCount> tips_px;  // in the colour image
+  std::array<TipResult, kFingerCount> tips;
+  ContactEnergies energies;
+  Eigen::Vector3d residual_force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d residual_torque_nm = Eigen::Vector3d::Zero();
+  double ik_max_error_m = 0.0;
+  double kinematic_ms = 0.0;
+  double physics_ms = 0.0;
+  int contactCount() const;
+};
+
+}  // namespace hoi

@@ -1,0 +1,116 @@
+#include "pipeline/physics_refiner.h"
+
+#include <chrono>
+
+#include "geometry/rigid_transform.h"
+#include "io/error.h"
+#include "physics/tip_ik.h"
+
+namespace hoi {
+
+RefinementMode parseRefinementMode(const std::string& name) {
+  if (name == "bl") return RefinementMode::kBaseline;
+  if (name == "cso") return RefinementMode::kContactStatus;
+  if (name == "cso+fri") return RefinementMode::kContactStatusFriction;
+  if (name == "full" || name == "cso+fri+conf") return RefinementMode::kFull;
+  throw InputError("--mode", "unknown mode \"" + name + "\"", "use bl, cso, cso+fri or full");
+}
+
+std::string refinementModeName(RefinementMode mode) {
+  switch (mode) {
+    case RefinementMode::kBaseline: return "bl";
+    case RefinementMode::kContactStatus: return "cso";
+    case RefinementMode::kContactStatusFriction: return "cso+fri";
+    case RefinementMode::kFull: return "full";
+  }
+  return "bl";
+}
+
+int FrameResult::contactCount() const {
+  int n = 0;
+  for (const auto& t : tips) n += t.in_contact;
+  return n;
+}
+
+PhysicsRefiner::PhysicsRefiner(const HandModel& hand, const ObjectShape& object, PipelineOptions options,
+                               RefinementMode mode, double fps, RgbdCameraRig cameras)
+    : hand_(hand), object_(object), options_(options), mode_(mode), dt_s_(1.0 / fps), cameras_(std::move(cameras)) {
+  options_.validate();
+  if (!(fps > 0)) throw InputError("fps", "must be positive");
+  mass_ = hollowMassProperties(object.mesh().vertices, options_.dynamics.object_mass_kg);
+}
+
+void PhysicsRefiner::reset() {
+  previous_poses_.clear();
+  previous_final_tips_.reset();
+}
+
+FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const Eigen::Isometry3d& W,
+                                    const cv::Mat& depth_m, bool physics_active) {
+  const auto start = std::chrono::steady_clock::now();
+  validateRigid(W, "object_pose of frame " + std::to_string(index));
+  FrameResult result;
+  result.index = index;
+  result.mode = mode_;
+  result.theta_kinematic = theta_kin;
+  result.object_pose = W;
+  const PosedHand posed_kin = hand_.pose(theta_kin);  // throws on NaN theta
+  const auto candidates = computeContactStatus(hand_, posed_kin, object_, W, options_.contact);
+  HandPose theta = theta_kin;
+  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline;
+  for (int f = 0; f < kFingerCount; ++f) result.tips[f].candidate = candidates[f];
+
+  if (result.physics_active) {
+    const Eigen::Isometry3d w1 = previous_poses_.empty() ? W : previous_poses_.back();
+    const Eigen::Isometry3d w2 = previous_poses_.size() < 2 ? w1 : previous_poses_[previous_poses_.size() - 2];
+    const ObjectDynamics dynamics = computeObjectDynamics(w2, w1, W, dt_s_, mass_, options_.dynamics);
+    const ContactOptimizationResult optimized = optimizeContacts(candidates, dynamics, options_.optimizer);
+    result.energies = optimized.energies;
+    result.residual_force_n = optimized.residual_force;
+    result.residual_torque_nm = optimized.residual_torque;
+    const double weight_n = options_.dynamics.object_mass_kg * options_.dynamics.gravity_m_s2;  // G_o
+    std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+    for (int f = 0; f < kFingerCount; ++f) {
+      TipResult& tip = result.tips[f];
+      tip.optimized = optimized.contacts[f];
+      const int sphere = hand_.fingertipSphere(f);
+      const double radius = hand_.spheres()[sphere].radius;
+      if (mode_ == RefinementMode::kFull)
+        tip.confidence = kinematicConfidence(depth_m, cameras_.depth, posed_kin.centres[sphere], radius, options_.confidence);
+      Eigen::Vector3d target_tip = tip.optimized.refined_tip;  // cso: IK to T^(r)
+      tip.slide.tip = target_tip;
+      tip.slide.no_slide_tip = target_tip;
+      if ((mode_ == RefinementMode::kContactStatusFriction || mode_ == RefinementMode::kFull) && previous_final_tips_) {
+        tip.slide = decideSlide(tip.optimized.refined_tip, candidates[f].push_normal, (*previous_final_tips_)[f], W,
+                                previous_poses_.back(), tip.optimized.normal_force_n, weight_n,
+                                tip.confidence.confidence, mode_ == RefinementMode::kFull, options_.slide);
+        target_tip = tip.slide.tip;
+      }
+      // The tip point T is the sphere point nearest the object: centre = T + r (outward normal).
+      targets[f] = target_tip - radius * candidates[f].push_normal;
+    }
+    const TipIkResult ik = solveTipIk(hand_, theta_kin, theta_kin, targets, options_.ik);
+    theta = ik.theta;
+    result.ik_max_error_m = ik.max_target_error_m;
+  }
+  result.theta = theta;
+  const PosedHand posed = hand_.pose(theta);
+  const auto final_candidates = computeContactStatus(hand_, posed, object_, W, options_.contact);
+  std::array<Eigen::Vector3d, kFingerCount> final_tips;
+  for (int f = 0; f < kFingerCount; ++f) {
+    TipResult& tip = result.tips[f];
+    tip.final_tip = final_candidates[f].tip_point;
+    tip.final_distance_m = final_candidates[f].distance_m;
+    tip.in_contact = tip.final_distance_m <= options_.eval.contact_eps_m;
+    final_tips[f] = tip.final_tip;
+    result.tips_m[f] = posed.centres[hand_.fingertipSphere(f)];
+    result.tips_px[f] = cameras_.color ? cameras_.projectToColor(result.tips_m[f]) : cameras_.depth.project(result.tips_m[f]);
+  }
+  previous_final_tips_ = final_tips;
+  previous_poses_.push_back(W);
+  while (previous_poses_.size() > 2) previous_poses_.pop_front();
+  result.physics_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace hoi

@@ -1,0 +1,42 @@
+#pragma once
+// Stages II-III for a sequence, frame after frame (paper Secs. 4.2-4.3):
+// ContactStatus + ObjectDynamics -> ContactOptimizer -> SlidePrevention -> TipIK -> FrameResult.
+// Keeps W^{t-1}, W^{t-2} and the final tips T^(f) of the previous frame.
+#include <deque>
+#include <optional>
+#include <opencv2/core/mat.hpp>
+
+#include "geometry/camera.h"
+#include "object/object_shape.h"
+#include "pipeline/frame_result.h"
+#include "pipeline/pipeline_options.h"
+
+namespace hoi {
+
+class PhysicsRefiner {
+ public:
+  PhysicsRefiner(const HandModel& hand, const ObjectShape& object, PipelineOptions options, RefinementMode mode,
+                 double fps, RgbdCameraRig cameras);
+
+  // theta_kin, W^t from Stage I; depth_m (CV_32FC1, may be empty) for the confidence of Eq. 12;
+  // physics_active false (object model incomplete) passes the kinematic pose through.
+  // Throws InputError for NaN in theta or W.
+  FrameResult process(int index, const HandPose& theta_kinematic, const Eigen::Isometry3d& object_pose,
+                      const cv::Mat& depth_m, bool physics_active = true);
+  void reset();
+  const PipelineOptions& options() const { return options_; }
+  RefinementMode mode() const { return mode_; }
+
+ private:
+  const HandModel& hand_;
+  const ObjectShape& object_;
+  MassProperties mass_;
+  PipelineOptions options_;
+  RefinementMode mode_;
+  double dt_s_;
+  RgbdCameraRig cameras_;
+  std::deque<Eigen::Isometry3d> previous_poses_;  // W^{t-1} at the back
+  std::optional<std::array<Eigen::Vector3d, kFingerCount>> previous_final_tips_;
+};
+
+}  // namespace hoi

@@ -1,0 +1,79 @@
+#include "pipeline/pipeline_options.h"
+
+#include <cmath>
+
+#include "io/error.h"
+
+namespace hoi {
+
+void PerturbationOptions::validate() const {
+  auto check = [](double v, double lo, double hi, const char* name) {
+    if (!std::isfinite(v) || v < lo || v > hi)
+      throw InputError(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  };
+  check(joint_noise_rad, 0, 1, "perturb.joint_noise_rad");
+  check(wrist_noise_m, 0, 0.1, "perturb.wrist_noise_m");
+  check(wrist_rotation_noise_rad, 0, 1, "perturb.wrist_rotation_noise_rad");
+  check(occluded_lift_rad, 0, 2, "perturb.occluded_lift_rad");
+  check(occluded_drift_rad, 0, 2, "perturb.occluded_drift_rad");
+  check(drift_decay, 0, 1, "perturb.drift_decay");
+  check(jump_probability, 0, 1, "perturb.jump_probability");
+  check(jump_rad, 0, 3, "perturb.jump_rad");
+  check(object_noise_m, 0, 0.1, "perturb.object_noise_m");
+  check(object_rotation_noise_rad, 0, 1, "perturb.object_rotation_noise_rad");
+}
+
+void PipelineOptions::validate() const {
+  preprocess.validate();
+  contact.validate();
+  dynamics.validate();
+  optimizer.validate();
+  confidence.validate();
+  slide.validate();
+  ik.validate();
+  eval.validate();
+  perturb.validate();
+}
+
+ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
+  ParameterRegistry r;
+  r.addDouble("preprocess.min_depth_m", &o.preprocess.min_depth_m, 0.0, 10.0, "nearest depth kept (m)");
+  r.addDouble("preprocess.max_depth_m", &o.preprocess.max_depth_m, 0.0, 20.0, "farthest depth kept (m)");
+  r.addInt("preprocess.bilateral_radius_px", &o.preprocess.bilateral_radius_px, 0, 10, "bilateral window radius (px)");
+  r.addDouble("preprocess.bilateral_sigma_space_px", &o.preprocess.bilateral_sigma_space_px, 0.1, 20.0, "bilateral spatial sigma (px)");
+  r.addDouble("preprocess.bilateral_sigma_depth_m", &o.preprocess.bilateral_sigma_depth_m, 1e-4, 1.0, "bilateral range sigma (m)");
+  r.addInt("contact.tip_surface_samples", &o.contact.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
+  r.addDouble("dynamics.object_mass_kg", &o.dynamics.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
+  r.addDouble("dynamics.gravity_m_s2", &o.dynamics.gravity_m_s2, 0.0, 100.0, "gravity along camera +y (m/s^2)");
+  r.addDouble("optimizer.friction_mu", &o.optimizer.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
+  r.addDouble("optimizer.weight_force", &o.optimizer.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
+  r.addDouble("optimizer.weight_torque", &o.optimizer.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");
+  r.addDouble("optimizer.weight_regularization", &o.optimizer.weight_regularization, 0.0, 1e6, "Eq. 9 weight of E_reg");
+  r.addDouble("optimizer.weight_tactile", &o.optimizer.weight_tactile, 0.0, 1e6, "Eq. 10 weight of E_tac");
+  r.addDouble("optimizer.weight_smooth", &o.optimizer.weight_smooth, 0.0, 1e6, "Eq. 11 weight of E_smo");
+  r.addDouble("optimizer.distance_unit_m", &o.optimizer.distance_unit_m, 1e-6, 1.0, "unit of distances inside E_tac, E_smo (m)");
+  r.addInt("optimizer.max_iterations", &o.optimizer.max_iterations, 1, 1000, "Levenberg-Marquardt iterations");
+  r.addInt("confidence.saturation_points", &o.confidence.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
+  r.addDouble("confidence.surface_band_m", &o.confidence.surface_band_m, 1e-5, 0.1, "Eq. 12: band around the tip sphere (paper 3 mm)");
+  r.addDouble("slide.alpha", &o.slide.alpha, 0.0, 100.0, "Eq. 14: loaded if F_N >= alpha G_o (paper 0.3)");
+  r.addDouble("slide.beta_m", &o.slide.beta_m, 0.0, 1.0, "Eq. 14: beta (paper 5 mm)");
+  r.addDouble("slide.gamma", &o.slide.gamma, 0.0, 1.0, "Eq. 14: smoothed-slide blend (paper 0.5)");
+  r.addDouble("ik.regularization_rad_weight", &o.ik.regularization_rad_weight, 0.0, 1e3, "tip IK: pull towards theta_kin (m^2/rad^2)");
+  r.addDouble("ik.regularization_trans_weight", &o.ik.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");
+  r.addInt("ik.max_iterations", &o.ik.max_iterations, 1, 1000, "tip IK iterations");
+  r.addDouble("eval.contact_eps_m", &o.eval.contact_eps_m, 0.0, 0.1, "Table 2: a tip this close to the surface is in contact (m)");
+  r.addInt("perturb.seed", &o.perturb.seed, 0, 1000000, "perturbed-gt: random seed");
+  r.addDouble("perturb.joint_noise_rad", &o.perturb.joint_noise_rad, 0, 1, "perturbed-gt: white joint noise");
+  r.addDouble("perturb.wrist_noise_m", &o.perturb.wrist_noise_m, 0, 0.1, "perturbed-gt: wrist translation noise");
+  r.addDouble("perturb.wrist_rotation_noise_rad", &o.perturb.wrist_rotation_noise_rad, 0, 1, "perturbed-gt: wrist rotation noise");
+  r.addDouble("perturb.occluded_lift_rad", &o.perturb.occluded_lift_rad, 0, 2, "perturbed-gt: occluded fingers open by up to this");
+  r.addDouble("perturb.occluded_drift_rad", &o.perturb.occluded_drift_rad, 0, 2, "perturbed-gt: random walk of occluded fingers");
+  r.addDouble("perturb.drift_decay", &o.perturb.drift_decay, 0, 1, "perturbed-gt: AR(1) factor of drifts");
+  r.addDouble("perturb.jump_probability", &o.perturb.jump_probability, 0, 1, "perturbed-gt: finger jump probability a frame");
+  r.addDouble("perturb.jump_rad", &o.perturb.jump_rad, 0, 3, "perturbed-gt: size of a finger jump");
+  r.addDouble("perturb.object_noise_m", &o.perturb.object_noise_m, 0, 0.1, "perturbed-gt: object translation noise");
+  r.addDouble("perturb.object_rotation_noise_rad", &o.perturb.object_rotation_noise_rad, 0, 1, "perturbed-gt: object rotation noise");
+  return r;
+}
+
+}  // namespace hoi

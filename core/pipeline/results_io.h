@@ -1,0 +1,42 @@
+#pragma once
+// results.json (docs/formats.md): one run of one mode over a sequence.
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "pipeline/frame_result.h"
+
+namespace hoi {
+
+inline constexpr const char* kResultsFormatTag = "hoi-results/1";
+
+struct RunResults {
+  std::string sequence;
+  std::string mode;
+  std::string kinematics;
+  nlohmann::json* parameters = nullptr;  // not owned; written when set
+  std::vector<FrameResult> frames;
+};
+
+nlohmann::json frameResultToJson(const FrameResult& frame);
+// Writes atomically. `parameters` is the registry's JSON.
+void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
+                  const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames);
+
+// What evaluation needs from a results file.
+struct ResultFrameSummary {
+  int index = 0;
+  std::array<Eigen::Vector3d, kFingerCount> tips_m;
+  std::array<Eigen::Vector2d, kFingerCount> tips_px;
+  std::array<double, kFingerCount> final_distance_m{};
+};
+struct ResultSummary {
+  std::string sequence, mode, kinematics;
+  std::vector<ResultFrameSummary> frames;
+  double median_physics_ms = 0.0;
+};
+// Throws InputError naming the file and field.
+ResultSummary readResults(const std::filesystem::path& path);
+
+}  // namespace hoi
