@@ -16,6 +16,11 @@ add_executable(hoi_core_tests
   core/synth/primitive_scene_test.cpp
   core/synth/scenario_writer_test.cpp
   core/synth/scenario_test.cpp
+  core/physics/contact_optimizer_test.cpp
+  core/physics/contact_status_test.cpp
+  core/physics/slide_prevention_test.cpp
+  core/physics/tip_ik_test.cpp
+  core/pipeline/pipeline_test.cpp
   core/synth/mesh_renderer_test.cpp
   core/synth/ijcv16_import_test.cpp
 )

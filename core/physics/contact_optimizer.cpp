@@ -99,16 +99,21 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
                              nullptr, &d[i]);
     for (int e = 0; e < 4; ++e) problem.SetParameterLowerBound(f[i].data(), e, 0.0);  // f_i >= 0
     problem.SetParameterLowerBound(&d[i], 0, 0.0);                                      // d~_i >= 0
+    if (candidates[i].distance_m > options.max_candidate_distance_m) {
+      f[i].setZero();
+      problem.SetParameterBlockConstant(f[i].data());
+      problem.SetParameterBlockConstant(&d[i]);
+    }
   }
   ceres::Solver::Options solver;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   solver.max_num_iterations = options.max_iterations;
   solver.num_threads = 1;
   solver.logging_type = ceres::SILENT;
-  solver.function_tolerance = 1e-10;
-  solver.gradient_tolerance = 1e-12;
-  solver.parameter_tolerance = 1e-10;
+  solver.function_tolerance = 1e-8;
+  solver.gradient_tolerance = 1e-10;
+  solver.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
 

@@ -17,6 +17,9 @@ void ContactStatusOptions::validate() const { check(tip_surface_samples, 4, 4096
 void ObjectDynamicsOptions::validate() const {
   check(object_mass_kg, 1e-3, 100.0, "dynamics.object_mass_kg");
   check(gravity_m_s2, 0.0, 100.0, "dynamics.gravity_m_s2");
+  check(activation_motion_m, 0.0, 1.0, "dynamics.activation_motion_m");
+  check(activation_rotation_rad, 0.0, 7.0, "dynamics.activation_rotation_rad");
+  check(activation_window_frames, 1, 10000, "dynamics.activation_window_frames");
 }
 void ContactOptimizerOptions::validate() const {
   check(friction_mu, 0.0, 5.0, "optimizer.friction_mu");
@@ -26,6 +29,7 @@ void ContactOptimizerOptions::validate() const {
   check(weight_tactile, 0.0, 1e6, "optimizer.weight_tactile");
   check(weight_smooth, 0.0, 1e6, "optimizer.weight_smooth");
   check(distance_unit_m, 1e-6, 1.0, "optimizer.distance_unit_m");
+  check(max_candidate_distance_m, 0.0, 1.0, "optimizer.max_candidate_distance_m");
   check(max_iterations, 1, 1000, "optimizer.max_iterations");
 }
 void ConfidenceOptions::validate() const {

@@ -11,6 +11,13 @@ struct ContactStatusOptions {
 struct ObjectDynamicsOptions {
   double object_mass_kg = 0.2;  // paper: m_o = 0.2 kg
   double gravity_m_s2 = 9.81;   // along +y of the camera (y down; the camera looks horizontally)
+  // The contacts must explain gravity only while the hand carries the object. The paper does not
+  // model the table an object rests on; we switch the physics on for frames where the object has
+  // moved at least activation_motion_m (or activation_rotation_rad) within the last
+  // activation_window_frames, i.e. where it is being carried rather than resting.
+  double activation_motion_m = 0.003;
+  double activation_rotation_rad = 0.035;
+  int activation_window_frames = 8;
   void validate() const;
 };
 
@@ -24,7 +31,10 @@ struct ContactOptimizerOptions {
   double weight_tactile = 1.0;     // E_tac, per (mm N)^2 with the default unit
   double weight_smooth = 0.001;    // E_smo, per mm^2 with the default unit
   double distance_unit_m = 0.001;  // distances enter E_tac and E_smo in millimetres
-  int max_iterations = 30;
+  // Tips farther than this from the surface take no part (f_i = 0, d~_i = d_i): a hand approaching
+  // an object resting on a table is not pulled onto it from afar.
+  double max_candidate_distance_m = 0.015;
+  int max_iterations = 15;
   void validate() const;
 };
 

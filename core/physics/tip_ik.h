@@ -13,8 +13,8 @@ namespace hoi {
 struct TipIkOptions {
   double regularization_rad_weight = 1e-4;    // m^2 per rad^2 of departure from the reference pose
   double regularization_trans_weight = 1e-2;  // m^2 per m^2 of wrist translation departure
-  int max_iterations = 30;
-  double function_tolerance = 1e-12;
+  int max_iterations = 15;
+  double function_tolerance = 1e-10;
   void validate() const;
 };
 

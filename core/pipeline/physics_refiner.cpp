@@ -40,8 +40,19 @@ PhysicsRefiner::PhysicsRefiner(const HandModel& hand, const ObjectShape& object,
   mass_ = hollowMassProperties(object.mesh().vertices, options_.dynamics.object_mass_kg);
 }
 
+bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
+  const auto& o = options_.dynamics;
+  if (o.activation_motion_m <= 0.0) return true;
+  for (const auto& earlier : activation_window_) {
+    if ((W * mass_.centre_of_mass - earlier * mass_.centre_of_mass).norm() >= o.activation_motion_m) return true;
+    if (rotationAngleBetween(W, earlier) >= o.activation_rotation_rad) return true;
+  }
+  return false;
+}
+
 void PhysicsRefiner::reset() {
   previous_poses_.clear();
+  activation_window_.clear();
   previous_final_tips_.reset();
 }
 
@@ -57,7 +68,9 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   const PosedHand posed_kin = hand_.pose(theta_kin);  // throws on NaN theta
   const auto candidates = computeContactStatus(hand_, posed_kin, object_, W, options_.contact);
   HandPose theta = theta_kin;
-  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline;
+  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline && objectIsCarried(W);
+  activation_window_.push_back(W);
+  while (static_cast<int>(activation_window_.size()) > options_.dynamics.activation_window_frames) activation_window_.pop_front();
   for (int f = 0; f < kFingerCount; ++f) result.tips[f].candidate = candidates[f];
 
   if (result.physics_active) {

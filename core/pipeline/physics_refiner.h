@@ -35,7 +35,10 @@ class PhysicsRefiner {
   RefinementMode mode_;
   double dt_s_;
   RgbdCameraRig cameras_;
+  bool objectIsCarried(const Eigen::Isometry3d& object_pose) const;
+
   std::deque<Eigen::Isometry3d> previous_poses_;  // W^{t-1} at the back
+  std::deque<Eigen::Isometry3d> activation_window_;
   std::optional<std::array<Eigen::Vector3d, kFingerCount>> previous_final_tips_;
 };
 

@@ -45,6 +45,12 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addInt("contact.tip_surface_samples", &o.contact.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
   r.addDouble("dynamics.object_mass_kg", &o.dynamics.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
   r.addDouble("dynamics.gravity_m_s2", &o.dynamics.gravity_m_s2, 0.0, 100.0, "gravity along camera +y (m/s^2)");
+  r.addDouble("dynamics.activation_motion_m", &o.dynamics.activation_motion_m, 0.0, 1.0,
+              "physics on while the object moved this much within the window (m); 0: always on");
+  r.addDouble("dynamics.activation_rotation_rad", &o.dynamics.activation_rotation_rad, 0.0, 7.0,
+              "... or turned this much (rad)");
+  r.addInt("dynamics.activation_window_frames", &o.dynamics.activation_window_frames, 1, 10000,
+           "window of the activation rule (frames)");
   r.addDouble("optimizer.friction_mu", &o.optimizer.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
   r.addDouble("optimizer.weight_force", &o.optimizer.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
   r.addDouble("optimizer.weight_torque", &o.optimizer.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");
@@ -52,6 +58,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("optimizer.weight_tactile", &o.optimizer.weight_tactile, 0.0, 1e6, "Eq. 10 weight of E_tac");
   r.addDouble("optimizer.weight_smooth", &o.optimizer.weight_smooth, 0.0, 1e6, "Eq. 11 weight of E_smo");
   r.addDouble("optimizer.distance_unit_m", &o.optimizer.distance_unit_m, 1e-6, 1.0, "unit of distances inside E_tac, E_smo (m)");
+  r.addDouble("optimizer.max_candidate_distance_m", &o.optimizer.max_candidate_distance_m, 0.0, 1.0,
+              "tips farther from the surface take no part in Eqs. 5-11 (m)");
   r.addInt("optimizer.max_iterations", &o.optimizer.max_iterations, 1, 1000, "Levenberg-Marquardt iterations");
   r.addInt("confidence.saturation_points", &o.confidence.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
   r.addDouble("confidence.surface_band_m", &o.confidence.surface_band_m, 1e-5, 0.1, "Eq. 12: band around the tip sphere (paper 3 mm)");

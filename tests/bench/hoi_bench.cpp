@@ -3,6 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include "hand/hand_mesh.h"
+#include "pipeline/perturbed_ground_truth.h"
+#include "pipeline/physics_refiner.h"
 #include "synth/demo_scenario.h"
 #include "synth/mesh_renderer.h"
 #include "synth/scenario.h"
@@ -88,6 +90,42 @@ void BM_RenderScenarioDepth320x240WithNoise(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RenderScenarioDepth320x240WithNoise)->Unit(benchmark::kMillisecond);
+
+// Stages II+III with IK for one frame of five fingertips (the paper: 8 ms on a Ryzen 5700G):
+// perturbed-gt kinematics on movebox, frames of the carry phase, mode full, one thread.
+void BM_PhysicsFrame(benchmark::State& state) {
+  static const Scenario scenario = buildScenario("movebox", 480);
+  const RgbdCameraRig rig = sr300CameraRig();
+  PipelineOptions options;
+  PerturbedGroundTruth kinematics(scenario.hand, options.perturb);
+  std::vector<HandPose> thetas;
+  std::vector<Eigen::Isometry3d> poses;
+  for (const auto& f : scenario.frames) {
+    GroundTruthFrame gt;
+    gt.has_theta = true;
+    gt.theta = f.theta;
+    gt.object_pose = f.object_pose.matrix();
+    gt.tips_visible = {true, false, false, false, true};
+    HandPose theta;
+    Eigen::Isometry3d pose;
+    kinematics.next(gt, &theta, &pose);
+    thetas.push_back(theta);
+    poses.push_back(pose);
+  }
+  PhysicsRefiner refiner(scenario.hand, *scenario.object, options, RefinementMode::kFull, 30.0, rig);
+  const cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.0f));
+  int i = 140;
+  for (int warm = 130; warm < 140; ++warm) refiner.process(warm, thetas[warm], poses[warm], depth);
+  for (auto _ : state) {
+    const FrameResult r = refiner.process(i, thetas[i], poses[i], depth);
+    benchmark::DoNotOptimize(r.theta.data());
+    if (++i >= 300) {  // the held part of the sequence, in order
+      i = 140;
+      refiner.reset();
+    }
+  }
+}
+BENCHMARK(BM_PhysicsFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hoi

@@ -1,0 +1,55 @@
+#include "physics/contact_status.h"
+
+#include <gtest/gtest.h>
+
+#include "geometry/rigid_transform.h"
+#include "io/error.h"
+
+namespace hoi {
+namespace {
+
+TEST(ObjectDynamics, ExactOnQuadraticMotion) {
+  // c(t) = c0 + v0 t + a t^2 / 2 and a rotation about a fixed axis by angle(t) = w0 t + al t^2 / 2.
+  const Eigen::Vector3d c0(0.1, -0.05, 0.5), v0(0.2, -0.1, 0.05), a(1.5, -2.0, 0.7);
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, 0.8, -0.5).normalized();
+  const double w0 = 0.9, al = -2.5, dt = 1.0 / 30.0, t = 0.4;
+  auto pose = [&](double time) {
+    return rigidFromAxisAngle(axis * (w0 * time + 0.5 * al * time * time), c0 + v0 * time + 0.5 * a * time * time);
+  };
+  MassProperties mass;
+  mass.mass_kg = 0.2;
+  mass.inertia = Eigen::Matrix3d::Identity() * 1e-4;
+  const ObjectDynamics d = computeObjectDynamics(pose(t - 2 * dt), pose(t - dt), pose(t), dt, mass, ObjectDynamicsOptions());
+  EXPECT_LT((d.linear_acceleration - a).norm(), 1e-9);
+  EXPECT_LT((d.linear_velocity - (v0 + a * t)).norm(), 1e-9);
+  EXPECT_LT((d.angular_velocity - axis * (w0 + al * t)).norm(), 1e-9);
+  EXPECT_LT((d.angular_acceleration - axis * al).norm(), 1e-9);
+  EXPECT_LT((d.required_force - 0.2 * (a - Eigen::Vector3d(0, 9.81, 0))).norm(), 1e-9);
+}
+
+TEST(ObjectDynamics, NaNPoseIsAClearError) {
+  Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+  bad.translation().x() = std::nan("");
+  MassProperties mass;
+  mass.mass_kg = 0.2;
+  EXPECT_THROW(computeObjectDynamics(bad, bad, bad, 0.03, mass, ObjectDynamicsOptions()), InputError);
+}
+
+TEST(ContactStatus, TipAboveABoxFaceProjectsOntoIt) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const PosedHand posed = hand.pose(hand.restPose());
+  const auto box = makeBox(Eigen::Vector3d(0.02, 0.02, 0.02), 0.0);
+  // Place the box 6 mm below the index fingertip sphere (camera y down: +y is below).
+  const int s = hand.fingertipSphere(1);
+  const double r = hand.spheres()[s].radius;
+  const Eigen::Vector3d c = posed.centres[s];
+  const Eigen::Isometry3d W = rigidFromAxisAngle(Eigen::Vector3d::Zero(), c + Eigen::Vector3d(0, r + 0.006 + 0.02, 0));
+  const auto status = computeContactStatus(hand, posed, *box, W, ContactStatusOptions());
+  EXPECT_NEAR(status[1].distance_m, 0.006, 2e-4);
+  EXPECT_TRUE(status[1].push_normal.isApprox(Eigen::Vector3d(0, 1, 0), 1e-6));
+  EXPECT_NEAR(status[1].surface_point.y(), c.y() + r + 0.006, 1e-6);
+  EXPECT_NEAR((status[1].tip_point - c).norm(), r, 1e-9);
+}
+
+}  // namespace
+}  // namespace hoi

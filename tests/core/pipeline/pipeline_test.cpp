@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "io/error.h"
+#include "pipeline/perturbed_ground_truth.h"
+#include "pipeline/physics_refiner.h"
+#include "synth/scenario.h"
+#include "synth/sr300_cameras.h"
+
+namespace hoi {
+namespace {
+
+TEST(ParameterRegistry, SetValidatesAndRoundTripsThroughJson) {
+  PipelineOptions options;
+  ParameterRegistry registry = makeParameterRegistry(options);
+  EXPECT_DOUBLE_EQ(registry.get("optimizer.friction_mu"), 0.7);
+  EXPECT_DOUBLE_EQ(registry.get("slide.beta_m"), 0.005);
+  EXPECT_DOUBLE_EQ(registry.get("confidence.saturation_points"), 75);
+  registry.applyAssignment("slide.alpha=0.4");
+  EXPECT_DOUBLE_EQ(options.slide.alpha, 0.4);
+  EXPECT_THROW(registry.applyAssignment("slide.alpha=-1"), InputError);
+  EXPECT_THROW(registry.applyAssignment("slide.nothing=1"), InputError);
+  EXPECT_THROW(registry.applyAssignment("slide.alpha=abc"), InputError);
+  EXPECT_THROW(registry.applyAssignment("noequals"), InputError);
+  const nlohmann::json saved = registry.toJson();
+  registry.resetToDefaults();
+  EXPECT_DOUBLE_EQ(options.slide.alpha, 0.3);
+  registry.applyJson(saved, "saved.json");
+  EXPECT_DOUBLE_EQ(options.slide.alpha, 0.4);
+  EXPECT_THROW(registry.applyJson(nlohmann::json{{"slide", {{"alpha", "x"}}}}, "bad.json"), InputError);
+}
+
+TEST(PhysicsRefiner, ExactKinematicsStayExactAndContactsArePlausible) {
+  const Scenario s = buildScenario("movebox");
+  PipelineOptions options;
+  PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, sr300CameraRig());
+  int held = 0, implausible = 0;
+  double worst_px = 0.0;
+  for (const auto& f : s.frames) {
+    const FrameResult r = refiner.process(f.index, f.theta, f.object_pose, cv::Mat());
+    const PosedHand truth = s.hand.pose(f.theta);
+    for (int t = 0; t < kFingerCount; ++t) {
+      const double e = (r.tips_px[t] - sr300CameraRig().projectToColor(truth.centres[s.hand.fingertipSphere(t)])).norm();
+      if (e > 6.0)
+        ADD_FAILURE() << "frame " << f.index << " tip " << t << ": " << e << " px, branch "
+                      << slideBranchName(r.tips[t].slide.branch);
+      worst_px = std::max(worst_px, e);
+    }
+    if (f.held) {
+      ++held;
+      implausible += r.contactCount() < 2;
+    }
+    for (const auto& tip : r.tips) EXPECT_TRUE(tip.optimized.force.allFinite());
+  }
+  EXPECT_GT(held, 30);
+  EXPECT_EQ(implausible, 0);
+  EXPECT_LT(worst_px, 6.0);  // exact kinematics: the refinement moves no tip by more than 6 px
+}
+
+TEST(PhysicsRefiner, NaNInputIsAClearError) {
+  const Scenario s = buildScenario("movebox", 10);
+  PhysicsRefiner refiner(s.hand, *s.object, PipelineOptions(), RefinementMode::kFull, 30.0, sr300CameraRig());
+  HandPose bad = s.frames[0].theta;
+  bad[12] = std::nan("");
+  EXPECT_THROW(refiner.process(0, bad, s.frames[0].object_pose, cv::Mat()), InputError);
+  Eigen::Isometry3d bad_pose = s.frames[0].object_pose;
+  bad_pose.translation().z() = std::nan("");
+  EXPECT_THROW(refiner.process(0, s.frames[0].theta, bad_pose, cv::Mat()), InputError);
+  EXPECT_THROW(parseRefinementMode("magic"), InputError);
+}
+
+TEST(PerturbedGroundTruth, SeededAndDriftsOccludedFingers) {
+  const Scenario s = buildScenario("movebox", 60);
+  GroundTruthFrame frame;
+  frame.has_theta = true;
+  frame.theta = s.frames[30].theta;
+  frame.object_pose = s.frames[30].object_pose.matrix();
+  frame.tips_visible = {true, false, false, false, false};
+  PerturbationOptions options;
+  PerturbedGroundTruth a(s.hand, options), b(s.hand, options);
+  HandPose ta, tb;
+  Eigen::Isometry3d wa, wb;
+  double hidden = 0.0, seen = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    a.next(frame, &ta, &wa);
+    b.next(frame, &tb, &wb);
+    EXPECT_EQ(ta, tb);
+  }
+  for (int k = 1; k < 4; ++k) {
+    seen += std::abs(ta[fingerDofBase(0) + k] - frame.theta[fingerDofBase(0) + k]);
+    hidden += std::abs(ta[fingerDofBase(2) + k] - frame.theta[fingerDofBase(2) + k]);
+  }
+  EXPECT_GT(hidden, seen);  // the hidden finger has opened
+  GroundTruthFrame no_theta = frame;
+  no_theta.has_theta = false;
+  EXPECT_THROW(a.next(no_theta, &ta, &wa), InputError);
+}
+
+}  // namespace
+}  // namespace hoi
