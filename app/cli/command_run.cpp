@@ -87,6 +87,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
       const Frame frame = source.read(gt.index);
       const cv::Mat depth_m = depthToMetres(frame.depth, source.info().depth_scale_m, options.preprocess);
       results.push_back(refiner.process(gt.index, theta_kin, object_pose, depth_m));
+      // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
+      if (mode != RefinementMode::kBaseline) kinematics.feedback(results.back().theta);
       if (tty && (i % 10 == 0 || i + 1 == total)) fmt::print(stderr, "\r{} {}/{}", refinementModeName(mode), i + 1, total);
     }
     std::signal(SIGINT, previous);

@@ -19,7 +19,9 @@ class TipIkCost : public ceres::CostFunction {
     for (int f = 0; f < kFingerCount; ++f)
       if (targets[f]) active_.push_back(f);
     for (int i = 0; i < kHandDofCount; ++i)
-      sqrt_weight_[i] = std::sqrt(i < 3 ? options.regularization_trans_weight : options.regularization_rad_weight);
+      sqrt_weight_[i] = std::sqrt(i < 3   ? options.regularization_trans_weight
+                                  : i < 8 ? options.regularization_wrist_rad_weight
+                                          : options.regularization_rad_weight);
     set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount);
     mutable_parameter_block_sizes()->push_back(kHandDofCount);
   }
@@ -62,6 +64,8 @@ void TipIkOptions::validate() const {
     throw InputError("ik.regularization_rad_weight", "must be >= 0");
   if (!(regularization_trans_weight >= 0) || !std::isfinite(regularization_trans_weight))
     throw InputError("ik.regularization_trans_weight", "must be >= 0");
+  if (!(regularization_wrist_rad_weight >= 0) || !std::isfinite(regularization_wrist_rad_weight))
+    throw InputError("ik.regularization_wrist_rad_weight", "must be >= 0");
   if (max_iterations < 1 || max_iterations > 1000) throw InputError("ik.max_iterations", "must be in 1..1000");
 }
 

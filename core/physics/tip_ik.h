@@ -13,6 +13,9 @@ namespace hoi {
 struct TipIkOptions {
   double regularization_rad_weight = 1e-4;    // m^2 per rad^2 of departure from the reference pose
   double regularization_trans_weight = 1e-2;  // m^2 per m^2 of wrist translation departure
+  // The wrist (DOFs 3-7) is well seen by the tracker: moving it to reach hidden tips would move
+  // every visible tip too.
+  double regularization_wrist_rad_weight = 1e-2;  // m^2 per rad^2
   int max_iterations = 15;
   double function_tolerance = 1e-10;
   void validate() const;

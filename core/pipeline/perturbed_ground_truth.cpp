@@ -17,30 +17,38 @@ void PerturbedGroundTruth::next(const GroundTruthFrame& truth, HandPose* theta, 
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const PerturbationOptions& o = options_;
+  // The wrist and palm are well seen: truth plus noise.
   HandPose t = truth.theta;
   for (int i = 0; i < 3; ++i) t[i] += o.wrist_noise_m * gauss(rng_);
   for (int i = 3; i < 6; ++i) t[i] += o.wrist_rotation_noise_rad * gauss(rng_);
-  for (int i = 6; i < kHandDofCount; ++i) t[i] += o.joint_noise_rad * gauss(rng_);
+  for (int i = 6; i < 8; ++i) t[i] += o.joint_noise_rad * gauss(rng_);
+  const HandPose start = previous_ ? *previous_ : truth.theta;
   for (int f = 0; f < kFingerCount; ++f) {
-    const bool occluded = !truth.tips_visible[f];
-    // Opening of occluded fingers: a smooth approach to a random target while hidden.
-    if (occluded && lift_target_[f] == 0.0) lift_target_[f] = o.occluded_lift_rad * (0.5 + 0.5 * unit(rng_));
-    if (!occluded) lift_target_[f] = 0.0;
-    lift_[f] = o.drift_decay * lift_[f] + (1.0 - o.drift_decay) * lift_target_[f];
-    // Tangential drift of occluded fingers (random walk, decaying once the finger is seen again).
-    const double step = occluded ? o.occluded_drift_rad * std::sqrt(1.0 - o.drift_decay * o.drift_decay) : 0.0;
-    drift_abduction_[f] = o.drift_decay * drift_abduction_[f] + step * gauss(rng_);
-    drift_flexion_[f] = o.drift_decay * drift_flexion_[f] + step * gauss(rng_);
-    // Occasional jumps.
-    jump_[f] *= o.drift_decay;
-    if (unit(rng_) < o.jump_probability) jump_[f] += (unit(rng_) < 0.5 ? -1.0 : 1.0) * o.jump_rad;
     const int d = fingerDofBase(f);
-    t[d] += drift_abduction_[f];
-    t[d + 1] += drift_flexion_[f] - lift_[f] + 0.5 * jump_[f];
-    t[d + 2] += -0.8 * lift_[f] + 0.5 * jump_[f];
-    t[d + 3] += -0.5 * lift_[f];
+    const bool seen = truth.tips_visible[f];
+    for (int k = 0; k < 4; ++k) {
+      const int i = d + k;
+      double value;
+      if (seen) {
+        // Data pulls the finger towards the truth.
+        value = start[i] + o.visible_convergence * (truth.theta[i] - start[i]);
+      } else {
+        // No data: the hand prior pulls towards its mean pose (flexions prior_flexion_rad,
+        // abduction kept), and the estimate random-walks.
+        const double prior = k == 0 ? start[i] : o.prior_flexion_rad;
+        value = start[i] + o.occluded_prior_pull * (prior - start[i]);
+        if (k <= 1) value += o.occluded_drift_rad * gauss(rng_);
+      }
+      t[i] = value + o.joint_noise_rad * gauss(rng_);
+    }
+    if (unit(rng_) < o.jump_probability) {
+      const double jump = (unit(rng_) < 0.5 ? -1.0 : 1.0) * o.jump_rad;
+      t[d + 1] += jump;
+      t[d + 2] += 0.5 * jump;
+    }
   }
   *theta = hand_.limits().clamp(t);
+  previous_ = *theta;
   Eigen::Isometry3d w;
   w.matrix() = truth.object_pose;
   const Eigen::Vector3d dr(gauss(rng_), gauss(rng_), gauss(rng_)), dt(gauss(rng_), gauss(rng_), gauss(rng_));

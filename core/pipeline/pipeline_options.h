@@ -9,19 +9,24 @@
 
 namespace hoi {
 
-// Imitation of a depth tracker's typical failures on sequences with ground truth ("perturbed-gt"
-// kinematics). Angles in radians, lengths in metres; random walks are AR(1) with the given decay.
+// Imitation of a depth tracker on sequences with ground truth ("perturbed-gt" kinematics), seeded.
+// Like an articulated ICP tracker it starts each frame from the previous result (the refined pose
+// when the physics runs: the paper's feedback) and: locks onto fingers the depth sees (with noise),
+// leaves hidden fingers without data, so they random-walk (tangential drift) and relax towards the
+// hand prior's open pose (tips leave the surface: missing contacts), and now and then lets a finger
+// jump. Angles in radians, lengths in metres.
 struct PerturbationOptions {
   int seed = 1;
-  double joint_noise_rad = 0.01;          // white noise on every finger joint
-  double wrist_noise_m = 0.0015;          // white noise on the wrist translation
+  double joint_noise_rad = 0.01;            // white noise on every finger joint
+  double wrist_noise_m = 0.0015;            // white noise on the wrist translation
   double wrist_rotation_noise_rad = 0.01;
-  double occluded_lift_rad = 0.2;         // occluded fingers open by up to this much (tips drift off the surface)
-  double occluded_drift_rad = 0.08;       // random-walk scale of occluded fingers' abduction and flexion (tangential drift)
-  double drift_decay = 0.97;              // AR(1) factor of the drifts, per frame
-  double jump_probability = 0.01;         // per finger and frame: a finger jumps
-  double jump_rad = 0.25;                 // flexion offset of a jump, decaying with drift_decay
-  double object_noise_m = 0.0008;         // object pose noise (the object tracker is good)
+  double visible_convergence = 0.6;         // fraction of the way to the truth a seen finger moves a frame
+  double occluded_prior_pull = 0.01;        // fraction of the way to the prior's mean pose a hidden finger relaxes a frame
+  double prior_flexion_rad = 0.4;           // the prior's mean flexion of every finger joint
+  double occluded_drift_rad = 0.006;        // random-walk step of hidden fingers' abduction and flexion a frame
+  double jump_probability = 0.003;          // per finger and frame: a finger jumps
+  double jump_rad = 0.25;                   // flexion offset of a jump
+  double object_noise_m = 0.0008;           // object pose noise (the object tracker is good)
   double object_rotation_noise_rad = 0.005;
   void validate() const;
 };

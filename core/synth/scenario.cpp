@@ -249,6 +249,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   TipIkOptions loose;
   loose.regularization_rad_weight = 1e-7;
   loose.regularization_trans_weight = 1e-7;
+  loose.regularization_wrist_rad_weight = 1e-7;
   loose.max_iterations = 200;
   std::array<std::optional<Vec3>, kFingerCount> surface_targets = script.targets;
   TipIkResult grasp = solveTipIk(hand, guess, guess, centreTargets(object, hand, surface_targets), loose);
@@ -264,6 +265,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   TipIkOptions tight;  // per-frame IK: stay near the previous frame
   tight.regularization_rad_weight = 1e-6;
   tight.regularization_trans_weight = 1e-6;
+  tight.regularization_wrist_rad_weight = 1e-6;
   tight.max_iterations = 150;
 
   HandPose theta_object = grasp.theta;  // hand in the object frame, evolving with regrasps

@@ -7,17 +7,15 @@ target_link_libraries(hoi_workbench_tests PRIVATE hoi_workbench_window Qt5::Test
 target_compile_options(hoi_workbench_tests PRIVATE ${HOI_WARNINGS})
 vtk_module_autoinit(TARGETS hoi_workbench_tests MODULES ${VTK_LIBRARIES})
 
-find_program(XVFB_RUN xvfb-run)
-if(XVFB_RUN)
-  set(HOI_GUI_TEST_LAUNCHER ${XVFB_RUN} -a -s "-screen 0 1280x1024x24")
-endif()
+set(HOI_GUI_TEST_LAUNCHER ${CMAKE_CURRENT_SOURCE_DIR}/run_with_display.sh)
 add_test(NAME workbench_gui COMMAND ${HOI_GUI_TEST_LAUNCHER} $<TARGET_FILE:hoi_workbench_tests>)
-set_tests_properties(workbench_gui PROPERTIES LABELS gui TIMEOUT 300)
+# RUN_SERIAL: two xvfb-run at once can race in their clean-up (exit code 5).
+set_tests_properties(workbench_gui PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The screenshot command of the executable, end to end.
 add_test(NAME workbench_screenshot_command
   COMMAND ${CMAKE_COMMAND}
     -DHOI=$<TARGET_FILE:hoi> -DWORKBENCH=$<TARGET_FILE:hoi-workbench>
-    -DXVFB_RUN=${XVFB_RUN} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/screenshot_command
+    -DLAUNCHER=${HOI_GUI_TEST_LAUNCHER} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/screenshot_command
     -P ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_command_test.cmake)
-set_tests_properties(workbench_screenshot_command PROPERTIES LABELS gui TIMEOUT 300)
+set_tests_properties(workbench_screenshot_command PROPERTIES LABELS gui TIMEOUT 300 RUN_SERIAL TRUE)

@@ -5,10 +5,7 @@ execute_process(COMMAND ${HOI} synth --scenario demo --frames 5 --out ${OUT_DIR}
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "hoi synth failed: ${rc}")
 endif()
-set(launcher)
-if(XVFB_RUN)
-  set(launcher ${XVFB_RUN} -a -s "-screen 0 1280x1024x24")
-endif()
+set(launcher ${LAUNCHER})
 execute_process(COMMAND ${launcher} ${WORKBENCH} ${OUT_DIR}/demo --frame 3 --screenshot ${OUT_DIR}/shot.png
   RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

@@ -31,6 +31,7 @@ TEST(TipIk, ReachesReachableTargetsWithinLimits) {
     options.max_iterations = 100;
     options.regularization_rad_weight = 1e-8;  // reach the targets, not the start pose
     options.regularization_trans_weight = 1e-8;
+    options.regularization_wrist_rad_weight = 1e-8;
     const TipIkResult r = solveTipIk(hand, start, start, targets, options);
     EXPECT_LT(r.max_target_error_m, 5e-4) << "trial " << trial;
     EXPECT_TRUE(hand.limits().contains(r.theta, 1e-9));

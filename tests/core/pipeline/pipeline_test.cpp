@@ -91,7 +91,7 @@ TEST(PerturbedGroundTruth, SeededAndDriftsOccludedFingers) {
     seen += std::abs(ta[fingerDofBase(0) + k] - frame.theta[fingerDofBase(0) + k]);
     hidden += std::abs(ta[fingerDofBase(2) + k] - frame.theta[fingerDofBase(2) + k]);
   }
-  EXPECT_GT(hidden, seen);  // the hidden finger has opened
+  EXPECT_GT(hidden, seen);  // the hidden finger has opened towards the prior
   GroundTruthFrame no_theta = frame;
   no_theta.has_theta = false;
   EXPECT_THROW(a.next(no_theta, &ta, &wa), InputError);
