@@ -45,19 +45,9 @@ void addTangentFrustum(HandSurfaceMesh& out, const Vec3& c1, double r1, const Ve
 
 // The two triangles tangent to three spheres (the flat faces of a wedge).
 void addWedgeFaces(HandSurfaceMesh& out, const Vec3 c[3], const double r[3]) {
-  const Vec3 e1 = c[1] - c[0], e2 = c[2] - c[0];
-  Vec3 m = e1.cross(e2);
-  if (m.norm() < 1e-12) return;
-  m.normalize();
-  Eigen::Matrix<double, 2, 3> a;
-  a.row(0) = e1.transpose();
-  a.row(1) = e2.transpose();
-  const Eigen::Vector2d rhs(r[0] - r[1], r[0] - r[2]);
-  const Vec3 n0 = a.transpose() * (a * a.transpose()).ldlt().solve(rhs);
-  const double rest = 1.0 - n0.squaredNorm();
-  if (rest <= 0) return;
   for (double side : {1.0, -1.0}) {
-    const Vec3 n = n0 + side * std::sqrt(rest) * m;
+    Vec3 n;
+    if (!wedgeTangentNormal(c, r, side, &n)) return;
     const int base = static_cast<int>(out.mesh.vertices.size());
     for (int k = 0; k < 3; ++k) {
       out.mesh.vertices.push_back(c[k] + r[k] * n);

@@ -52,21 +52,8 @@ double roundConeDistance(const Vec3& p, const Vec3& a, const Vec3& b, double r1,
 // Signed distance to one of the two triangular faces of a three-sphere hull, or +inf when the
 // point does not project onto that face. `side` picks the face (+1 / -1 along the centres' normal).
 double wedgeFaceDistance(const Vec3& p, const Vec3 c[3], const double r[3], double side) {
-  const Vec3 e1 = c[1] - c[0], e2 = c[2] - c[0];
-  Vec3 m = e1.cross(e2);
-  const double m_norm = m.norm();
-  if (m_norm < 1e-12) return std::numeric_limits<double>::infinity();
-  m /= m_norm;
-  // Face normal n with n.(c_i - c_0) = r_0 - r_i (tangent to all spheres), |n| = 1, n.m of sign side.
-  Eigen::Matrix<double, 2, 3> a;
-  a.row(0) = e1.transpose();
-  a.row(1) = e2.transpose();
-  const Eigen::Vector2d rhs(r[0] - r[1], r[0] - r[2]);
-  // Minimum-norm particular solution in the plane, plus t m.
-  const Vec3 n0 = a.transpose() * (a * a.transpose()).ldlt().solve(rhs);
-  const double rest = 1.0 - n0.squaredNorm();
-  if (rest <= 0.0) return std::numeric_limits<double>::infinity();
-  const Vec3 n = n0 + side * std::sqrt(rest) * m;
+  Vec3 n;
+  if (!wedgeTangentNormal(c, r, side, &n)) return std::numeric_limits<double>::infinity();
   const Vec3 t[3] = {c[0] + r[0] * n, c[1] + r[1] * n, c[2] + r[2] * n};
   const double value = n.dot(p - t[0]);
   // Barycentric coordinates of p's projection on the tangent triangle.
@@ -88,6 +75,24 @@ void requireJointIndex(int index, size_t count, const std::string& where) {
 }
 
 }  // namespace
+
+bool wedgeTangentNormal(const Vec3 c[3], const double r[3], double side, Vec3* normal) {
+  const Vec3 e1 = c[1] - c[0], e2 = c[2] - c[0];
+  Vec3 m = e1.cross(e2);
+  const double m_norm = m.norm();
+  if (m_norm < 1e-12) return false;
+  m /= m_norm;
+  Eigen::Matrix<double, 2, 3> a;
+  a.row(0) = e1.transpose();
+  a.row(1) = e2.transpose();
+  const Eigen::Vector2d rhs(r[0] - r[1], r[0] - r[2]);
+  // Minimum-norm particular solution in the centres' plane, plus t m with |n| = 1.
+  const Vec3 n0 = a.transpose() * (a * a.transpose()).ldlt().solve(rhs);
+  const double rest = 1.0 - n0.squaredNorm();
+  if (rest <= 0.0) return false;
+  *normal = n0 + side * std::sqrt(rest) * m;
+  return true;
+}
 
 const std::array<std::string, kFingerCount>& fingerNames() {
   static const std::array<std::string, kFingerCount> names = {"thumb", "index", "middle", "ring", "pinky"};

@@ -64,6 +64,10 @@ struct HandSurfaceQuery {
   int block = -1;
 };
 
+// The unit normal n of the plane tangent to three spheres on the side `side` (+1/-1 along the
+// normal of the centres' plane): n . (c_i - c_0) = r_0 - r_i. False when none exists (degenerate).
+bool wedgeTangentNormal(const Eigen::Vector3d c[3], const double r[3], double side, Eigen::Vector3d* normal);
+
 class HandModel {
  public:
   // The project's own right hand, parametric in hand length (wrist to middle fingertip) and palm

@@ -1,5 +1,7 @@
 #include "io/error.h"
 
+#include <cmath>
+
 namespace hoi {
 namespace {
 std::string composeMessage(const std::string& where, const std::string& problem,
@@ -15,5 +17,11 @@ InputError::InputError(std::string where, std::string problem, std::string remed
       where_(std::move(where)),
       problem_(std::move(problem)),
       remedy_(std::move(remedy)) {}
+
+void requireInRange(double value, double lo, double hi, const std::string& field) {
+  if (!std::isfinite(value) || value < lo || value > hi)
+    throw InputError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                                std::to_string(value));
+}
 
 }  // namespace hoi

@@ -22,4 +22,7 @@ class InputError : public std::runtime_error {
   std::string remedy_;
 };
 
+// Throws InputError naming `field` unless lo <= value <= hi (and value is finite).
+void requireInRange(double value, double lo, double hi, const std::string& field);
+
 }  // namespace hoi

@@ -7,10 +7,7 @@
 
 namespace hoi {
 namespace {
-void check(double v, double lo, double hi, const char* name) {
-  if (!std::isfinite(v) || v < lo || v > hi)
-    throw InputError(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
-}
+void check(double v, double lo, double hi, const char* name) { requireInRange(v, lo, hi, name); }
 }  // namespace
 
 void ContactStatusOptions::validate() const { check(tip_surface_samples, 4, 4096, "contact.tip_surface_samples"); }

@@ -7,10 +7,7 @@
 namespace hoi {
 
 void PerturbationOptions::validate() const {
-  auto check = [](double v, double lo, double hi, const char* name) {
-    if (!std::isfinite(v) || v < lo || v > hi)
-      throw InputError(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  };
+  auto check = [](double v, double lo, double hi, const char* name) { requireInRange(v, lo, hi, name); };
   check(joint_noise_rad, 0, 1, "perturb.joint_noise_rad");
   check(wrist_noise_m, 0, 0.1, "perturb.wrist_noise_m");
   check(wrist_rotation_noise_rad, 0, 1, "perturb.wrist_rotation_noise_rad");

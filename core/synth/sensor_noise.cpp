@@ -18,8 +18,7 @@ std::mt19937 frameGenerator(unsigned seed, int frame_index, unsigned stream) {
 
 void SensorNoiseOptions::validate() const {
   auto check = [](double v, double lo, double hi, const char* field) {
-    if (!std::isfinite(v) || v < lo || v > hi)
-      throw InputError(std::string("noise.") + field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    requireInRange(v, lo, hi, std::string("noise.") + field);
   };
   check(axial_sigma_at_half_metre_m, 0, 0.05, "axial_sigma_at_half_metre_m");
   check(quantization_at_half_metre_m, 0, 0.05, "quantization_at_half_metre_m");

@@ -8,10 +8,7 @@
 namespace hoi {
 namespace {
 void requireRange(double value, double lo, double hi, const char* field) {
-  if (!std::isfinite(value) || value < lo || value > hi)
-    throw InputError(std::string("preprocess.") + field,
-                     "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                         std::to_string(value));
+  requireInRange(value, lo, hi, std::string("preprocess.") + field);
 }
 }  // namespace
 
