@@ -139,7 +139,7 @@ void saveTriangleMeshPly(const TriangleMesh& mesh, const std::filesystem::path& 
   pcl::toPCLPointCloud2(cloud, polygon_mesh.cloud);
   for (const auto& f : mesh.faces) {
     pcl::Vertices face;
-    face.vertices = {static_cast<std::uint32_t>(f[0]), static_cast<std::uint32_t>(f[1]), static_cast<std::uint32_t>(f[2])};
+    face.vertices = {f[0], f[1], f[2]};
     polygon_mesh.polygons.push_back(face);
   }
   if (pcl::io::savePLYFileBinary(path.string(), polygon_mesh) < 0)

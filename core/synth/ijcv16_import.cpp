@@ -230,8 +230,8 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
                            depth_view.depth_m.at<float>(v, u) > tip.z() - 0.004;
       double nearest = std::numeric_limits<double>::infinity();
       Eigen::Vector3d nearest_local = Eigen::Vector3d::Zero();
-      for (int v : pads[f]) {
-        const Eigen::Vector3d local = W.inverse() * hand_mesh.vertices[v];
+      for (int pad_vertex : pads[f]) {
+        const Eigen::Vector3d local = W.inverse() * hand_mesh.vertices[pad_vertex];
         if (local.norm() > object_radius + options.contact_distance_m) continue;  // cheap rejection
         const double d = object_shape->signedDistance(local);
         if (d < nearest) {
