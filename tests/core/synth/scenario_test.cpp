@@ -74,9 +74,11 @@ TEST_P(ScenarioTest, ForcesExplainTheObjectMotion) {
     const Eigen::Vector3d w = f.object_angular_velocity;
     EXPECT_LT((torque - (I * f.object_angular_acceleration + w.cross(I * w))).norm(), 1e-6) << "frame " << f.index;
     EXPECT_TRUE(f.forces_within_cones) << "frame " << f.index;
-    for (int t = 0; t < kFingerCount; ++t)
-      if (f.contacts[t].in_contact && f.contacts[t].loaded)
+    for (int t = 0; t < kFingerCount; ++t) {
+      if (f.contacts[t].in_contact && f.contacts[t].loaded) {
         EXPECT_LT(f.contacts[t].force.dot(f.contacts[t].normal), 1e-9) << "tips push, never pull";
+      }
+    }
   }
 }
 
