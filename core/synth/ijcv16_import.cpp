@@ -201,6 +201,7 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
     hand_mesh.vertices = hand.posedVertices(model_frame);
     const std::vector<Eigen::Vector3d> hand_normals = hand_mesh.vertexNormals();
     const Eigen::Isometry3d W = objectPose(model_frame);
+    const Eigen::Isometry3d to_object = W.inverse();
     std::vector<MeshInstance> instances = {
         {&object.rest_mesh, &object_normals, W, SceneLabel::kObject, {0.80, 0.45, 0.15}},
         {&hand_mesh, &hand_normals, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {0.55, 0.66, 0.88}}};
@@ -231,7 +232,7 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
       double nearest = std::numeric_limits<double>::infinity();
       Eigen::Vector3d nearest_local = Eigen::Vector3d::Zero();
       for (int pad_vertex : pads[f]) {
-        const Eigen::Vector3d local = W.inverse() * hand_mesh.vertices[pad_vertex];
+        const Eigen::Vector3d local = to_object * hand_mesh.vertices[pad_vertex];
         if (local.norm() > object_radius + options.contact_distance_m) continue;  // cheap rejection
         const double d = object_shape->signedDistance(local);
         if (d < nearest) {

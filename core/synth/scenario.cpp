@@ -132,7 +132,7 @@ Script makeScript(const std::string& name) {
     s.keys = {{0.00, {0.0, s.table_y, 0.50}, upright},
               {0.22, {0.0, s.table_y, 0.50}, upright},
               {0.34, {0.0, s.table_y - 0.08, 0.50}, upright},
-              {0.52, {0.0, s.table_y - 0.09, 0.49}, Vec3(M_PI / 2, 0, 0) + Vec3(0, 0.0, 0.0)},
+              {0.52, {0.0, s.table_y - 0.09, 0.49}, upright},
               {0.70, {0.02, s.table_y - 0.09, 0.49}, Vec3(1.25, 0.0, 0.55)},
               {0.84, {0.0, s.table_y - 0.08, 0.50}, upright},
               {0.92, {0.0, s.table_y, 0.50}, upright},
@@ -331,7 +331,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
       // Ground-truth contacts.
       for (int f = 0; f < kFingerCount; ++f) {
         if (!targets[f]) continue;
-        TipContactTruth& c = frame.contacts[f];
+        GroundTruthContact& c = frame.contacts[f];
         c.in_contact = true;
         c.loaded = !sliding[f];
         c.point = W * *targets[f];
@@ -340,7 +340,6 @@ Scenario buildScenario(const std::string& name, int frame_count) {
     } else {
       // Free hand: approach before the grasp, retreat after; fingers close and open.
       const Iso grasp_world_start = objectPoseAt(script, script.tau_attach) * wrist_in_object;
-      const Iso grasp_world_end = objectPoseAt(script, script.tau_release) * wrist_in_object;
       HandPose pose = grasp.theta;
       if (tau < script.tau_attach) {
         const double approach = 1.0 - smooth(tau / script.tau_close_start);
@@ -353,7 +352,6 @@ Scenario buildScenario(const std::string& name, int frame_count) {
         pose = theta_object;
         const double leave = smooth((tau - script.tau_release) / (1.0 - script.tau_release));
         Iso wrist = objectPoseAt(script, script.tau_release) * wristTransform(theta_object);
-        (void)grasp_world_end;
         wrist.translation() += objectPoseAt(script, 1.0).linear() * (leave * script.approach_offset);
         setWrist(pose, wrist, previous_world);
         const double open = smooth((tau - script.tau_release) / (script.tau_open_end - script.tau_release));

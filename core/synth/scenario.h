@@ -13,23 +13,16 @@
 
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
+#include "synth/ground_truth.h"
 
 namespace hoi {
-
-struct TipContactTruth {
-  bool in_contact = false;
-  bool loaded = false;                                     // takes part in holding the object
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();         // camera frame (m)
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();        // outward object normal, camera frame
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();         // on the object (N), camera frame
-};
 
 struct ScenarioFrame {
   int index = 0;
   HandPose theta = HandPose::Zero();
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // canonical -> camera (W^t)
   bool held = false;                                              // the object is off its support
-  std::array<TipContactTruth, kFingerCount> contacts;
+  std::array<GroundTruthContact, kFingerCount> contacts;  // camera frame; force on the object (N)
   Eigen::Vector3d object_linear_acceleration = Eigen::Vector3d::Zero();   // m/s^2, camera frame
   Eigen::Vector3d object_angular_velocity = Eigen::Vector3d::Zero();      // rad/s
   Eigen::Vector3d object_angular_acceleration = Eigen::Vector3d::Zero();  // rad/s^2

@@ -139,8 +139,7 @@ int synthesizeScenario(const SynthesisOptions& options, const std::filesystem::p
         visible = depth_view.labels.at<uint8_t>(v, u) == static_cast<uint8_t>(SceneLabel::kHand) && z > c.z() - r - 0.003;
       }
       gt.tips_visible[f] = visible;
-      const TipContactTruth& tc = sf.contacts[f];
-      gt.contacts[f] = {tc.in_contact, tc.loaded, tc.point, tc.normal, tc.force};
+      gt.contacts[f] = sf.contacts[f];
     }
     gt.object_pose = sf.object_pose.matrix();
     gt.held = sf.held;
