@@ -5,6 +5,7 @@ add_executable(hoi
   cli/command_run.cpp
   cli/command_eval.cpp
   cli/command_params.cpp
+  cli/command_labels.cpp
 )
 target_include_directories(hoi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hoi PRIVATE hoi_core CLI11::CLI11 fmt::fmt)

@@ -25,6 +25,10 @@ add_library(hoi_core
   pipeline/perturbed_ground_truth.cpp
   pipeline/results_io.cpp
   eval/metrics.cpp
+  eval/fingertip_labels.cpp
+  eval/label_editor.cpp
+  eval/coco_keypoints.cpp
+  eval/metric_plots.cpp
   tracking/depth_preprocessing.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp

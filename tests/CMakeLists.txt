@@ -10,6 +10,11 @@ add_executable(hoi_core_tests
   core/io/sequence_info_test.cpp
   core/io/openni_source_test.cpp
   core/io/json_io_test.cpp
+  core/eval/fingertip_labels_test.cpp
+  core/eval/label_editor_test.cpp
+  core/eval/coco_keypoints_test.cpp
+  core/eval/metrics_test.cpp
+  core/eval/metric_plots_test.cpp
   core/hand/hand_model_test.cpp
   core/object/object_shape_test.cpp
   core/tracking/depth_preprocessing_test.cpp

@@ -1,52 +1,99 @@
-// hoi eval --sequence SEQ --results R1.json [R2.json ...]: the paper's Tables 1 and 2.
+// hoi eval --sequence SEQ --results R1.json [R2.json ...] [--labels LABELS] [--json OUT] [--plots DIR]:
+// the paper's Table 1 (pixel error), Fig. 5 (PCK) and Table 2 (implausible ratio) per mode.
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "eval/fingertip_labels.h"
+#include "eval/metric_plots.h"
 #include "eval/metrics.h"
 #include "io/error.h"
 #include "io/json_io.h"
+#include "io/sequence_folder.h"
 #include "synth/ground_truth.h"
 
 namespace hoi::cli {
 
+namespace {
+
+nlohmann::json optionalNumber(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+std::string formatted(const std::optional<double>& value, const char* format, double scale = 1.0) {
+  return value ? fmt::format(fmt::runtime(format), scale * *value) : std::string("n/a");
+}
+
+}  // namespace
+
 CommandRunner registerEvalCommand(CLI::App& app) {
   struct Arguments {
-    std::string sequence, json, labels;
+    std::string sequence, json, labels, plots;
     std::vector<std::string> results;
     double contact_eps_m = 0.004;
   };
   auto args = std::make_shared<Arguments>();
-  app.add_option("--sequence", args->sequence, "sequence folder with ground_truth.json")->required();
+  app.add_option("--sequence", args->sequence, "sequence folder (its ground_truth.json is the reference without --labels)")
+      ->required();
   app.add_option("--results", args->results, "results.json of one or more modes")->required();
+  app.add_option("--labels", args->labels, "fingertip label file to evaluate against instead of the ground truth");
   app.add_option("--json", args->json, "also write the metrics as JSON");
+  app.add_option("--plots", args->plots, "write pck.{png,svg,csv} and per_frame_error.{png,svg,csv} into this folder");
   app.add_option("--contact-eps", args->contact_eps_m, "a tip this close to the surface is in contact (m)")
       ->check(CLI::Range(0.0, 0.1))
       ->capture_default_str();
   return [args]() {
-    const std::filesystem::path gt_path = std::filesystem::path(args->sequence) / "ground_truth.json";
-    const GroundTruth truth = readGroundTruth(gt_path);
-    nlohmann::json out;
-    fmt::print("{:<10} {:>7} {:>14} {:>14} {:>9} {:>12}\n", "mode", "frames", "px error", "tip error mm", "PCK AUC",
-               "implausible");
+    const std::filesystem::path folder(args->sequence);
+    const std::filesystem::path gt_path = folder / "ground_truth.json";
+    std::optional<GroundTruth> truth;
+    if (std::filesystem::exists(gt_path) || args->labels.empty()) truth = readGroundTruth(gt_path);
+    TipReference reference;
+    if (!args->labels.empty()) {
+      const SequenceFolderSource sequence(folder);
+      const FingertipLabels labels = readLabels(args->labels);
+      requireLabelsMatchSequence(labels, sequence.info(), args->labels);
+      if (labels.frames.empty()) throw InputError(args->labels, "holds no labelled frame", "label some frames first");
+      reference = referenceFromLabels(labels, "labels " + std::filesystem::path(args->labels).filename().string(),
+                                      truth ? &*truth : nullptr);
+    } else {
+      reference = referenceFromGroundTruth(*truth);
+    }
+    std::vector<ModeMetrics> modes;
+    std::vector<double> physics_ms;
     for (const auto& path : args->results) {
       const ResultSummary results = readResults(path);
-      const ModeMetrics m = evaluateResults(results, truth, args->contact_eps_m);
-      fmt::print("{:<10} {:>7} {:>14.2f} {:>14.2f} {:>9.3f} {:>11.1f}%\n", m.mode, m.frames, m.mean_px_error,
-                 m.mean_tip_error_mm, m.pck_auc, 100.0 * m.implausible_ratio);
+      modes.push_back(evaluateResults(results, reference, args->contact_eps_m));
+      physics_ms.push_back(results.median_physics_ms);
+    }
+
+    fmt::print("against {}\n", reference.name);
+    fmt::print("{:<10} {:>7} {:>6} {:>10} {:>13} {:>8} {:>12}\n", "mode", "frames", "tips", "px error",
+               "tip error mm", "PCK AUC", "implausible");
+    nlohmann::json out;
+    out["reference"] = reference.name;
+    for (size_t k = 0; k < modes.size(); ++k) {
+      const ModeMetrics& m = modes[k];
+      fmt::print("{:<10} {:>7} {:>6} {:>10.2f} {:>13} {:>8.3f} {:>12}\n", m.mode, m.frames, m.tips, m.mean_px_error,
+                 formatted(m.mean_tip_error_mm, "{:.2f}"), m.pck_auc, formatted(m.implausible_ratio, "{:.1f}%", 100.0));
       out["modes"][m.mode] = {{"mean_px_error", m.mean_px_error},
-                              {"mean_tip_error_mm", m.mean_tip_error_mm},
+                              {"mean_tip_error_mm", optionalNumber(m.mean_tip_error_mm)},
                               {"pck_auc", m.pck_auc},
                               {"pck", m.pck},
-                              {"implausible_ratio", m.implausible_ratio},
+                              {"implausible_ratio", optionalNumber(m.implausible_ratio)},
                               {"held_frames", m.held_frames},
                               {"frames", m.frames},
-                              {"median_physics_ms", results.median_physics_ms}};
+                              {"tips", m.tips},
+                              {"median_physics_ms", physics_ms[k]}};
     }
     fmt::print("paper (Table 1, px): bl 11.58, cso 10.22, cso+fri 11.20, full 9.67; (Table 2) implausible 54.7% -> 2.0%\n");
     if (!args->json.empty()) writeJsonFileAtomically(args->json, out);
+    if (!args->plots.empty()) {
+      writeEvaluationPlots(modes, reference.name, args->plots);
+      fmt::print("plots: {}/pck.png, pck.svg, pck.csv, per_frame_error.png, .svg, .csv\n", args->plots);
+    }
     return kExitOk;
   };
 }

@@ -13,6 +13,7 @@ CommandRunner registerSynthCommand(CLI::App& app);
 CommandRunner registerRunCommand(CLI::App& app);
 CommandRunner registerEvalCommand(CLI::App& app);
 CommandRunner registerParamsCommand(CLI::App& app);
+CommandRunner registerLabelsCommand(CLI::App& app);
 
 // Exit codes of the CLI.
 inline constexpr int kExitOk = 0;

@@ -1,29 +1,54 @@
 #pragma once
 // The paper's metrics (Sec. 5): fingertip pixel error (Table 1), percentage of correct tips and its
 // area over 0..50 px (Fig. 5), implausible ratio (Table 2), and the 3D tip error where ground truth
-// is exact.
+// is exact. The reference is the ground truth of a generated sequence or hand-placed labels.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "eval/fingertip_labels.h"
 #include "pipeline/results_io.h"
 #include "synth/ground_truth.h"
 
 namespace hoi {
 
-struct ModeMetrics {
-  std::string mode;
-  int frames = 0;
-  double mean_px_error = 0.0;
-  double mean_tip_error_mm = 0.0;
-  double pck_auc = 0.0;                    // mean over tau = 0..50 px of the fraction of tips within tau
-  std::array<double, 51> pck{};            // fraction within tau px
-  double implausible_ratio = 0.0;          // held frames with fewer than two contacts / held frames
-  int held_frames = 0;
-  std::vector<double> per_frame_px_error;  // mean over the five tips, per evaluated frame
+// What a result is compared with, per frame.
+struct ReferenceFrame {
+  int index = 0;
+  std::array<Eigen::Vector2d, kFingerCount> tips_px;  // colour image
+  std::array<bool, kFingerCount> labelled{};         // v > 0: counted in the pixel metrics
+  std::optional<std::array<Eigen::Vector3d, kFingerCount>> tips_m;  // exact 3D tips (ground truth only)
+  std::optional<bool> held;  // object held in this frame (ground truth only)
+};
+struct TipReference {
+  std::string name;  // "ground truth" or the label file
+  std::vector<ReferenceFrame> frames;
 };
 
-// Frames are matched by index; labels with visibility 0 (or absent) are skipped.
-ModeMetrics evaluateResults(const ResultSummary& results, const GroundTruth& truth, double contact_eps_m);
+// Every tip counts (occluded ones too, as in labels converted from it), 3D tips and held flags exact.
+TipReference referenceFromGroundTruth(const GroundTruth& truth);
+// Tips with v > 0; 3D tips absent; held from `truth` when given (frames it covers), else unknown.
+TipReference referenceFromLabels(const FingertipLabels& labels, const std::string& name,
+                                 const GroundTruth* truth = nullptr);
+
+struct ModeMetrics {
+  std::string mode;
+  int frames = 0;                          // frames with at least one labelled tip
+  int tips = 0;                            // labelled tips evaluated
+  double mean_px_error = 0.0;              // Table 1
+  std::optional<double> mean_tip_error_mm; // where the reference has 3D tips
+  double pck_auc = 0.0;                    // mean over tau = 0..50 px of the fraction of tips within tau
+  std::array<double, 51> pck{};            // fraction within tau px
+  // Table 2: held frames with fewer than two contacts / held frames. Held comes from the reference,
+  // else from the results' object_carried flag; unknown when neither says.
+  std::optional<double> implausible_ratio;
+  int held_frames = 0;
+  std::vector<int> frame_indices;          // evaluated frames
+  std::vector<double> per_frame_px_error;  // mean over the frame's labelled tips
+};
+
+// Frames are matched by index. Throws InputError when no frame is shared.
+ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& reference, double contact_eps_m);
 
 }  // namespace hoi

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <system_error>
+#include <vector>
 #include <unistd.h>
 
 #include "io/error.h"
@@ -11,7 +13,9 @@
 namespace hoi {
 namespace fs = std::filesystem;
 
-nlohmann::json readJsonFile(const fs::path& path) {
+namespace {
+
+std::string readWholeFile(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec))
     throw InputError(path.string(), "file not found", "check the path");
@@ -22,12 +26,48 @@ nlohmann::json readJsonFile(const fs::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw InputError(path.string(), "read error");
+  return buffer.str();
+}
+
+[[noreturn]] void throwMalformed(const fs::path& path, const nlohmann::json::parse_error& e) {
+  throw InputError(path.string(), std::string("malformed JSON: ") + e.what(), "fix or regenerate the file");
+}
+
+}  // namespace
+
+nlohmann::json readJsonFile(const fs::path& path) {
+  const std::string text = readWholeFile(path);
   try {
-    return nlohmann::json::parse(buffer.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string(), std::string("malformed JSON: ") + e.what(),
-                     "fix or regenerate the file");
+    throwMalformed(path, e);
   }
+}
+
+nlohmann::json readJsonFileRejectingDuplicateKeys(const fs::path& path) {
+  const std::string text = readWholeFile(path);
+  std::vector<std::set<std::string>> keys_per_open_object;
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t track_keys = [&](int, nlohmann::json::parse_event_t event,
+                                                           nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) keys_per_open_object.emplace_back();
+    if (event == Event::object_end && !keys_per_open_object.empty()) keys_per_open_object.pop_back();
+    if (event == Event::key && !keys_per_open_object.empty() &&
+        !keys_per_open_object.back().insert(parsed.get<std::string>()).second && duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text, track_keys);
+  } catch (const nlohmann::json::parse_error& e) {
+    throwMalformed(path, e);
+  }
+  if (!duplicate.empty())
+    throw InputError(path.string(), "key \"" + duplicate + "\" appears twice in one object",
+                     "keep one entry per key");
+  return json;
 }
 
 void writeFileAtomically(const fs::path& path, const std::string& contents) {

@@ -9,6 +9,9 @@ namespace hoi {
 
 // Parses a JSON file; throws InputError naming the file (missing, unreadable, malformed + line).
 nlohmann::json readJsonFile(const std::filesystem::path& path);
+// The same, and a key that appears twice in one object is an error naming it (nlohmann would
+// silently keep the last one). For hand-edited files such as fingertip labels.
+nlohmann::json readJsonFileRejectingDuplicateKeys(const std::filesystem::path& path);
 
 // Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);

@@ -28,6 +28,7 @@ struct FrameResult {
   int index = 0;
   RefinementMode mode = RefinementMode::kBaseline;
   bool physics_active = false;
+  bool object_carried = false;  // the object moved within the activation window (every mode)
   HandPose theta_kinematic = HandPose::Zero();
   HandPose theta = HandPose::Zero();  // refined (= kinematic in bl)
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();

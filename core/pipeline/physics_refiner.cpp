@@ -68,7 +68,8 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   const PosedHand posed_kin = hand_.pose(theta_kin);  // throws on NaN theta
   const auto candidates = computeContactStatus(hand_, posed_kin, object_, W, options_.contact);
   HandPose theta = theta_kin;
-  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline && objectIsCarried(W);
+  result.object_carried = objectIsCarried(W);
+  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline && result.object_carried;
   activation_window_.push_back(W);
   while (static_cast<int>(activation_window_.size()) > options_.dynamics.activation_window_frames) activation_window_.pop_front();
   for (int f = 0; f < kFingerCount; ++f) result.tips[f].candidate = candidates[f];

@@ -19,6 +19,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   nlohmann::json j;
   j["index"] = r.index;
   j["physics_active"] = r.physics_active;
+  j["object_carried"] = r.object_carried;
   j["theta"] = std::vector<double>(r.theta.data(), r.theta.data() + kHandDofCount);
   j["theta_kinematic"] = std::vector<double>(r.theta_kinematic.data(), r.theta_kinematic.data() + kHandDofCount);
   for (int f = 0; f < kFingerCount; ++f) {
@@ -88,6 +89,7 @@ ResultSummary readResults(const std::filesystem::path& path) {
         f.tips_px[t] = Eigen::Vector2d(jf.at("tips_px").at(t).at(0).get<double>(), jf.at("tips_px").at(t).at(1).get<double>());
         f.final_distance_m[t] = jf.at("contacts").at(t).at("final_distance_m").get<double>();
       }
+      if (jf.contains("object_carried")) f.object_carried = jf["object_carried"].get<bool>();
       if (!f.tips_m[0].allFinite()) throw InputError(source + ": frame " + std::to_string(f.index), "NaN fingertips");
       if (jf.contains("timings_ms")) timings.push_back(jf["timings_ms"].value("physics", 0.0));
       s.frames.push_back(f);

@@ -2,6 +2,7 @@
 // results.json (docs/formats.md): one run of one mode over a sequence.
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct ResultFrameSummary {
   std::array<Eigen::Vector3d, kFingerCount> tips_m;
   std::array<Eigen::Vector2d, kFingerCount> tips_px;
   std::array<double, kFingerCount> final_distance_m{};
+  std::optional<bool> object_carried;  // absent in files of older versions
 };
 struct ResultSummary {
   std::string sequence, mode, kinematics;

@@ -176,4 +176,69 @@ TEST_F(CliTest, SynthRefusesToOverwriteWithoutFlag) {
   EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 12 --out " + seq).exit_code, 0);
+  for (const char* mode : {"bl", "full"}) {
+    const CliResult r = run("run " + seq + " --kinematics perturbed-gt --mode " + mode + " --out " +
+                            (dir_ / (std::string(mode) + ".json")).string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string results = (dir_ / "bl.json").string() + " " + (dir_ / "full.json").string();
+  const std::string labels = (dir_ / "labels.json").string();
+  ASSERT_EQ(run("labels from-ground-truth --sequence " + seq + " --out " + labels).exit_code, 0);
+  const CliResult valid = run("labels validate " + labels + " --sequence " + seq);
+  ASSERT_EQ(valid.exit_code, 0) << valid.err;
+  EXPECT_NE(valid.out.find("12 frames, 60 fingertips"), std::string::npos) << valid.out;
+
+  // The same numbers against the ground truth and against labels converted from it.
+  const CliResult gt = run("eval --sequence " + seq + " --results " + results + " --json " + (dir_ / "gt.json").string());
+  ASSERT_EQ(gt.exit_code, 0) << gt.err;
+  const CliResult lab = run("eval --sequence " + seq + " --results " + results + " --labels " + labels + " --json " +
+                            (dir_ / "lab.json").string() + " --plots " + (dir_ / "plots").string());
+  ASSERT_EQ(lab.exit_code, 0) << lab.err;
+  const std::string gt_json = slurp(dir_ / "gt.json"), lab_json = slurp(dir_ / "lab.json");
+  for (const char* mode : {"\"bl\"", "\"full\""}) {
+    const auto field = [&](const std::string& json, const std::string& key) {
+      const size_t at = json.find(key, json.find(mode));
+      return json.substr(at, json.find_first_of(",\n", at) - at);
+    };
+    EXPECT_EQ(field(gt_json, "\"mean_px_error\""), field(lab_json, "\"mean_px_error\""));
+    EXPECT_EQ(field(gt_json, "\"implausible_ratio\""), field(lab_json, "\"implausible_ratio\""));
+    EXPECT_EQ(field(gt_json, "\"pck_auc\""), field(lab_json, "\"pck_auc\""));
+  }
+  for (const char* file : {"pck.png", "pck.svg", "pck.csv", "per_frame_error.png", "per_frame_error.svg", "per_frame_error.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / "plots" / file)) << file;
+
+  // COCO round trip through the command line.
+  const std::string coco = (dir_ / "coco.json").string(), back = (dir_ / "back.json").string();
+  ASSERT_EQ(run("labels to-coco " + labels + " " + coco + " --sequence " + seq).exit_code, 0);
+  ASSERT_EQ(run("labels from-coco " + coco + " --sequence " + seq + " --out " + back).exit_code, 0);
+  EXPECT_EQ(slurp(labels), slurp(back));
+  const CliResult again = run("labels from-coco " + coco + " --sequence " + seq + " --out " + back);
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+}
+
+TEST_F(CliTest, BadLabelFilesExitTwoAndOverwriteNothing) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 3 --out " + seq).exit_code, 0);
+  const fs::path labels = dir_ / "labels.json";
+  ASSERT_EQ(run("labels from-ground-truth --sequence " + seq + " --out " + labels.string()).exit_code, 0);
+  std::string text = slurp(labels);
+  const fs::path other = dir_ / "other.json";
+  std::ofstream(other) << std::string(text).replace(text.find("\"movebox\""), 9, "\"handtoy\"");
+  const CliResult r = run("labels validate " + other.string() + " --sequence " + seq);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("belong to sequence \"handtoy\""), std::string::npos) << r.err;
+  const fs::path truncated = dir_ / "truncated.json";
+  std::ofstream(truncated) << text.substr(0, text.size() / 2);
+  const fs::path coco = dir_ / "coco.json";
+  std::ofstream(coco) << "keep";
+  const CliResult t = run("labels to-coco " + truncated.string() + " " + coco.string() + " --overwrite");
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("truncated.json"), std::string::npos) << t.err;
+  EXPECT_EQ(slurp(coco), "keep");
+}
+
 }  // namespace
