@@ -10,6 +10,8 @@ add_library(hoi_widgets
   session.cpp
   image_conversion.cpp
   image_view.cpp
+  labeling_controller.cpp
+  evaluation_panel.cpp
   point_cloud_view.cpp
   timeline_widget.cpp
 )

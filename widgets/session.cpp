@@ -8,7 +8,7 @@
 
 namespace hoi {
 
-Session::Session(QObject* parent) : QObject(parent) {}
+Session::Session(QObject* parent) : QObject(parent), labels_(std::make_unique<LabelEditor>(FingertipLabels{})) {}
 Session::~Session() = default;
 
 void Session::openSequence(const QString& spec) {
@@ -16,6 +16,9 @@ void Session::openSequence(const QString& spec) {
   source_ = std::move(source);
   spec_ = spec;
   loadGroundTruth();
+  results_.clear();
+  result_frame_of_index_.clear();
+  loadDefaultLabels();
   current_index_ = -1;
   current_frame_ = Frame();
   emit sequenceOpened();
@@ -43,6 +46,91 @@ void Session::loadGroundTruth() {
     object_mesh_ = TriangleMesh();
     ground_truth_warning_ = QString::fromStdString(e.what());
   }
+}
+
+void Session::loadDefaultLabels() {
+  FingertipLabels empty;
+  empty.sequence = info().name;
+  if (info().hasColor()) {
+    empty.image_width = info().cameras.color->width;
+    empty.image_height = info().cameras.color->height;
+  }
+  labels_warning_.clear();
+  const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
+  if (!folder) {
+    labels_ = std::make_unique<LabelEditor>(empty);
+    return;
+  }
+  const std::filesystem::path path = folder->folder() / "fingertip_labels.json";
+  if (!std::filesystem::exists(path)) {
+    labels_ = std::make_unique<LabelEditor>(empty, path);
+    return;
+  }
+  try {
+    FingertipLabels labels = readLabels(path);
+    requireLabelsMatchSequence(labels, info(), path.string());
+    labels_ = std::make_unique<LabelEditor>(std::move(labels), path);
+  } catch (const InputError& e) {
+    labels_ = std::make_unique<LabelEditor>(empty);  // no autosave: the bad file stays as it is
+    labels_warning_ = QString::fromStdString(e.what()) +
+                      QObject::tr("\nLabels start empty and are not saved until you choose Labels > Save as.");
+  }
+}
+
+void Session::openLabels(const QString& path) {
+  if (!canLabel()) throw InputError(path.toStdString(), "no sequence with colour images is open");
+  FingertipLabels labels = readLabels(path.toStdString());
+  requireLabelsMatchSequence(labels, info(), path.toStdString());
+  labels_ = std::make_unique<LabelEditor>(std::move(labels), path.toStdString());
+  labels_warning_.clear();
+  emit labelsChanged();
+}
+
+void Session::saveLabelsAs(const QString& path) {
+  const std::filesystem::path previous = labels_->autosavePath();
+  labels_->setAutosavePath(path.toStdString());
+  try {
+    labels_->save();
+  } catch (const InputError&) {
+    labels_->setAutosavePath(previous);
+    throw;
+  }
+  labels_warning_.clear();
+  emit labelsChanged();
+}
+
+QString Session::labelsPath() const { return QString::fromStdString(labels_->autosavePath().string()); }
+
+void Session::afterLabelEdit() {
+  emit labelsChanged();
+  if (!labels_->autosaveError().empty())
+    emit errorOccurred(QObject::tr("Labels not saved: %1").arg(QString::fromStdString(labels_->autosaveError())));
+}
+
+void Session::loadResults(const QString& path) {
+  ResultSummary results = readResults(path.toStdString());
+  if (hasSequence() && !results.sequence.empty() && !info().name.empty() && results.sequence != info().name)
+    throw InputError(path.toStdString(), "holds results of sequence \"" + results.sequence + "\", not \"" + info().name + "\"",
+                     "load the results of this sequence");
+  std::map<int, size_t> by_index;
+  for (size_t k = 0; k < results.frames.size(); ++k) by_index[results.frames[k].index] = k;
+  for (size_t k = 0; k < results_.size(); ++k)
+    if (results_[k].mode == results.mode) {
+      results_[k] = std::move(results);
+      result_frame_of_index_[k] = std::move(by_index);
+      emit resultsChanged();
+      return;
+    }
+  results_.push_back(std::move(results));
+  result_frame_of_index_.push_back(std::move(by_index));
+  emit resultsChanged();
+}
+
+const ResultFrameSummary* Session::resultFrame(size_t mode_index, int index) const {
+  if (mode_index >= results_.size()) return nullptr;
+  const auto& lookup = result_frame_of_index_[mode_index];
+  const auto it = lookup.find(index);
+  return it == lookup.end() ? nullptr : &results_[mode_index].frames[it->second];
 }
 
 const GroundTruthFrame* Session::groundTruthFrame(int index) const {

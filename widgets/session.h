@@ -3,11 +3,16 @@
 // through its signals; it never draws.
 #include <QObject>
 #include <QString>
+#include <map>
 #include <memory>
+#include <vector>
 
 #include <optional>
 
+#include "eval/label_editor.h"
 #include "hand/hand_model.h"
+#include "pipeline/results_io.h"
+#include "io/error.h"
 #include "io/frame_source.h"
 #include "object/triangle_mesh.h"
 #include "synth/ground_truth.h"
@@ -41,19 +46,57 @@ class Session : public QObject {
   // Ground truth of a generated sequence (ground_truth.json, hand.json, object.ply beside the
   // frames), when present. groundTruthFrame() is null for frames it does not cover.
   bool hasGroundTruth() const { return ground_truth_.has_value(); }
+  const GroundTruth* groundTruth() const { return ground_truth_ ? &*ground_truth_ : nullptr; }
   const GroundTruthFrame* groundTruthFrame(int index) const;
   const std::optional<HandModel>& handModel() const { return hand_model_; }
   const TriangleMesh& objectMesh() const { return object_mesh_; }
   // Problems met while loading the optional ground truth (shown, not fatal).
   const QString& groundTruthWarning() const { return ground_truth_warning_; }
 
+  // Results of each mode (results.json of `hoi run`); a file of a mode already loaded replaces it.
+  // Throws InputError naming the file; nothing changes then.
+  void loadResults(const QString& path);
+  const std::vector<ResultSummary>& results() const { return results_; }
+  // The frame of results `mode_index`, null when that run does not cover it.
+  const ResultFrameSummary* resultFrame(size_t mode_index, int index) const;
+
+  // Fingertip labels (annotations/README.md) on the colour images. Opening a sequence folder loads
+  // <folder>/fingertip_labels.json when it exists, else starts empty and autosaves there after the first
+  // edit. A file that cannot be read or belongs to another sequence is never overwritten: the labels
+  // then start empty without autosave (labelsWarning() says why) until saved under another name.
+  bool canLabel() const { return hasSequence() && info().hasColor(); }
+  const LabelEditor& labels() const { return *labels_; }
+  // Runs one edit on the labels, then emits labelsChanged; an InputError from the edit or a failed
+  // autosave is reported through errorOccurred. Returns false when the edit was refused.
+  template <class Edit>
+  bool editLabels(Edit&& edit) {
+    try {
+      edit(*labels_);
+    } catch (const InputError& e) {
+      emit errorOccurred(QString::fromStdString(e.what()));
+      return false;
+    }
+    afterLabelEdit();
+    return true;
+  }
+  // Loads another label file for this sequence (throws InputError; nothing changes then).
+  void openLabels(const QString& path);
+  // Saves the labels to `path` (atomically) and autosaves there from now on.
+  void saveLabelsAs(const QString& path);
+  QString labelsPath() const;
+  const QString& labelsWarning() const { return labels_warning_; }
+
  signals:
   void sequenceOpened();
   void currentFrameChanged(int index);
   void errorOccurred(const QString& message);
+  void labelsChanged();
+  void resultsChanged();
 
  private:
   void loadGroundTruth();
+  void loadDefaultLabels();
+  void afterLabelEdit();
 
   std::unique_ptr<FrameSource> source_;
   QString spec_;
@@ -64,6 +107,10 @@ class Session : public QObject {
   std::optional<HandModel> hand_model_;
   TriangleMesh object_mesh_;
   QString ground_truth_warning_;
+  std::vector<ResultSummary> results_;
+  std::vector<std::map<int, size_t>> result_frame_of_index_;  // per results_, frame index -> position
+  std::unique_ptr<LabelEditor> labels_;
+  QString labels_warning_;
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };
 

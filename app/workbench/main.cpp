@@ -24,7 +24,16 @@ int main(int argc, char** argv) {
   QCommandLineOption frame_option("frame", "frame to show first", "N", "0");
   QCommandLineOption screenshot_option("screenshot", "render, write the window image to OUT.png and exit",
                                        "OUT.png");
+  QCommandLineOption results_option("results", "results.json of `hoi run` to show and evaluate (repeatable)", "R.json");
+  QCommandLineOption labels_option("labels", "fingertip label file to open (default: SEQ/fingertip_labels.json)",
+                                   "LABELS");
+  QCommandLineOption labeling_option("label", "start in labelling mode");
+  QCommandLineOption focus_option("focus-hand", "zoom the colour view on the fingertips shown");
   parser.addOption(frame_option);
+  parser.addOption(results_option);
+  parser.addOption(labels_option);
+  parser.addOption(labeling_option);
+  parser.addOption(focus_option);
   parser.addOption(screenshot_option);
   parser.process(app);
 
@@ -44,6 +53,9 @@ int main(int argc, char** argv) {
   if (!positional.isEmpty()) {
     const bool opened = window.openSequence(positional.first());
     if (!opened && batch) return 2;
+    for (const QString& results : parser.values(results_option))
+      if (!window.loadResults(results) && batch) return 2;
+    if (parser.isSet(labels_option) && !window.openLabels(parser.value(labels_option)) && batch) return 2;
     if (opened && frame > 0) {
       if (frame >= session.frameCount()) {
         std::fprintf(stderr, "error: --frame: %d is past the last frame %d\n", frame,
@@ -53,6 +65,8 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
+    if (opened && parser.isSet(labeling_option)) window.setLabelingMode(true);
+    if (opened && parser.isSet(focus_option)) window.focusColourViewOnHand();
   } else if (batch) {
     std::fprintf(stderr, "error: --screenshot needs a sequence to open\n");
     return 2;

@@ -1,6 +1,9 @@
 #include "workbench/main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
+#include <QDockWidget>
+#include <QToolBar>
 #include <QApplication>
 #include <QFileDialog>
 #include <QMenuBar>
@@ -13,10 +16,15 @@
 #include <QVBoxLayout>
 #include <cstdio>
 
+#include "eval/coco_keypoints.h"
+#include "eval/metric_plots.h"
 #include "hand/hand_mesh.h"
 #include "io/error.h"
+#include "io/json_io.h"
+#include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
 #include "widgets/image_view.h"
+#include "widgets/labeling_controller.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/session.h"
 #include "widgets/timeline_widget.h"
@@ -30,6 +38,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   auto* layout = new QVBoxLayout(central);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* splitter = new QSplitter(Qt::Horizontal, central);
+  splitter->setObjectName("view_splitter");
   depth_view_ = new ImageView(tr("Depth"), splitter);
   depth_view_->setObjectName("depth_view");
   color_view_ = new ImageView(tr("Colour"), splitter);
@@ -44,7 +53,27 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   timeline_ = new TimelineWidget(central);
   layout->addWidget(timeline_);
   setCentralWidget(central);
+  labeling_ = new LabelingController(session_, color_view_, this);
+  evaluation_ = new EvaluationPanel(session_, this);
+  evaluation_->setObjectName("evaluation_panel");
+  auto* evaluation_dock = new QDockWidget(tr("Evaluation"), this);
+  evaluation_dock->setObjectName("evaluation_dock");
+  evaluation_dock->setWidget(evaluation_);
+  addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
+  evaluation_dock->hide();
   buildMenus();
+  buildLabelMenu();
+  menuBar()->findChild<QMenu*>("view_menu")->addAction(evaluation_dock->toggleViewAction());
+
+  connect(session_, &Session::labelsChanged, this, &MainWindow::showMarkers2d);
+  connect(session_, &Session::resultsChanged, this, &MainWindow::showMarkers2d);
+  connect(labeling_, &LabelingController::selectedTipChanged, this, [this](int tip) {
+    for (int t = 0; t < static_cast<int>(tip_actions_.size()); ++t) tip_actions_[t]->setChecked(t == tip);
+    showMarkers2d();
+  });
+  connect(labeling_, &LabelingController::frameRequested, this, [this](int index) { session_->setCurrentFrame(index); });
+  connect(labeling_, &LabelingController::message, this, [this](const QString& text) { statusBar()->showMessage(text, 4000); });
+  connect(evaluation_, &EvaluationPanel::errorOccurred, this, [this](const QString& m) { reportError(tr("Evaluation"), m); });
 
   connect(timeline_, &TimelineWidget::frameRequested, this, [this](int index) {
     if (!session_->setCurrentFrame(index)) timeline_->stop();
@@ -71,6 +100,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
     return QMainWindow::eventFilter(watched, event);
   const auto* key = static_cast<QKeyEvent*>(event);
   if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return false;
+  if (labeling_->handleKey(*key)) return true;
   switch (key->key()) {
     case Qt::Key_Left: timeline_->stepBy(-1); return true;
     case Qt::Key_Right: timeline_->stepBy(1); return true;
@@ -84,13 +114,121 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Open sequence folder..."), this, &MainWindow::chooseFolder, QKeySequence::Open);
   file->addAction(tr("Open .&oni recording..."), this, &MainWindow::chooseOniFile);
   file->addAction(tr("Open live &device"), this, [this] { openSequence("device"); });
+  file->addAction(tr("Load &results..."), this, [this] {
+    const QStringList paths = QFileDialog::getOpenFileNames(this, tr("Load results of hoi run"), QString(),
+                                                            tr("Results (*.json)"));
+    for (const QString& path : paths) loadResults(path);
+  });
   file->addSeparator();
   file->addAction(tr("&Quit"), qApp, &QApplication::quit, QKeySequence::Quit);
   QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->setObjectName("view_menu");
   view->addAction(tr("Reset 3D camera"), this, [this] {
     cloud_view_->resetCamera();
     cloud_view_->renderNow();
   });
+}
+
+void MainWindow::buildLabelMenu() {
+  QMenu* labels = menuBar()->addMenu(tr("&Labels"));
+  labeling_action_ = labels->addAction(tr("&Labelling mode"), this, [this](bool on) { setLabelingMode(on); });
+  labeling_action_->setCheckable(true);
+  labeling_action_->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_L));
+  labels->addAction(tr("&Undo"), this, [this] { labeling_->undo(); }, QKeySequence::Undo);
+  labels->addAction(tr("&Redo"), this, [this] { labeling_->redo(); }, QKeySequence(Qt::CTRL + Qt::SHIFT + Qt::Key_Z));
+  labels->addSeparator();
+  // Single keys work in labelling mode (the text after a tab is only shown as the hint).
+  labels->addAction(tr("Copy previous frame\tC"), this, [this] { labeling_->copyPreviousFrame(); });
+  labels->addAction(tr("Interpolate between keyframes\tI"), this, [this] { labeling_->interpolateHere(); });
+  labels->addAction(tr("Toggle occluded\tO"), this, [this] { labeling_->toggleOccluded(); });
+  labels->addAction(tr("Delete fingertip\tDel"), this, [this] { labeling_->removeSelected(); });
+  labels->addAction(tr("Next unlabelled frame\tU"), this, [this] { labeling_->goToNextUnlabelledFrame(); });
+  labels->addAction(tr("Zoom on the hand\tF"), this, [this] { focusColourViewOnHand(); });
+  labels->addSeparator();
+  labels->addAction(tr("&Open labels..."), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open fingertip labels"), QString(), tr("Labels (*.json)"));
+    if (!path.isEmpty()) openLabels(path);
+  });
+  labels->addAction(tr("Save labels &as..."), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save fingertip labels"), session_->labelsPath(),
+                                                      tr("Labels (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      session_->saveLabelsAs(path);
+    } catch (const InputError& e) {
+      reportError(tr("Cannot save labels"), QString::fromStdString(e.what()));
+    }
+  });
+  labels->addAction(tr("Export as &COCO keypoints..."), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export COCO keypoints"), QString(), tr("COCO (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      writeJsonFileAtomically(path.toStdString(),
+                              labelsToCoco(session_->labels().labels(), session_->info().color_extension));
+    } catch (const InputError& e) {
+      reportError(tr("Cannot export labels"), QString::fromStdString(e.what()));
+    }
+  });
+
+  auto* tips = addToolBar(tr("Fingertip"));
+  tips->setObjectName("fingertip_toolbar");
+  auto* group = new QActionGroup(this);
+  for (int t = 0; t < kFingerCount; ++t) {
+    QAction* action = tips->addAction(QString("%1 %2").arg(t + 1).arg(QString::fromStdString(fingerNames()[t])));
+    action->setCheckable(true);
+    action->setChecked(t == 0);
+    group->addAction(action);
+    connect(action, &QAction::triggered, this, [this, t] { labeling_->selectTip(t); });
+    tip_actions_.push_back(action);
+  }
+  tips->setEnabled(false);
+}
+
+void MainWindow::setLabelingMode(bool on) {
+  if (on && !session_->canLabel()) {
+    reportError(tr("Labelling"), tr("Labels are placed on colour images: open a sequence with a colour stream first."));
+    on = false;
+  }
+  labeling_->setActive(on);
+  labeling_action_->setChecked(on);
+  depth_view_->setVisible(!on);  // the colour image gets the room while labelling
+  if (auto* splitter = findChild<QSplitter*>("view_splitter"))
+    splitter->setSizes(on ? QList<int>{0, 760, 520} : QList<int>{400, 400, 480});
+  findChild<QToolBar*>("fingertip_toolbar")->setEnabled(on);
+  if (on) {
+    color_view_->setFocus();
+    statusBar()->showMessage(tr("Labelling: click places %1; drag moves, arrows nudge, 1-5 select, O occluded, "
+                                "Del delete, C copy, I interpolate, A/D frames, U next unlabelled, F zoom on the hand, "
+                                "wheel zoom, right-drag pan")
+                                 .arg(QString::fromStdString(fingerNames()[labeling_->selectedTip()])));
+  }
+  showMarkers2d();
+}
+
+void MainWindow::focusColourViewOnHand() {
+  QApplication::processEvents();  // lay out first: the zoom depends on the view's size
+  color_view_->zoomToMarkers();
+}
+
+bool MainWindow::loadResults(const QString& path) {
+  try {
+    session_->loadResults(path);
+    findChild<QDockWidget*>("evaluation_dock")->show();
+    return true;
+  } catch (const InputError& e) {
+    reportError(tr("Cannot load results"), QString::fromStdString(e.what()));
+  }
+  return false;
+}
+
+bool MainWindow::openLabels(const QString& path) {
+  try {
+    session_->openLabels(path);
+    return true;
+  } catch (const InputError& e) {
+    reportError(tr("Cannot open labels"), QString::fromStdString(e.what()));
+  }
+  return false;
 }
 
 void MainWindow::chooseFolder() {
@@ -123,6 +261,8 @@ void MainWindow::showSequence() {
   setWindowTitle(tr("hoi workbench - %1").arg(session_->sequenceSpec()));
   if (!session_->groundTruthWarning().isEmpty())
     reportError(tr("Ground truth not shown"), session_->groundTruthWarning());
+  if (!session_->labelsWarning().isEmpty()) reportError(tr("Labels not loaded"), session_->labelsWarning());
+  if (labeling_->isActive() && !session_->canLabel()) setLabelingMode(false);
 }
 
 void MainWindow::showFrame(int index) {
@@ -143,13 +283,10 @@ void MainWindow::showFrame(int index) {
 }
 
 void MainWindow::showGroundTruth(int index) {
-  static const QColor kFingerColours[5] = {QColor(242, 77, 77), QColor(242, 191, 51), QColor(89, 217, 89),
-                                           QColor(77, 166, 242), QColor(191, 102, 242)};
+  showMarkers2d();
   const GroundTruthFrame* gt = session_->groundTruthFrame(index);
   if (!gt) {
     cloud_view_->clearOverlays();
-    depth_view_->setMarkers({});
-    color_view_->setMarkers({});
     return;
   }
   const auto& hand = session_->handModel();
@@ -163,14 +300,41 @@ void MainWindow::showGroundTruth(int index) {
   object_pose.matrix() = gt->object_pose;
   cloud_view_->setObjectSurface(session_->objectMesh(), object_pose);
   cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(gt->tips_m.begin(), gt->tips_m.end()));
+}
+
+void MainWindow::showMarkers2d() {
+  const int index = session_->currentFrameIndex();
   std::vector<ImageView::Marker> color_markers, depth_markers;
-  const SequenceInfo& info = session_->info();
-  for (int f = 0; f < kFingerCount; ++f) {
-    const QString name = QString::fromStdString(fingerNames()[f]);
-    color_markers.push_back({QPointF(gt->tips_px[f].x(), gt->tips_px[f].y()), kFingerColours[f], name, !gt->tips_visible[f]});
-    const Eigen::Vector2d d = info.cameras.depth.project(gt->tips_m[f]);
-    depth_markers.push_back({QPointF(d.x(), d.y()), kFingerColours[f], QString(), !gt->tips_visible[f]});
+  const bool labelling = labeling_->isActive();
+  // Fingertips of each loaded mode: small, in the mode's plot colour.
+  for (size_t k = 0; k < session_->results().size(); ++k) {
+    const ResultFrameSummary* r = session_->resultFrame(k, index);
+    if (!r) continue;
+    const auto c = seriesColour(k);
+    for (int f = 0; f < kFingerCount; ++f) {
+      ImageView::Marker m;
+      m.pixel = QPointF(r->tips_px[f].x(), r->tips_px[f].y());
+      m.colour = QColor(c[0], c[1], c[2]);
+      m.radius = 3.0;
+      if (f == 0) m.label = QString::fromStdString(session_->results()[k].mode);
+      color_markers.push_back(m);
+    }
   }
+  if (const GroundTruthFrame* gt = session_->groundTruthFrame(index)) {
+    const SequenceInfo& info = session_->info();
+    for (int f = 0; f < kFingerCount; ++f) {
+      ImageView::Marker m;
+      m.pixel = QPointF(gt->tips_px[f].x(), gt->tips_px[f].y());
+      m.colour = fingerColour(f);
+      m.hollow = !gt->tips_visible[f];
+      m.label = labelling ? QString() : QString::fromStdString(fingerNames()[f]);
+      m.radius = labelling ? 2.5 : 4.0;  // dimmed behind the labels while labelling
+      color_markers.push_back(m);
+      const Eigen::Vector2d d = info.cameras.depth.project(gt->tips_m[f]);
+      depth_markers.push_back({QPointF(d.x(), d.y()), fingerColour(f), QString(), !gt->tips_visible[f]});
+    }
+  }
+  for (const auto& m : labeling_->markers(index)) color_markers.push_back(m);
   color_view_->setMarkers(color_markers);
   depth_view_->setMarkers(depth_markers);
 }

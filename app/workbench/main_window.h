@@ -1,6 +1,7 @@
 #pragma once
 // The workbench window: depth, colour and 3D views of the current frame over a timeline.
 #include <QMainWindow>
+#include <vector>
 
 namespace hoi {
 
@@ -8,6 +9,8 @@ class Session;
 class ImageView;
 class PointCloudView;
 class TimelineWidget;
+class LabelingController;
+class EvaluationPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -19,6 +22,14 @@ class MainWindow : public QMainWindow {
   bool openSequence(const QString& spec);
   // Renders every view now and writes the window image; false (and a message) on failure.
   bool saveScreenshot(const QString& path);
+  // Loads results.json of one mode / a label file; on failure reports the error and returns false.
+  bool loadResults(const QString& path);
+  bool openLabels(const QString& path);
+  void setLabelingMode(bool on);
+  // Zooms the colour view on the fingertip markers of the current frame (after layout).
+  void focusColourViewOnHand();
+  LabelingController* labeling() const { return labeling_; }
+  EvaluationPanel* evaluationPanel() const { return evaluation_; }
   QString lastError() const { return last_error_; }
 
  protected:
@@ -29,6 +40,8 @@ class MainWindow : public QMainWindow {
   void showSequence();
   void showFrame(int index);
   void showGroundTruth(int index);
+  void showMarkers2d();
+  void buildLabelMenu();
   void reportError(const QString& title, const QString& message);
   void chooseFolder();
   void chooseOniFile();
@@ -39,6 +52,10 @@ class MainWindow : public QMainWindow {
   ImageView* color_view_ = nullptr;
   PointCloudView* cloud_view_ = nullptr;
   TimelineWidget* timeline_ = nullptr;
+  LabelingController* labeling_ = nullptr;
+  EvaluationPanel* evaluation_ = nullptr;
+  class QAction* labeling_action_ = nullptr;
+  std::vector<class QAction*> tip_actions_;
   QString last_error_;
 };
 

@@ -110,7 +110,7 @@ LineChart perFrameErrorChart(const std::vector<ModeMetrics>& modes, const std::s
   return chart;
 }
 
-void writeChartPng(const LineChart& chart, const std::filesystem::path& path, int width, int height) {
+cv::Mat renderChart(const LineChart& chart, int width, int height) {
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const Frame2d area = plotArea(width, height);
   const auto bgr = [](std::array<int, 3> c) { return cv::Scalar(c[2], c[1], c[0]); };
@@ -141,8 +141,12 @@ void writeChartPng(const LineChart& chart, const std::filesystem::path& path, in
   cv::putText(image, chart.x_label, {int((area.left + area.right) / 2) - 50, height - 15}, font, 0.45, ink, 1,
               cv::LINE_AA);
   cv::putText(image, chart.y_label, {5, int(area.top) - 8}, font, 0.4, ink, 1, cv::LINE_AA);
+  return image;
+}
+
+void writeChartPng(const LineChart& chart, const std::filesystem::path& path, int width, int height) {
   std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) throw InputError(path.string(), "PNG encoding failed");
+  if (!cv::imencode(".png", renderChart(chart, width, height), png)) throw InputError(path.string(), "PNG encoding failed");
   writeFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

@@ -2,6 +2,7 @@
 // Plots of the evaluation (paper Fig. 5): the PCK curve over 0..50 px and the per-frame pixel error,
 // one line per mode, as PNG (OpenCV) and SVG, and the numbers behind them as CSV.
 #include <filesystem>
+#include <opencv2/core/mat.hpp>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ std::array<int, 3> seriesColour(size_t k);
 LineChart pckChart(const std::vector<ModeMetrics>& modes, const std::string& reference_name);
 LineChart perFrameErrorChart(const std::vector<ModeMetrics>& modes, const std::string& reference_name);
 
+// The chart as an 8-bit BGR image (what writeChartPng encodes; the workbench shows it).
+cv::Mat renderChart(const LineChart& chart, int width = 800, int height = 500);
 // Throws InputError naming the file when it cannot be written (all writes are atomic).
 void writeChartPng(const LineChart& chart, const std::filesystem::path& path, int width = 800, int height = 500);
 std::string chartToSvg(const LineChart& chart, int width = 800, int height = 500);

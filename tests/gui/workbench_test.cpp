@@ -6,8 +6,17 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 
+#include <QComboBox>
+#include <QTableWidget>
+#include <nlohmann/json.hpp>
+
+#include "eval/fingertip_labels.h"
+#include "eval/metrics.h"
+#include "pipeline/results_io.h"
 #include "synth/scenario_writer.h"
+#include "widgets/evaluation_panel.h"
 #include "widgets/image_view.h"
+#include "widgets/labeling_controller.h"
 #include "widgets/session.h"
 #include "workbench/main_window.h"
 
@@ -19,6 +28,38 @@ class WorkbenchTest : public QObject {
  private:
   QTemporaryDir dir_;
   QString demo_;
+
+  // A fresh generated sequence (so that label autosaves of one test do not reach another).
+  static QString freshSequence(QTemporaryDir& dir, const std::string& scenario, int frames) {
+    SynthesisOptions options;
+    options.scenario = scenario;
+    options.frame_count = frames;
+    const QString seq = dir.filePath(QString::fromStdString(scenario));
+    if (synthesizeScenario(options, seq.toStdString()) != frames) return QString();
+    return seq;
+  }
+
+  // A left press and release at a sub-pixel widget position, as a mouse delivers it.
+  static void clickAt(QWidget* widget, const QPointF& at) {
+    QMouseEvent press(QEvent::MouseButtonPress, at, widget->mapToGlobal(at.toPoint()), Qt::LeftButton,
+                      Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(widget, &press);
+    QMouseEvent release(QEvent::MouseButtonRelease, at, widget->mapToGlobal(at.toPoint()), Qt::LeftButton,
+                        Qt::NoButton, Qt::NoModifier);
+    QApplication::sendEvent(widget, &release);
+  }
+  static void dragWith(QWidget* widget, Qt::MouseButton button, const QPointF& from, const QPointF& to) {
+    QMouseEvent press(QEvent::MouseButtonPress, from, widget->mapToGlobal(from.toPoint()), button, button, Qt::NoModifier);
+    QApplication::sendEvent(widget, &press);
+    const QPointF mid = (from + to) / 2;
+    QMouseEvent move1(QEvent::MouseMove, mid, widget->mapToGlobal(mid.toPoint()), Qt::NoButton, button, Qt::NoModifier);
+    QApplication::sendEvent(widget, &move1);
+    QMouseEvent move2(QEvent::MouseMove, to, widget->mapToGlobal(to.toPoint()), Qt::NoButton, button, Qt::NoModifier);
+    QApplication::sendEvent(widget, &move2);
+    QMouseEvent release(QEvent::MouseButtonRelease, to, widget->mapToGlobal(to.toPoint()), button, Qt::NoButton,
+                        Qt::NoModifier);
+    QApplication::sendEvent(widget, &release);
+  }
 
   // Number of distinct colours in a region: a blank or single-colour view has very few.
   static int distinctColours(const QImage& image, const QRect& region) {
@@ -143,6 +184,209 @@ class WorkbenchTest : public QObject {
     QCOMPARE(errors.count(), 1);
     QVERIFY(window.lastError().contains("000002.png"));
     QCOMPARE(session.currentFrameIndex(), 0);
+  }
+
+  void clicksLandOnTheClickedPixelAtEveryZoomAndPan() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 3);
+    QVERIFY(!seq.isEmpty());
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1280, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(seq));
+    window.setLabelingMode(true);
+    QVERIFY(window.labeling()->isActive());
+    auto* view = window.findChild<ImageView*>("color_view");
+    QVERIFY(view);
+    QCOMPARE(view->image().width(), 640);
+
+    // At zoom 1 the mapping is the fitted rectangle: checked independently of imageToWidget.
+    const double fit = std::min(view->width() / 640.0, view->height() / 480.0);
+    const QPointF corner((view->width() - 640 * fit) / 2, (view->height() - 480 * fit) / 2);
+    const QPointF expected = corner + QPointF(100.5, 200.5) * fit;
+    QVERIFY(std::abs(view->imageToWidget(QPointF(100, 200)).x() - expected.x()) < 1e-9);
+    QVERIFY(std::abs(view->imageToWidget(QPointF(100, 200)).y() - expected.y()) < 1e-9);
+
+    struct State {
+      double wheel_steps;
+      QPointF pan_drag;
+    };
+    const State states[] = {{0, {0, 0}}, {4, {0, 0}}, {6, {-40, 25}}, {9, {35, -60}}};
+    int frame = 0;
+    for (const State& state : states) {
+      QVERIFY(session.setCurrentFrame(frame));
+      view->resetView();
+      const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+      for (int k = 0; k < state.wheel_steps; ++k) {
+        QWheelEvent wheel(centre + QPointF(13, -7), view->mapToGlobal((centre + QPointF(13, -7)).toPoint()), QPoint(),
+                          QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+        QApplication::sendEvent(view, &wheel);
+      }
+      if (state.pan_drag != QPointF()) dragWith(view, Qt::RightButton, centre, centre + state.pan_drag);
+      // Targets: image pixels now visible near the view centre.
+      const QPointF c = view->widgetToImage(centre);
+      window.labeling()->selectTip(0);
+      for (int t = 0; t < kFingerCount; ++t) {
+        const QPointF target(std::round(c.x()) + 3 * t - 6, std::round(c.y()) + 2 * t - 4);
+        clickAt(view, view->imageToWidget(target));
+        const FrameLabels* labels = session.labels().labels().frame(frame);
+        QVERIFY(labels);
+        QVERIFY2(std::abs((*labels)[t].x - target.x()) <= 0.5 && std::abs((*labels)[t].y - target.y()) <= 0.5,
+                 qPrintable(QString("zoom %1: tip %2 at %3,%4 for %5,%6").arg(view->zoom()).arg(t)
+                                .arg((*labels)[t].x).arg((*labels)[t].y).arg(target.x()).arg(target.y())));
+      }
+      QCOMPARE(window.labeling()->selectedTip(), 0);  // advanced through the five and wrapped
+      // What is drawn is where it was clicked: the pinky's colour (drawn last) under its click point.
+      const QImage shot = view->grab().toImage();
+      const FingertipLabel& pinky = (*session.labels().labels().frame(frame))[4];
+      const QColor drawn = shot.pixelColor(view->imageToWidget(QPointF(pinky.x, pinky.y)).toPoint());
+      QVERIFY2(std::abs(drawn.red() - fingerColour(4).red()) < 40 && std::abs(drawn.green() - fingerColour(4).green()) < 40 &&
+                   std::abs(drawn.blue() - fingerColour(4).blue()) < 40,
+               qPrintable(drawn.name()));
+      frame = (frame + 1) % 3;
+    }
+  }
+
+  void dragNudgeUndoRedoAndAutosave() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 3);
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1280, 700);
+    window.show();
+    window.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&window));  // window shortcuts (Ctrl+Z) need the active window
+    QVERIFY(window.openSequence(seq));
+    const QString file = seq + "/fingertip_labels.json";
+    QCOMPARE(session.labelsPath(), file);
+    window.setLabelingMode(true);
+    auto* view = window.findChild<ImageView*>("color_view");
+    const auto saved = [&]() { return readLabels(file.toStdString()); };
+
+    clickAt(view, view->imageToWidget(QPointF(320, 240)));  // thumb
+    QCOMPARE(saved().frames.at(0)[0].x, session.labels().labels().frames.at(0)[0].x);
+    // Drag the thumb 40 image pixels to the right.
+    const QPointF from = view->imageToWidget(QPointF(320, 240));
+    dragWith(view, Qt::LeftButton, from, view->imageToWidget(QPointF(360, 250)));
+    QVERIFY(std::abs(saved().frames.at(0)[0].x - 360) <= 0.5);
+    QVERIFY(std::abs(saved().frames.at(0)[0].y - 250) <= 0.5);
+    QCOMPARE(window.labeling()->selectedTip(), 0);  // dragging selects what it moves
+    const double x = saved().frames.at(0)[0].x;
+    QTest::keyClick(&window, Qt::Key_Right);
+    QCOMPARE(saved().frames.at(0)[0].x, x + 1);
+    QTest::keyClick(&window, Qt::Key_Right, Qt::ShiftModifier);
+    QCOMPARE(saved().frames.at(0)[0].x, x + 11);
+    QTest::keyClick(&window, Qt::Key_O);
+    QCOMPARE(saved().frames.at(0)[0].visibility, kLabelledOccluded);
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // undo the toggle
+    QCOMPARE(saved().frames.at(0)[0].visibility, kLabelledVisible);
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // undo the big nudge
+    QCOMPARE(saved().frames.at(0)[0].x, x + 1);
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);  // redo it
+    QCOMPARE(saved().frames.at(0)[0].x, x + 11);
+    QTest::keyClick(&window, Qt::Key_Delete);
+    QCOMPARE(saved().frames.count(0), size_t(0));
+
+    // Frame keys, copy and interpolation.
+    QTest::keyClick(&window, Qt::Key_Z, Qt::ControlModifier);  // the thumb is back
+    QTest::keyClick(&window, Qt::Key_D);
+    QCOMPARE(session.currentFrameIndex(), 1);
+    QTest::keyClick(&window, Qt::Key_C);
+    QCOMPARE(saved().frames.at(1)[0].placement, LabelPlacement::kCopied);
+    QTest::keyClick(&window, Qt::Key_U);  // frames 0 and 1 have one tip only: 2 is next
+    QCOMPARE(session.currentFrameIndex(), 2);
+    clickAt(view, view->imageToWidget(QPointF(400, 260)));
+    QTest::keyClick(&window, Qt::Key_A);
+    QCOMPARE(session.currentFrameIndex(), 1);
+    QTest::keyClick(&window, Qt::Key_I);  // replaces the copy by the interpolation of frames 0 and 2
+    QCOMPARE(saved().frames.at(1)[0].placement, LabelPlacement::kInterpolated);
+    QVERIFY(std::abs(saved().frames.at(1)[0].x - (x + 11 + 400) / 2) < 0.5);
+
+    // Reopening the sequence loads what was autosaved.
+    Session again;
+    MainWindow second(&again, false);
+    QVERIFY(second.openSequence(seq));
+    QCOMPARE(again.labels().labels().frames, saved().frames);
+  }
+
+  void labelsOfAnotherSequenceAreNotOverwritten() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 3);
+    const QString file = seq + "/fingertip_labels.json";
+    QFile bad(file);
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write(R"({"format": "hoi-labels/1", "sequence": "other", "image_size": [640, 480], "frames": []})");
+    bad.close();
+    const QByteArray before = [&] { QFile f(file); f.open(QIODevice::ReadOnly); return f.readAll(); }();
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    QVERIFY(window.openSequence(seq));
+    QVERIFY(window.lastError().contains("other"));
+    window.setLabelingMode(true);
+    auto* view = window.findChild<ImageView*>("color_view");
+    clickAt(view, view->imageToWidget(QPointF(100, 100)));
+    QCOMPARE(session.labels().labels().frames.size(), size_t(1));  // labelled in memory
+    QFile after(file);
+    QVERIFY(after.open(QIODevice::ReadOnly));
+    QCOMPARE(after.readAll(), before);  // the other sequence's file is untouched
+  }
+
+  void evaluationPanelShowsTheTablesOfTheLoadedResults() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "movebox", 8);
+    QVERIFY(!seq.isEmpty());
+    const GroundTruth truth = readGroundTruth((seq + "/ground_truth.json").toStdString());
+    // Two fake runs: tips 3 px and 9 px right of the ground truth.
+    QStringList files;
+    for (const auto& [mode, shift] : {std::pair<std::string, double>{"bl", 9.0}, {"full", 3.0}}) {
+      std::vector<FrameResult> frames;
+      for (const auto& f : truth.frames) {
+        FrameResult r;
+        r.index = f.index;
+        for (int t = 0; t < kFingerCount; ++t) {
+          r.tips_m[t] = f.tips_m[t];
+          r.tips_px[t] = f.tips_px[t] + Eigen::Vector2d(shift, 0);
+        }
+        frames.push_back(r);
+      }
+      const QString path = dir.filePath(QString::fromStdString(mode) + ".json");
+      writeResults(path.toStdString(), "movebox", mode, "test", nlohmann::json::object(), frames);
+      files << path;
+    }
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1400, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(seq));
+    for (const QString& f : files) QVERIFY(window.loadResults(f));
+    auto* table = window.findChild<QTableWidget*>("evaluation_table");
+    QVERIFY(table);
+    auto* reference = window.findChild<QComboBox*>("evaluation_reference");
+    reference->setCurrentIndex(1);  // ground truth
+    QCOMPARE(table->rowCount(), 2);
+    QCOMPARE(table->item(0, 0)->text(), QString("bl"));
+    QCOMPARE(table->item(0, 1)->text(), QString("9.00"));
+    QCOMPARE(table->item(1, 1)->text(), QString("3.00"));
+    // Against labels: one label 4 px above full's thumb on frame 2.
+    reference->setCurrentIndex(0);
+    QCOMPARE(table->rowCount(), 0);  // nothing labelled yet
+    QVERIFY(session.setCurrentFrame(2));
+    window.setLabelingMode(true);
+    auto* view = window.findChild<ImageView*>("color_view");
+    const Eigen::Vector2d full_thumb = truth.frames[2].tips_px[0] + Eigen::Vector2d(3, -4);
+    clickAt(view, view->imageToWidget(QPointF(full_thumb.x(), full_thumb.y())));
+    QCOMPARE(table->rowCount(), 2);
+    QCOMPARE(table->item(1, 1)->text(), QString("4.00"));
+    QCOMPARE(window.evaluationPanel()->metrics()[0].tips, 1);
+    // Results markers are drawn in the colour view: 5 per mode, plus ground truth and the label.
+    QCOMPARE(static_cast<int>(view->markers().size()), 5 * 2 + 5 + 1);
+    QVERIFY(window.saveScreenshot(dir.filePath("evaluation.png")));
+    QVERIFY(!window.loadResults(dir.filePath("missing.json")));
+    QVERIFY(window.lastError().contains("missing.json"));
   }
 };
 

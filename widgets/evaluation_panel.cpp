@@ -1,0 +1,118 @@
+#include "widgets/evaluation_panel.h"
+
+#include <QComboBox>
+#include <QFileDialog>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "eval/metric_plots.h"
+#include "widgets/image_conversion.h"
+#include "widgets/session.h"
+
+namespace hoi {
+
+namespace {
+constexpr double kContactEpsM = 0.004;  // the same default as `hoi eval --contact-eps`
+}
+
+EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(parent), session_(session) {
+  auto* layout = new QVBoxLayout(this);
+  reference_ = new QComboBox(this);
+  reference_->setObjectName("evaluation_reference");
+  reference_->addItem(tr("against labels"));
+  reference_->addItem(tr("against ground truth"));
+  layout->addWidget(reference_);
+  table_ = new QTableWidget(0, 5, this);
+  table_->setObjectName("evaluation_table");
+  table_->setHorizontalHeaderLabels({tr("mode"), tr("px error"), tr("tip mm"), tr("PCK AUC"), tr("implausible")});
+  table_->verticalHeader()->setVisible(false);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->setMaximumHeight(140);
+  layout->addWidget(table_);
+  chart_ = new QLabel(this);
+  chart_->setObjectName("evaluation_chart");
+  chart_->setMinimumSize(320, 200);
+  chart_->setAlignment(Qt::AlignCenter);
+  layout->addWidget(chart_, 1);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  auto* export_button = new QPushButton(tr("Export plots (PNG, SVG, CSV)..."), this);
+  layout->addWidget(export_button);
+  connect(export_button, &QPushButton::clicked, this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Folder for the plots"));
+    if (folder.isEmpty()) return;
+    try {
+      exportPlots(folder);
+    } catch (const InputError& e) {
+      emit errorOccurred(QString::fromStdString(e.what()));
+    }
+  });
+  connect(reference_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { refresh(); });
+  connect(session_, &Session::labelsChanged, this, &EvaluationPanel::refresh);
+  connect(session_, &Session::resultsChanged, this, &EvaluationPanel::refresh);
+  connect(session_, &Session::sequenceOpened, this, &EvaluationPanel::refresh);
+}
+
+void EvaluationPanel::refresh() {
+  metrics_.clear();
+  table_->setRowCount(0);
+  chart_->clear();
+  const bool have_labels = !session_->labels().labels().frames.empty();
+  const bool use_labels = reference_->currentIndex() == 0;
+  if (session_->results().empty()) {
+    status_->setText(tr("Load results (File > Load results) to evaluate them."));
+    return;
+  }
+  TipReference reference;
+  const GroundTruth* truth = session_->groundTruth();
+  if (use_labels && have_labels) {
+    reference = referenceFromLabels(session_->labels().labels(), "labels", truth);
+  } else if (!use_labels && truth) {
+    reference = referenceFromGroundTruth(*truth);
+  } else {
+    status_->setText(use_labels ? tr("No labelled frame yet: label fingertips in the colour view (Labels > Labelling mode).")
+                                : tr("This sequence has no ground truth."));
+    return;
+  }
+  reference_name_ = QString::fromStdString(reference.name);
+  QStringList problems;
+  for (const auto& results : session_->results()) {
+    try {
+      metrics_.push_back(evaluateResults(results, reference, kContactEpsM));
+    } catch (const InputError& e) {
+      problems << QString::fromStdString(e.what());
+    }
+  }
+  table_->setRowCount(static_cast<int>(metrics_.size()));
+  for (size_t k = 0; k < metrics_.size(); ++k) {
+    const ModeMetrics& m = metrics_[k];
+    const auto cell = [&](int column, const QString& text) {
+      table_->setItem(static_cast<int>(k), column, new QTableWidgetItem(text));
+    };
+    cell(0, QString::fromStdString(m.mode));
+    cell(1, QString::number(m.mean_px_error, 'f', 2));
+    cell(2, m.mean_tip_error_mm ? QString::number(*m.mean_tip_error_mm, 'f', 2) : tr("n/a"));
+    cell(3, QString::number(m.pck_auc, 'f', 3));
+    cell(4, m.implausible_ratio ? QString::number(100.0 * *m.implausible_ratio, 'f', 1) + "%" : tr("n/a"));
+  }
+  if (!metrics_.empty()) {
+    const cv::Mat chart = renderChart(pckChart(metrics_, reference.name), 640, 400);
+    chart_->setPixmap(QPixmap::fromImage(qimageFromBgr(chart)).scaled(chart_->size(), Qt::KeepAspectRatio,
+                                                                       Qt::SmoothTransformation));
+  }
+  const int frames = metrics_.empty() ? 0 : metrics_.front().frames;
+  status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2").arg(frames).arg(reference_name_)
+                                      : problems.join("\n"));
+}
+
+void EvaluationPanel::exportPlots(const QString& folder) const {
+  if (metrics_.empty()) throw InputError(folder.toStdString(), "nothing to plot", "load results and labels first");
+  writeEvaluationPlots(metrics_, reference_name_.toStdString(), folder.toStdString());
+}
+
+}  // namespace hoi

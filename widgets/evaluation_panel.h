@@ -1,0 +1,42 @@
+#pragma once
+// The evaluation panel: the paper's Table 1 (pixel error per mode), Table 2 (implausible ratio) and
+// the PCK curve (Fig. 5) for the Session's results, against its labels or its ground truth. Updated
+// whenever labels or results change; the numbers come from core/eval, as in `hoi eval`.
+#include <QWidget>
+#include <vector>
+
+#include "eval/metrics.h"
+
+class QComboBox;
+class QLabel;
+class QTableWidget;
+
+namespace hoi {
+
+class Session;
+
+class EvaluationPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit EvaluationPanel(Session* session, QWidget* parent = nullptr);
+
+  void refresh();
+  const std::vector<ModeMetrics>& metrics() const { return metrics_; }
+  QString referenceName() const { return reference_name_; }
+  // Writes pck.{png,svg,csv} and per_frame_error.{png,svg,csv}; throws InputError.
+  void exportPlots(const QString& folder) const;
+
+ signals:
+  void errorOccurred(const QString& message);
+
+ private:
+  Session* session_;
+  QComboBox* reference_ = nullptr;
+  QTableWidget* table_ = nullptr;
+  QLabel* chart_ = nullptr;
+  QLabel* status_ = nullptr;
+  std::vector<ModeMetrics> metrics_;
+  QString reference_name_;
+};
+
+}  // namespace hoi
