@@ -58,35 +58,32 @@ void LabelEditor::place(int frame, int tip, double x, double y) {
   commit({frame}, std::move(edited));
 }
 
-void LabelEditor::nudge(int frame, int tip, double dx, double dy) {
+template <class Change>
+void LabelEditor::editLabelledTip(int frame, int tip, Change&& change) {
   requireTip(tip);
   const FrameLabels* f = labels_.frame(frame);
-  if (!f || !(*f)[tip].labelled()) return;
+  if (!f || !(*f)[tip].labelled()) return;  // nothing to edit: no step
   FingertipLabels edited = labels_;
-  FingertipLabel& l = edited.frames[frame][tip];
-  l.x = std::clamp(l.x + dx, -0.5, labels_.image_width - 0.5);
-  l.y = std::clamp(l.y + dy, -0.5, labels_.image_height - 0.5);
-  l.placement = LabelPlacement::kByHand;
+  change(edited.frames[frame][tip]);
   commit({frame}, std::move(edited));
+}
+
+void LabelEditor::nudge(int frame, int tip, double dx, double dy) {
+  editLabelledTip(frame, tip, [&](FingertipLabel& l) {
+    l.x = std::clamp(l.x + dx, -0.5, labels_.image_width - 0.5);
+    l.y = std::clamp(l.y + dy, -0.5, labels_.image_height - 0.5);
+    l.placement = LabelPlacement::kByHand;
+  });
 }
 
 void LabelEditor::toggleOccluded(int frame, int tip) {
-  requireTip(tip);
-  const FrameLabels* f = labels_.frame(frame);
-  if (!f || !(*f)[tip].labelled()) return;
-  FingertipLabels edited = labels_;
-  FingertipLabel& l = edited.frames[frame][tip];
-  l.visibility = l.visibility == kLabelledVisible ? kLabelledOccluded : kLabelledVisible;
-  commit({frame}, std::move(edited));
+  editLabelledTip(frame, tip, [](FingertipLabel& l) {
+    l.visibility = l.visibility == kLabelledVisible ? kLabelledOccluded : kLabelledVisible;
+  });
 }
 
 void LabelEditor::remove(int frame, int tip) {
-  requireTip(tip);
-  const FrameLabels* f = labels_.frame(frame);
-  if (!f || !(*f)[tip].labelled()) return;
-  FingertipLabels edited = labels_;
-  edited.frames[frame][tip] = FingertipLabel{};
-  commit({frame}, std::move(edited));
+  editLabelledTip(frame, tip, [](FingertipLabel& l) { l = FingertipLabel{}; });
 }
 
 bool LabelEditor::copyFrame(int from_frame, int to_frame) {

@@ -62,6 +62,9 @@ class LabelEditor {
   void commit(const std::vector<int>& touched, FingertipLabels edited);
   void autosave();
   void requireTip(int tip) const;
+  // Applies `change` to a copy of a labelled tip and commits it; no-op on an unlabelled tip.
+  template <class Change>
+  void editLabelledTip(int frame, int tip, Change&& change);
 
   FingertipLabels labels_;
   std::filesystem::path autosave_path_;
