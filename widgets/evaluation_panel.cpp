@@ -5,6 +5,7 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -33,11 +34,18 @@ EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(pa
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->setMaximumHeight(140);
   layout->addWidget(table_);
-  chart_ = new QLabel(this);
+  auto* charts = new QTabWidget(this);
+  chart_ = new QLabel(charts);
   chart_->setObjectName("evaluation_chart");
-  chart_->setMinimumSize(320, 200);
-  chart_->setAlignment(Qt::AlignCenter);
-  layout->addWidget(chart_, 1);
+  per_frame_chart_ = new QLabel(charts);
+  per_frame_chart_->setObjectName("evaluation_per_frame_chart");
+  for (QLabel* label : {chart_, per_frame_chart_}) {
+    label->setMinimumSize(320, 200);
+    label->setAlignment(Qt::AlignCenter);
+  }
+  charts->addTab(chart_, tr("PCK"));
+  charts->addTab(per_frame_chart_, tr("error per frame"));
+  layout->addWidget(charts, 1);
   status_ = new QLabel(this);
   status_->setWordWrap(true);
   layout->addWidget(status_);
@@ -62,6 +70,7 @@ void EvaluationPanel::refresh() {
   metrics_.clear();
   table_->setRowCount(0);
   chart_->clear();
+  per_frame_chart_->clear();
   const bool have_labels = !session_->labels().labels().frames.empty();
   const bool use_labels = reference_->currentIndex() == 0;
   if (session_->results().empty()) {
@@ -101,9 +110,12 @@ void EvaluationPanel::refresh() {
     cell(4, m.implausible_ratio ? QString::number(100.0 * *m.implausible_ratio, 'f', 1) + "%" : tr("n/a"));
   }
   if (!metrics_.empty()) {
-    const cv::Mat chart = renderChart(pckChart(metrics_, reference.name), 640, 400);
-    chart_->setPixmap(QPixmap::fromImage(qimageFromBgr(chart)).scaled(chart_->size(), Qt::KeepAspectRatio,
-                                                                       Qt::SmoothTransformation));
+    const auto show = [](QLabel* label, const LineChart& chart) {
+      label->setPixmap(QPixmap::fromImage(qimageFromBgr(renderChart(chart, 640, 400)))
+                           .scaled(label->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
+    };
+    show(chart_, pckChart(metrics_, reference.name));
+    show(per_frame_chart_, perFrameErrorChart(metrics_, reference.name));
   }
   const int frames = metrics_.empty() ? 0 : metrics_.front().frames;
   status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2").arg(frames).arg(reference_name_)

@@ -10,6 +10,7 @@
 class QComboBox;
 class QLabel;
 class QTableWidget;
+class QTabWidget;
 
 namespace hoi {
 
@@ -33,7 +34,8 @@ class EvaluationPanel : public QWidget {
   Session* session_;
   QComboBox* reference_ = nullptr;
   QTableWidget* table_ = nullptr;
-  QLabel* chart_ = nullptr;
+  QLabel* chart_ = nullptr;            // PCK (Fig. 5)
+  QLabel* per_frame_chart_ = nullptr;  // pixel error per frame
   QLabel* status_ = nullptr;
   std::vector<ModeMetrics> metrics_;
   QString reference_name_;

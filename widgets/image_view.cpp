@@ -117,6 +117,10 @@ bool ImageView::zoomToMarkers(double margin_px) {
   return true;
 }
 
+bool ImageView::insideImage(const QPointF& pixel) const {
+  return pixel.x() >= -0.5 && pixel.y() >= -0.5 && pixel.x() <= image_.width() - 0.5 && pixel.y() <= image_.height() - 0.5;
+}
+
 int ImageView::markerAt(const QPointF& widget) const {
   int best = -1;
   double best_distance = kGrabRadius;
@@ -149,7 +153,8 @@ void ImageView::mousePressEvent(QMouseEvent* event) {
   press_position_ = event->localPos();
   dragging_ = false;
   dragged_marker_ = markerAt(event->localPos());
-  if (dragged_marker_ < 0) emit pixelClicked(widgetToImage(event->localPos()));
+  if (dragged_marker_ < 0 && insideImage(widgetToImage(event->localPos())))
+    emit pixelClicked(widgetToImage(event->localPos()));
 }
 
 void ImageView::mouseMoveEvent(QMouseEvent* event) {
@@ -174,8 +179,11 @@ void ImageView::mouseReleaseEvent(QMouseEvent* event) {
   if (event->button() == Qt::LeftButton && dragged_marker_ >= 0) {
     const int id = markers_[dragged_marker_].id;
     dragged_marker_ = -1;
-    if (dragging_)
-      emit markerMoved(id, widgetToImage(event->localPos()));
+    if (dragging_) {
+      const QPointF to = widgetToImage(event->localPos());
+      emit markerMoved(id, QPointF(std::clamp(to.x(), -0.5, image_.width() - 0.5),
+                                   std::clamp(to.y(), -0.5, image_.height() - 0.5)));
+    }
     else
       emit pixelClicked(widgetToImage(press_position_));  // a click on a marker is a click
     dragging_ = false;

@@ -70,7 +70,8 @@ class ImageView : public QWidget {
 
  private:
   QRectF fittedRect() const;  // image rectangle at zoom 1
-  int markerAt(const QPointF& widget) const;  // index into markers_ of a draggable marker, -1 if none
+  int markerAt(const QPointF& widget) const;
+  bool insideImage(const QPointF& pixel) const;  // clicks outside the image are not reported  // index into markers_ of a draggable marker, -1 if none
 
   QString caption_;
   QImage image_;

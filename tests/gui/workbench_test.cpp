@@ -304,6 +304,13 @@ class WorkbenchTest : public QObject {
     QCOMPARE(saved().frames.at(1)[0].placement, LabelPlacement::kInterpolated);
     QVERIFY(std::abs(saved().frames.at(1)[0].x - (x + 11 + 400) / 2) < 0.5);
 
+    // A click beside the image (zoomed out, so that it is inside the widget) places nothing.
+    const auto before = session.labels().labels().frames;
+    view->setZoom(2.0, QPointF(5, 5));
+    clickAt(view, view->imageToWidget(QPointF(-3, -3)));
+    QCOMPARE(session.labels().labels().frames, before);
+    QVERIFY(window.lastError().isEmpty());
+
     // Reopening the sequence loads what was autosaved.
     Session again;
     MainWindow second(&again, false);
