@@ -17,6 +17,7 @@ void ObjectDynamicsOptions::validate() const {
   check(activation_motion_m, 0.0, 1.0, "dynamics.activation_motion_m");
   check(activation_rotation_rad, 0.0, 7.0, "dynamics.activation_rotation_rad");
   check(activation_window_frames, 1, 10000, "dynamics.activation_window_frames");
+  check(support_tolerance_m, 0.0, 1.0, "dynamics.support_tolerance_m");
 }
 void ContactOptimizerOptions::validate() const {
   check(friction_mu, 0.0, 5.0, "optimizer.friction_mu");

@@ -12,12 +12,19 @@ struct ObjectDynamicsOptions {
   double object_mass_kg = 0.2;  // paper: m_o = 0.2 kg
   double gravity_m_s2 = 9.81;   // along +y of the camera (y down; the camera looks horizontally)
   // The contacts must explain gravity only while the hand carries the object. The paper does not
-  // model the table an object rests on; we switch the physics on for frames where the object has
-  // moved at least activation_motion_m (or activation_rotation_rad) within the last
-  // activation_window_frames, i.e. where it is being carried rather than resting.
+  // model the table an object rests on; we switch the physics on for frames where
+  // - the object is off its support: its lowest point (along gravity) is more than
+  //   support_tolerance_m above where it was in the first frame (sequences start with the object
+  //   resting, as the paper's do while the object is scanned); 0 disables this test; or
+  // - the object moves: the mean centre of mass of the newer half of the last
+  //   activation_window_frames differs by activation_motion_m from that of the older half (the
+  //   means keep the tracker's pose noise from switching the physics on), or the object turned
+  //   activation_rotation_rad across the window.
+  // activation_motion_m = 0 keeps the physics on in every frame.
   double activation_motion_m = 0.003;
   double activation_rotation_rad = 0.035;
   int activation_window_frames = 8;
+  double support_tolerance_m = 0.005;
   void validate() const;
 };
 

@@ -52,7 +52,13 @@ void PerturbedGroundTruth::next(const GroundTruthFrame& truth, HandPose* theta, 
   Eigen::Isometry3d w;
   w.matrix() = truth.object_pose;
   const Eigen::Vector3d dr(gauss(rng_), gauss(rng_), gauss(rng_)), dt(gauss(rng_), gauss(rng_), gauss(rng_));
-  *object_pose = rigidFromAxisAngle(o.object_rotation_noise_rad * dr, o.object_noise_m * dt) * w;
+  // Rotation noise about the object's own origin (not the camera's: that would add lever-arm
+  // translation noise of rotation x distance to the camera), translation noise separately.
+  const Eigen::Isometry3d rotation_noise = rigidFromAxisAngle(o.object_rotation_noise_rad * dr, Eigen::Vector3d::Zero());
+  Eigen::Isometry3d perturbed = w;
+  perturbed.linear() = rotation_noise.linear() * w.linear();
+  perturbed.translation() = w.translation() + o.object_noise_m * dt;
+  *object_pose = perturbed;
 }
 
 }  // namespace hoi

@@ -1,6 +1,8 @@
 #include "pipeline/physics_refiner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
@@ -40,19 +42,31 @@ PhysicsRefiner::PhysicsRefiner(const HandModel& hand, const ObjectShape& object,
   mass_ = hollowMassProperties(object.mesh().vertices, options_.dynamics.object_mass_kg);
 }
 
+double PhysicsRefiner::lowestPointAlongGravity(const Eigen::Isometry3d& W) const {
+  double lowest = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v : object_.mesh().vertices) lowest = std::max(lowest, (W * v).y());  // gravity along +y
+  return lowest;
+}
+
 bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
   const auto& o = options_.dynamics;
   if (o.activation_motion_m <= 0.0) return true;
-  for (const auto& earlier : activation_window_) {
-    if ((W * mass_.centre_of_mass - earlier * mass_.centre_of_mass).norm() >= o.activation_motion_m) return true;
-    if (rotationAngleBetween(W, earlier) >= o.activation_rotation_rad) return true;
-  }
-  return false;
+  if (o.support_tolerance_m > 0.0 && support_level_ && lowestPointAlongGravity(W) < *support_level_ - o.support_tolerance_m)
+    return true;  // lifted off its support: only the hand holds it
+  const size_t n = activation_window_.size();
+  if (n < 2) return false;
+  const size_t half = n / 2;
+  Eigen::Vector3d older = Eigen::Vector3d::Zero(), newer = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < half; ++k) older += activation_window_[k] * mass_.centre_of_mass / double(half);
+  for (size_t k = n - half; k < n; ++k) newer += activation_window_[k] * mass_.centre_of_mass / double(half);
+  if ((newer - older).norm() >= o.activation_motion_m) return true;
+  return rotationAngleBetween(W, activation_window_.front()) >= o.activation_rotation_rad;
 }
 
 void PhysicsRefiner::reset() {
   previous_poses_.clear();
   activation_window_.clear();
+  support_level_.reset();
   previous_final_tips_.reset();
 }
 
@@ -68,10 +82,11 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   const PosedHand posed_kin = hand_.pose(theta_kin);  // throws on NaN theta
   const auto candidates = computeContactStatus(hand_, posed_kin, object_, W, options_.contact);
   HandPose theta = theta_kin;
-  result.object_carried = objectIsCarried(W);
-  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline && result.object_carried;
+  if (!support_level_) support_level_ = lowestPointAlongGravity(W);
   activation_window_.push_back(W);
   while (static_cast<int>(activation_window_.size()) > options_.dynamics.activation_window_frames) activation_window_.pop_front();
+  result.object_carried = objectIsCarried(W);
+  result.physics_active = physics_active && mode_ != RefinementMode::kBaseline && result.object_carried;
   for (int f = 0; f < kFingerCount; ++f) result.tips[f].candidate = candidates[f];
 
   if (result.physics_active) {
@@ -100,8 +115,12 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
                                 tip.confidence.confidence, mode_ == RefinementMode::kFull, options_.slide);
         target_tip = tip.slide.tip;
       }
-      // The tip point T is the sphere point nearest the object: centre = T + r (outward normal).
-      targets[f] = target_tip - radius * candidates[f].push_normal;
+      // Tips beyond the optimiser's reach keep their kinematic pose (no IK target): a target there
+      // would only re-project the tip and let it walk with the sampling of Eq. 3.
+      if (candidates[f].distance_m > options_.optimizer.max_candidate_distance_m) continue;
+      // IK moves the sphere; T (the sphere point nearest the object, Eq. 3) moves with its centre, so
+      // the centre's target is its kinematic position displaced by T^(s) - T.
+      targets[f] = posed_kin.centres[sphere] + (target_tip - candidates[f].tip_point);
     }
     const TipIkResult ik = solveTipIk(hand_, theta_kin, theta_kin, targets, options_.ik);
     theta = ik.theta;

@@ -35,10 +35,14 @@ class PhysicsRefiner {
   RefinementMode mode_;
   double dt_s_;
   RgbdCameraRig cameras_;
+  // The activation rule of ObjectDynamicsOptions for the current pose (the last of activation_window_).
   bool objectIsCarried(const Eigen::Isometry3d& object_pose) const;
+  // Height of the object's lowest point along gravity, as the coordinate along +y (larger is lower).
+  double lowestPointAlongGravity(const Eigen::Isometry3d& object_pose) const;
 
   std::deque<Eigen::Isometry3d> previous_poses_;  // W^{t-1} at the back
-  std::deque<Eigen::Isometry3d> activation_window_;
+  std::deque<Eigen::Isometry3d> activation_window_;  // the newest pose at the back
+  std::optional<double> support_level_;             // lowestPointAlongGravity of the first frame
   std::optional<std::array<Eigen::Vector3d, kFingerCount>> previous_final_tips_;
 };
 

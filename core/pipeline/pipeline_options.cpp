@@ -49,6 +49,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
               "... or turned this much (rad)");
   r.addInt("dynamics.activation_window_frames", &o.dynamics.activation_window_frames, 1, 10000,
            "window of the activation rule (frames)");
+  r.addDouble("dynamics.support_tolerance_m", &o.dynamics.support_tolerance_m, 0.0, 1.0,
+              "physics on while the object's lowest point is this far above its first-frame level (m); 0: off");
   r.addDouble("optimizer.friction_mu", &o.optimizer.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
   r.addDouble("optimizer.weight_force", &o.optimizer.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
   r.addDouble("optimizer.weight_torque", &o.optimizer.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");

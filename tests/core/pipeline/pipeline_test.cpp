@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "io/error.h"
 #include "pipeline/perturbed_ground_truth.h"
@@ -95,6 +96,74 @@ TEST(PerturbedGroundTruth, SeededAndDriftsOccludedFingers) {
   GroundTruthFrame no_theta = frame;
   no_theta.has_theta = false;
   EXPECT_THROW(a.next(no_theta, &ta, &wa), InputError);
+}
+
+}  // namespace
+}  // namespace hoi
+
+namespace hoi {
+namespace {
+
+TEST(PerturbedGroundTruth, ObjectNoiseTurnsAboutTheObjectNotTheCamera) {
+  const Scenario s = buildScenario("movebox", 5);
+  GroundTruthFrame frame;
+  frame.has_theta = true;
+  frame.theta = s.frames[0].theta;
+  frame.object_pose = s.frames[0].object_pose.matrix();
+  PerturbationOptions options;
+  options.object_noise_m = 0.0;
+  options.object_rotation_noise_rad = 0.05;
+  PerturbedGroundTruth perturbed(s.hand, options);
+  HandPose theta;
+  Eigen::Isometry3d pose;
+  perturbed.next(frame, &theta, &pose);
+  // The object sits about half a metre from the camera: a rotation about the camera would move it
+  // by centimetres. About its own origin, the translation stays.
+  EXPECT_LT((pose.translation() - s.frames[0].object_pose.translation()).norm(), 1e-12);
+  EXPECT_GT(Eigen::AngleAxisd(pose.linear() * s.frames[0].object_pose.linear().transpose()).angle(), 1e-3);
+}
+
+// Where the object rests on its support it needs no hand (physics off) even under pose noise;
+// lifted and held still in the air it does (physics on).
+TEST(PhysicsRefiner, ActivationFollowsSupportAndMotionNotPoseNoise) {
+  const Scenario s = buildScenario("movebox", 5);
+  PipelineOptions options;
+  PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, sr300CameraRig());
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.0008);
+  const Eigen::Isometry3d rest = s.frames[0].object_pose;
+  const HandPose open = s.frames[0].theta;
+  int carried_at_rest = 0;
+  for (int k = 0; k < 60; ++k) {
+    Eigen::Isometry3d W = rest;
+    W.translation() += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    carried_at_rest += refiner.process(k, open, W, cv::Mat()).object_carried;
+  }
+  EXPECT_LE(carried_at_rest, 1) << "0.8 mm pose noise switched the physics on";
+  Eigen::Isometry3d lifted = rest;
+  lifted.translation().y() -= 0.02;  // 2 cm up (gravity is +y)
+  int carried_in_air = 0;
+  for (int k = 60; k < 80; ++k) carried_in_air += refiner.process(k, open, lifted, cv::Mat()).object_carried;
+  EXPECT_EQ(carried_in_air, 20);
+}
+
+// A finger the optimiser cannot reach (beyond max_candidate_distance_m) keeps its kinematic joints.
+TEST(PhysicsRefiner, FarFingersKeepTheirKinematicPose) {
+  const Scenario s = buildScenario("movebox");
+  PipelineOptions options;
+  options.dynamics.activation_motion_m = 0.0;  // physics on in every frame
+  PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, sr300CameraRig());
+  int far_checked = 0;
+  for (const auto& f : s.frames) {
+    const FrameResult r = refiner.process(f.index, f.theta, f.object_pose, cv::Mat());
+    for (int t = 0; t < kFingerCount; ++t) {
+      if (r.tips[t].candidate.distance_m <= options.optimizer.max_candidate_distance_m) continue;
+      const int d = fingerDofBase(t);
+      for (int k = 0; k < 4; ++k) ASSERT_NEAR(r.theta[d + k], r.theta_kinematic[d + k], 1e-9) << "frame " << f.index;
+      ++far_checked;
+    }
+  }
+  EXPECT_GT(far_checked, 100);
 }
 
 }  // namespace
