@@ -83,6 +83,8 @@ void EvaluationPanel::refresh() {
     reference = referenceFromLabels(session_->labels().labels(), "labels", truth);
   } else if (!use_labels && truth) {
     reference = referenceFromGroundTruth(*truth);
+  } else if (use_labels && truth) {
+    reference = referenceFromGroundTruth(*truth);  // nothing labelled yet: the ground truth stands in
   } else {
     status_->setText(use_labels ? tr("No labelled frame yet: label fingertips in the colour view (Labels > Labelling mode).")
                                 : tr("This sequence has no ground truth."));

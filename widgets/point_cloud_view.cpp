@@ -20,6 +20,11 @@
 #include <vtkSphereSource.h>
 #include <vtkTransform.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkBillboardTextActor3D.h>
+#include <vtkCellData.h>
+#include <vtkRendererCollection.h>
+#include <QEvent>
+#include <QMouseEvent>
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +48,18 @@ struct PointCloudView::Impl {
   vtkNew<vtkPolyData> tips;
   vtkNew<vtkGlyph3D> tip_glyphs;
   vtkNew<vtkActor> tip_actor;
+  // Physics overlay: lines (cones, forces, distances, dynamics) with per-cell colours, and labels.
+  vtkNew<vtkPolyData> physics_lines;
+  vtkNew<vtkActor> physics_actor;
+  vtkNew<vtkPolyData> physics_points;  // arrow heads and the centre of mass
+  vtkNew<vtkGlyph3D> physics_glyphs;
+  vtkNew<vtkActor> physics_points_actor;
+  std::array<vtkNew<vtkBillboardTextActor3D>, 5> labels;
+  PhysicsOverlay overlay;
+  PhysicsLayers layers;
+  double force_scale_m_per_n = 0.02;
+  QPoint press_position;
+  void rebuildPhysics();
 };
 
 namespace {
@@ -80,6 +97,112 @@ void fillPolyData(vtkPolyData* out, const TriangleMesh& mesh, const std::vector<
 const double kFingerColours[5][3] = {{0.95, 0.30, 0.30}, {0.95, 0.75, 0.20}, {0.35, 0.85, 0.35},
                                      {0.30, 0.65, 0.95}, {0.75, 0.40, 0.95}};
 }  // namespace
+
+namespace {
+
+struct LineBuilder {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkUnsignedCharArray> colours;
+  LineBuilder() {
+    colours->SetNumberOfComponents(4);
+    colours->SetName("colour");
+  }
+  void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const std::array<double, 4>& rgba) {
+    const vtkIdType ia = points->InsertNextPoint(a.data()), ib = points->InsertNextPoint(b.data());
+    const vtkIdType ids[2] = {ia, ib};
+    lines->InsertNextCell(2, ids);
+    colours->InsertNextTuple4(255 * rgba[0], 255 * rgba[1], 255 * rgba[2], 255 * rgba[3]);
+  }
+};
+
+// Any unit vector orthogonal to n.
+Eigen::Vector3d orthogonal(const Eigen::Vector3d& n) {
+  const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return n.cross(a).normalized();
+}
+
+// Green well inside the cone, through yellow, to red on (or beyond) its boundary.
+std::array<double, 4> marginColour(double margin, double mu) {
+  const double s = std::clamp(margin / std::max(1e-6, std::atan(mu)), 0.0, 1.0);  // margin in radians
+  return {1.0 - s, 0.35 + 0.6 * s, 0.15, 1.0};
+}
+
+}  // namespace
+
+void PointCloudView::Impl::rebuildPhysics() {
+  LineBuilder lines;
+  vtkNew<vtkPoints> heads;
+  vtkNew<vtkUnsignedCharArray> head_colours;
+  head_colours->SetNumberOfComponents(3);
+  head_colours->SetName("colour");
+  const auto head = [&](const Eigen::Vector3d& at, const std::array<double, 4>& c) {
+    heads->InsertNextPoint(at.data());
+    head_colours->InsertNextTuple3(255 * c[0], 255 * c[1], 255 * c[2]);
+  };
+  const double s = force_scale_m_per_n;
+  for (auto& label : labels) label->SetVisibility(false);
+  for (const ContactOverlay& c : overlay.contacts) {
+    if (c.finger < 0 || c.finger >= 5 || !layers.fingers[c.finger]) continue;
+    const double* fc = kFingerColours[c.finger];
+    const std::array<double, 4> finger{fc[0], fc[1], fc[2], 1.0};
+    if (layers.distances) {
+      lines.add(c.tip_before, c.surface_point, {0.6, 0.6, 0.6, 1.0});    // d_i (kinematic)
+      lines.add(c.tip_after, c.surface_point, {1.0, 1.0, 1.0, 1.0});     // after the IK
+      head(c.tip_before, {0.6, 0.6, 0.6, 1.0});
+    }
+    if (!c.candidate) continue;
+    if (layers.cones && c.outward_normal.norm() > 0.5) {
+      // Four-edge cone of the forces the finger may apply: apex at p_i, axis along the outward normal
+      // (the finger's side), radius mu x height.
+      const double h = 0.015;
+      const Eigen::Vector3d n = c.outward_normal.normalized(), t1 = orthogonal(n), t2 = n.cross(t1);
+      const Eigen::Vector3d centre = c.surface_point + h * n;
+      const double r = overlay.friction_mu * h;
+      const Eigen::Vector3d rim[4] = {centre + r * t1, centre + r * t2, centre - r * t1, centre - r * t2};
+      for (int e = 0; e < 4; ++e) {
+        lines.add(c.surface_point, rim[e], finger);
+        lines.add(rim[e], rim[(e + 1) % 4], finger);
+      }
+    }
+    if (layers.forces && c.force_n.norm() > 1e-6) {
+      // The force on the object, ending at the contact point.
+      const std::array<double, 4> colour = marginColour(c.cone_margin, overlay.friction_mu);
+      lines.add(c.surface_point - s * c.force_n, c.surface_point, colour);
+      head(c.surface_point, colour);
+    }
+    if (layers.labels) {
+      auto& label = labels[c.finger];
+      char text[160];
+      std::snprintf(text, sizeof text, "%s F_N %.2f N  d %.1f -> %.1f mm  C %.2f", c.slide_branch.c_str(),
+                    c.normal_force_n, 1000 * c.distance_before_m, 1000 * c.final_distance_m, c.confidence);
+      label->SetInput(text);
+      const Eigen::Vector3d at = c.surface_point + 0.02 * c.outward_normal;
+      label->SetPosition(at.x(), at.y(), at.z());
+      label->GetTextProperty()->SetColor(fc[0], fc[1], fc[2]);
+      label->SetVisibility(true);
+    }
+  }
+  if (layers.ghost)
+    for (const auto& [point, force] : overlay.ghost_forces) lines.add(point - s * force, point, {0.5, 0.5, 0.7, 1.0});
+  if (layers.dynamics && overlay.has_dynamics) {
+    const Eigen::Vector3d& c = overlay.centre_of_mass;
+    head(c, {1.0, 1.0, 1.0, 1.0});
+    lines.add(c, c + s * overlay.gravity_force_n, {0.95, 0.85, 0.2, 1.0});
+    if (overlay.residual_force_n.norm() > 1e-6) lines.add(c, c + s * overlay.residual_force_n, {0.95, 0.3, 0.9, 1.0});
+    if (overlay.residual_torque_nm.norm() > 1e-9)
+      lines.add(c, c + 10.0 * s * overlay.residual_torque_nm, {0.3, 0.9, 0.95, 1.0});  // N m -> 10x for visibility
+  }
+  physics_lines->SetPoints(lines.points);
+  physics_lines->SetLines(lines.lines);
+  physics_lines->GetCellData()->SetScalars(lines.colours);
+  physics_lines->Modified();
+  physics_actor->SetVisibility(lines.lines->GetNumberOfCells() > 0);
+  physics_points->SetPoints(heads);
+  physics_points->GetPointData()->SetScalars(head_colours);
+  physics_points->Modified();
+  physics_points_actor->SetVisibility(heads->GetNumberOfPoints() > 0);
+}
 
 PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   auto* layout = new QVBoxLayout(this);
@@ -121,6 +244,31 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
   tip_mapper->SetScalarModeToUsePointData();
   impl_->tip_actor->SetMapper(tip_mapper);
   impl_->renderer->AddActor(impl_->tip_actor);
+  vtkNew<vtkPolyDataMapper> physics_mapper;
+  physics_mapper->SetInputData(impl_->physics_lines);
+  physics_mapper->SetScalarModeToUseCellData();
+  impl_->physics_actor->SetMapper(physics_mapper);
+  impl_->physics_actor->GetProperty()->SetLineWidth(3.0);
+  impl_->physics_actor->GetProperty()->SetLighting(false);
+  impl_->renderer->AddActor(impl_->physics_actor);
+  vtkNew<vtkSphereSource> head;
+  head->SetRadius(0.0025);
+  impl_->physics_glyphs->SetSourceConnection(head->GetOutputPort());
+  impl_->physics_glyphs->SetInputData(impl_->physics_points);
+  impl_->physics_glyphs->SetColorModeToColorByScalar();
+  impl_->physics_glyphs->SetScaleModeToDataScalingOff();
+  vtkNew<vtkPolyDataMapper> heads_mapper;
+  heads_mapper->SetInputConnection(impl_->physics_glyphs->GetOutputPort());
+  heads_mapper->SetScalarModeToUsePointData();
+  impl_->physics_points_actor->SetMapper(heads_mapper);
+  impl_->renderer->AddActor(impl_->physics_points_actor);
+  for (auto& label : impl_->labels) {
+    label->GetTextProperty()->SetFontSize(13);
+    label->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
+    label->GetTextProperty()->SetBackgroundOpacity(0.6);
+    impl_->renderer->AddActor(label);
+  }
+  impl_->widget->installEventFilter(this);
   clearOverlays();
 
   impl_->caption->SetInput("3D: depth point cloud");
@@ -192,6 +340,63 @@ void PointCloudView::clearOverlays() {
   setHandSurface(TriangleMesh(), {});
   setObjectSurface(TriangleMesh(), Eigen::Isometry3d::Identity());
   setFingertips({});
+  setPhysicsOverlay(PhysicsOverlay());
+}
+
+void PointCloudView::setPhysicsOverlay(const PhysicsOverlay& overlay) {
+  impl_->overlay = overlay;
+  impl_->rebuildPhysics();
+}
+
+void PointCloudView::setPhysicsLayers(const PhysicsLayers& layers) {
+  impl_->layers = layers;
+  impl_->rebuildPhysics();
+  impl_->widget->update();
+}
+
+const PhysicsLayers& PointCloudView::physicsLayers() const { return impl_->layers; }
+
+void PointCloudView::setForceScale(double metres_per_newton) {
+  impl_->force_scale_m_per_n = metres_per_newton;
+  impl_->rebuildPhysics();
+}
+
+int PointCloudView::physicsLineCount() const { return static_cast<int>(impl_->physics_lines->GetNumberOfLines()); }
+
+int PointCloudView::pickContact(const QPoint& at) const {
+  // Project each drawn contact point and take the nearest within 20 px (VTK display y is up).
+  const double ratio = impl_->widget->devicePixelRatioF();
+  int best = -1;
+  double best_distance = 20.0;
+  for (const ContactOverlay& c : impl_->overlay.contacts) {
+    if (c.finger < 0 || c.finger >= 5 || !impl_->layers.fingers[c.finger]) continue;
+    for (const Eigen::Vector3d& p : {c.surface_point, c.tip_after}) {
+      impl_->renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+      impl_->renderer->WorldToDisplay();
+      const double* d = impl_->renderer->GetDisplayPoint();
+      const double x = d[0] / ratio, y = impl_->widget->height() - d[1] / ratio;
+      const double distance = std::hypot(x - at.x(), y - at.y());
+      if (distance < best_distance) {
+        best_distance = distance;
+        best = c.finger;
+      }
+    }
+  }
+  return best;
+}
+
+bool PointCloudView::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == impl_->widget && event->type() == QEvent::MouseButtonPress)
+    impl_->press_position = static_cast<QMouseEvent*>(event)->pos();
+  if (watched == impl_->widget && event->type() == QEvent::MouseButtonRelease) {
+    const auto* mouse = static_cast<QMouseEvent*>(event);
+    // A click (not an orbit drag) picks a contact.
+    if (mouse->button() == Qt::LeftButton && (mouse->pos() - impl_->press_position).manhattanLength() < 4) {
+      const int finger = pickContact(mouse->pos());
+      if (finger >= 0) emit contactPicked(finger);
+    }
+  }
+  return QWidget::eventFilter(watched, event);
 }
 
 void PointCloudView::resetCamera(double azimuth_deg) {
@@ -226,6 +431,19 @@ void PointCloudView::resetCamera(double azimuth_deg) {
   camera->OrthogonalizeViewUp();
   impl_->camera_placed = true;
   impl_->renderer->ResetCameraClippingRange();
+}
+
+void PointCloudView::focusOn(const Eigen::Vector3d& point, double distance_m, double azimuth_deg) {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  camera->SetViewUp(0, -1, 0);
+  camera->SetFocalPoint(point.x(), point.y(), point.z());
+  camera->SetPosition(point.x(), point.y(), point.z() - distance_m);
+  camera->Azimuth(azimuth_deg);
+  camera->Elevation(-15.0);
+  camera->OrthogonalizeViewUp();
+  impl_->camera_placed = true;
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->widget->update();
 }
 
 void PointCloudView::resetCameraOnNextCloud() { impl_->camera_placed = false; }

@@ -5,12 +5,45 @@
 #include <memory>
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "object/triangle_mesh.h"
 #include "tracking/depth_preprocessing.h"
 
 namespace hoi {
+
+// What the physics computed for one frame, as the 3D view draws it (world = depth-camera frame).
+struct ContactOverlay {
+  int finger = 0;
+  bool candidate = false;                                    // took part in Eqs. 5-11
+  Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();   // p_i
+  Eigen::Vector3d outward_normal = Eigen::Vector3d::Zero();  // -n_i
+  Eigen::Vector3d tip_before = Eigen::Vector3d::Zero();      // kinematic candidate tip T (distance d_i)
+  Eigen::Vector3d tip_after = Eigen::Vector3d::Zero();       // final tip after IK
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();         // on the object
+  double normal_force_n = 0.0;
+  double cone_margin = 0.0;                                  // > 0 inside the cone (frictionConeMargin)
+  double distance_before_m = 0.0, distance_after_m = 0.0, final_distance_m = 0.0;
+  double confidence = 0.0;
+  std::string slide_branch;
+};
+struct PhysicsOverlay {
+  std::vector<ContactOverlay> contacts;
+  double friction_mu = 0.7;
+  bool has_dynamics = false;
+  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_force_n = Eigen::Vector3d::Zero();  // m_o g
+  Eigen::Vector3d residual_force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d residual_torque_nm = Eigen::Vector3d::Zero();
+  // Optional ghost: contact points and forces of the previous frames, drawn faded.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> ghost_forces;
+};
+// Layers of the physics overlay; each can be hidden, as can each fingertip.
+struct PhysicsLayers {
+  bool cones = true, forces = true, distances = true, labels = true, dynamics = true, ghost = false;
+  std::array<bool, 5> fingers{true, true, true, true, true};
+};
 
 class PointCloudView : public QWidget {
   Q_OBJECT
@@ -26,9 +59,33 @@ class PointCloudView : public QWidget {
   // Fingertip markers, thumb..pinky, each drawn as a small sphere in its finger's colour.
   void setFingertips(const std::vector<Eigen::Vector3d>& tips);
   void clearOverlays();
+  // The physics of the shown frame: friction cones (four edges and a rim, radius mu x height), force
+  // arrows scaled by magnitude and coloured by their margin to the cone boundary (green inside, red
+  // on it), distance segments before (grey) and after (white) with their values, normal force and
+  // confidence labels, the centre of mass with gravity (yellow) and the residual force (magenta) and
+  // torque (cyan). An overlay without contacts hides the layer.
+  void setPhysicsOverlay(const PhysicsOverlay& overlay);
+  void setPhysicsLayers(const PhysicsLayers& layers);
+  const PhysicsLayers& physicsLayers() const;
+  // Metres of arrow per newton.
+  void setForceScale(double metres_per_newton);
+  // The finger whose contact is drawn nearest to widget position `at` (within 20 px), or -1.
+  int pickContact(const QPoint& at) const;
+  // Number of line cells of the physics layer (for tests).
+  int physicsLineCount() const;
+
+ signals:
+  void contactPicked(int finger);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ public:
 
   // Camera at the sensor looking along +z (y down), turned by `azimuth_deg` about the cloud.
   void resetCamera(double azimuth_deg = 20.0);
+  // Orbit centre at `point`, the camera `distance_m` from it on the sensor's side, turned by azimuth.
+  void focusOn(const Eigen::Vector3d& point, double distance_m = 0.25, double azimuth_deg = 25.0);
   // The next setCloud() places the camera on that cloud (for a newly opened sequence).
   void resetCameraOnNextCloud();
   // Renders now (instead of at the next paint event).

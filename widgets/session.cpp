@@ -17,6 +17,8 @@ void Session::openSequence(const QString& spec) {
   spec_ = spec;
   loadGroundTruth();
   results_.clear();
+  loaded_.clear();
+  inspected_mode_ = -1;
   result_frame_of_index_.clear();
   loadDefaultLabels();
   current_index_ = -1;
@@ -40,6 +42,8 @@ void Session::loadGroundTruth() {
       hand_model_ = HandModel::load(folder->folder() / ground_truth_->hand_model_file);
     if (!ground_truth_->object_mesh_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->object_mesh_file))
       object_mesh_ = loadTriangleMesh(folder->folder() / ground_truth_->object_mesh_file);
+    if (!object_mesh_.empty())
+      object_centre_of_mass_ = hollowMassProperties(object_mesh_.vertices, ground_truth_->object_mass_kg).centre_of_mass;
   } catch (const InputError& e) {
     ground_truth_.reset();
     hand_model_.reset();
@@ -107,8 +111,22 @@ void Session::afterLabelEdit() {
     emit errorOccurred(QObject::tr("Labels not saved: %1").arg(QString::fromStdString(labels_->autosaveError())));
 }
 
+void Session::setInspectedMode(int mode_index) {
+  if (mode_index < -1 || mode_index >= static_cast<int>(results_.size())) return;
+  inspected_mode_ = mode_index;
+  emit resultsChanged();
+}
+
+const FrameResult* Session::fullResultFrame(size_t mode_index, int index) const {
+  if (mode_index >= loaded_.size()) return nullptr;
+  const auto& lookup = result_frame_of_index_[mode_index];
+  const auto it = lookup.find(index);
+  return it == lookup.end() ? nullptr : &loaded_[mode_index].frames[it->second];
+}
+
 void Session::loadResults(const QString& path) {
-  ResultSummary results = readResults(path.toStdString());
+  LoadedResults loaded = readLoadedResults(path.toStdString());
+  ResultSummary results = summarizeResults(loaded);
   if (hasSequence() && !results.sequence.empty() && !info().name.empty() && results.sequence != info().name)
     throw InputError(path.toStdString(), "holds results of sequence \"" + results.sequence + "\", not \"" + info().name + "\"",
                      "load the results of this sequence");
@@ -117,12 +135,16 @@ void Session::loadResults(const QString& path) {
   for (size_t k = 0; k < results_.size(); ++k)
     if (results_[k].mode == results.mode) {
       results_[k] = std::move(results);
+      loaded_[k] = std::move(loaded);
       result_frame_of_index_[k] = std::move(by_index);
       emit resultsChanged();
       return;
     }
   results_.push_back(std::move(results));
+  loaded_.push_back(std::move(loaded));
   result_frame_of_index_.push_back(std::move(by_index));
+  // The most refined mode loaded is the one inspected in 3D.
+  inspected_mode_ = static_cast<int>(results_.size()) - 1;
   emit resultsChanged();
 }
 

@@ -57,8 +57,16 @@ class Session : public QObject {
   // Throws InputError naming the file; nothing changes then.
   void loadResults(const QString& path);
   const std::vector<ResultSummary>& results() const { return results_; }
+  // Everything the run of `mode_index` holds (contacts, forces, energies, parameters).
+  const LoadedResults& loadedResults(size_t mode_index) const { return loaded_[mode_index]; }
   // The frame of results `mode_index`, null when that run does not cover it.
   const ResultFrameSummary* resultFrame(size_t mode_index, int index) const;
+  const FrameResult* fullResultFrame(size_t mode_index, int index) const;
+  // The mode whose physics the 3D view shows (-1: none loaded).
+  int inspectedMode() const { return inspected_mode_; }
+  void setInspectedMode(int mode_index);
+  // Centre of mass of the object mesh in its own frame (Eq. 4, hollow), when a mesh is loaded.
+  const Eigen::Vector3d& objectCentreOfMass() const { return object_centre_of_mass_; }
 
   // Fingertip labels (annotations/README.md) on the colour images. Opening a sequence folder loads
   // <folder>/fingertip_labels.json when it exists, else starts empty and autosaves there after the first
@@ -108,6 +116,9 @@ class Session : public QObject {
   TriangleMesh object_mesh_;
   QString ground_truth_warning_;
   std::vector<ResultSummary> results_;
+  std::vector<LoadedResults> loaded_;
+  int inspected_mode_ = -1;
+  Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::vector<std::map<int, size_t>> result_frame_of_index_;  // per results_, frame index -> position
   std::unique_ptr<LabelEditor> labels_;
   QString labels_warning_;

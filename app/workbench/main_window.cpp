@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QDockWidget>
+#include <QTextBrowser>
 #include <QToolBar>
 #include <QApplication>
 #include <QFileDialog>
@@ -21,6 +22,7 @@
 #include "hand/hand_mesh.h"
 #include "io/error.h"
 #include "io/json_io.h"
+#include "physics/friction_cone.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
 #include "widgets/image_view.h"
@@ -61,9 +63,25 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   evaluation_dock->setWidget(evaluation_);
   addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
   evaluation_dock->hide();
+  inspector_ = new QTextBrowser(this);
+  inspector_->setObjectName("inspector");
+  auto* inspector_dock = new QDockWidget(tr("Inspector"), this);
+  inspector_dock->setObjectName("inspector_dock");
+  inspector_dock->setWidget(inspector_);
+  addDockWidget(Qt::RightDockWidgetArea, inspector_dock);
+  inspector_dock->hide();
   buildMenus();
   buildLabelMenu();
-  menuBar()->findChild<QMenu*>("view_menu")->addAction(evaluation_dock->toggleViewAction());
+  QMenu* view_menu = menuBar()->findChild<QMenu*>("view_menu");
+  view_menu->addAction(evaluation_dock->toggleViewAction());
+  view_menu->addAction(inspector_dock->toggleViewAction());
+  buildLayerMenu(view_menu);
+  connect(cloud_view_, &PointCloudView::contactPicked, this, [this](int finger) {
+    inspected_finger_ = finger;
+    findChild<QDockWidget*>("inspector_dock")->show();
+    showInspector();
+  });
+  connect(session_, &Session::resultsChanged, this, [this] { showPhysics(session_->currentFrameIndex()); });
 
   connect(session_, &Session::labelsChanged, this, &MainWindow::showMarkers2d);
   connect(session_, &Session::resultsChanged, this, &MainWindow::showMarkers2d);
@@ -123,6 +141,10 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Quit"), qApp, &QApplication::quit, QKeySequence::Quit);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName("view_menu");
+  view->addAction(tr("Focus 3D on the hand"), this, [this] {
+    focus3dOnHand();
+    cloud_view_->renderNow();
+  });
   view->addAction(tr("Reset 3D camera"), this, [this] {
     cloud_view_->resetCamera();
     cloud_view_->renderNow();
@@ -184,6 +206,144 @@ void MainWindow::buildLabelMenu() {
   tips->setEnabled(false);
 }
 
+void MainWindow::buildLayerMenu(QMenu* view) {
+  QMenu* layers = view->addMenu(tr("3D &layers"));
+  layers->setObjectName("layers_menu");
+  const auto toggle = [&](const QString& name, const QString& object_name, bool PhysicsLayers::*field) {
+    QAction* action = layers->addAction(name);
+    action->setObjectName(object_name);
+    action->setCheckable(true);
+    action->setChecked(cloud_view_->physicsLayers().*field);
+    connect(action, &QAction::toggled, this, [this, field](bool on) {
+      PhysicsLayers l = cloud_view_->physicsLayers();
+      l.*field = on;
+      cloud_view_->setPhysicsLayers(l);
+      cloud_view_->renderNow();
+    });
+  };
+  toggle(tr("Friction cones"), "layer_cones", &PhysicsLayers::cones);
+  toggle(tr("Contact forces"), "layer_forces", &PhysicsLayers::forces);
+  toggle(tr("Distances before / after"), "layer_distances", &PhysicsLayers::distances);
+  toggle(tr("Labels (F_N, d, confidence)"), "layer_labels", &PhysicsLayers::labels);
+  toggle(tr("Centre of mass, gravity, residuals"), "layer_dynamics", &PhysicsLayers::dynamics);
+  toggle(tr("Ghost of the previous frames' forces"), "layer_ghost", &PhysicsLayers::ghost);
+  layers->addSeparator();
+  for (int f = 0; f < kFingerCount; ++f) {
+    QAction* action = layers->addAction(QString::fromStdString(fingerNames()[f]));
+    action->setObjectName(QString("layer_finger_%1").arg(f));
+    action->setCheckable(true);
+    action->setChecked(true);
+    connect(action, &QAction::toggled, this, [this, f](bool on) {
+      PhysicsLayers l = cloud_view_->physicsLayers();
+      l.fingers[f] = on;
+      cloud_view_->setPhysicsLayers(l);
+      cloud_view_->renderNow();
+    });
+  }
+  QMenu* modes = view->addMenu(tr("&Inspect mode"));
+  connect(modes, &QMenu::aboutToShow, this, [this, modes] {
+    modes->clear();
+    for (size_t k = 0; k < session_->results().size(); ++k) {
+      QAction* a = modes->addAction(QString::fromStdString(session_->results()[k].mode));
+      a->setCheckable(true);
+      a->setChecked(static_cast<int>(k) == session_->inspectedMode());
+      connect(a, &QAction::triggered, this, [this, k] { session_->setInspectedMode(static_cast<int>(k)); });
+    }
+  });
+}
+
+void MainWindow::showPhysics(int index) {
+  const int mode = session_->inspectedMode();
+  const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+  if (!r) {
+    cloud_view_->setPhysicsOverlay(PhysicsOverlay());
+    showInspector();
+    return;
+  }
+  const LoadedResults& run = session_->loadedResults(static_cast<size_t>(mode));
+  PhysicsOverlay overlay;
+  overlay.friction_mu = run.friction_mu;
+  for (int f = 0; f < kFingerCount; ++f) {
+    const TipResult& t = r->tips[f];
+    ContactOverlay c;
+    c.finger = f;
+    c.candidate = r->physics_active && t.candidate.distance_m <= run.max_candidate_distance_m;
+    c.surface_point = t.candidate.surface_point;
+    c.outward_normal = -t.candidate.push_normal;
+    c.tip_before = t.candidate.tip_point;
+    c.tip_after = t.final_tip;
+    c.force_n = t.optimized.force;
+    c.normal_force_n = t.optimized.normal_force_n;
+    c.cone_margin = frictionConeMargin(t.optimized.force, t.candidate.push_normal, run.friction_mu);
+    c.distance_before_m = t.candidate.distance_m;
+    c.distance_after_m = t.optimized.distance_after_m;
+    c.final_distance_m = t.final_distance_m;
+    c.confidence = t.confidence.confidence;
+    c.slide_branch = slideBranchName(t.slide.branch);
+    overlay.contacts.push_back(c);
+  }
+  if (!session_->objectMesh().empty() && r->physics_active) {
+    const GroundTruth* truth = session_->groundTruth();
+    const double mass = truth ? truth->object_mass_kg : 0.2;
+    overlay.has_dynamics = true;
+    overlay.centre_of_mass = r->object_pose * session_->objectCentreOfMass();
+    overlay.gravity_force_n = Eigen::Vector3d(0, mass * 9.81, 0);
+    overlay.residual_force_n = r->residual_force_n;
+    overlay.residual_torque_nm = r->residual_torque_nm;
+  }
+  for (int back = 1; back <= 5; ++back)
+    if (const FrameResult* earlier = session_->fullResultFrame(static_cast<size_t>(mode), index - back))
+      for (const TipResult& t : earlier->tips)
+        if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
+  cloud_view_->setPhysicsOverlay(overlay);
+  if (const auto& hand = session_->handModel()) {
+    const HandSurfaceMesh surface = tessellateHand(*hand, hand->pose(r->theta), 1, 12);
+    cloud_view_->setHandSurface(surface.mesh, surface.normals);
+    cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(r->tips_m.begin(), r->tips_m.end()));
+  }
+  if (!session_->objectMesh().empty()) cloud_view_->setObjectSurface(session_->objectMesh(), r->object_pose);
+  showInspector();
+}
+
+QString MainWindow::inspectorText() const { return inspector_->toPlainText(); }
+
+void MainWindow::showInspector() {
+  const int index = session_->currentFrameIndex();
+  const int mode = session_->inspectedMode();
+  const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+  if (!r) {
+    inspector_->setPlainText(tr("No results for frame %1 (File > Load results).").arg(index));
+    return;
+  }
+  QString html = QString("<b>%1</b>, frame %2, physics %3<br>").arg(QString::fromStdString(session_->results()[mode].mode))
+                     .arg(index).arg(r->physics_active ? tr("on") : tr("off"));
+  html += QString("energies: force %1, torque %2, reg %3, tactile %4, smooth %5<br>")
+              .arg(r->energies.force, 0, 'g', 3).arg(r->energies.torque, 0, 'g', 3)
+              .arg(r->energies.regularization, 0, 'g', 3).arg(r->energies.tactile, 0, 'g', 3)
+              .arg(r->energies.smooth, 0, 'g', 3);
+  html += QString("residual force %1 N, torque %2 N m<br>").arg(r->residual_force_n.norm(), 0, 'f', 4)
+              .arg(r->residual_torque_nm.norm(), 0, 'f', 5);
+  html += "<table border=1 cellspacing=0 cellpadding=2><tr><th>tip</th><th>d before mm</th><th>d~ mm</th><th>final mm</th>"
+          "<th>F_N N</th><th>|F| N</th><th>cone margin</th><th>confidence</th><th>points</th><th>slide</th><th>contact</th></tr>";
+  const double mu = session_->loadedResults(static_cast<size_t>(mode)).friction_mu;
+  for (int f = 0; f < kFingerCount; ++f) {
+    if (inspected_finger_ >= 0 && f != inspected_finger_) continue;
+    const TipResult& t = r->tips[f];
+    html += QString("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td>"
+                    "<td>%10</td><td>%11</td></tr>")
+                .arg(QString::fromStdString(fingerNames()[f]))
+                .arg(1000 * t.candidate.distance_m, 0, 'f', 1).arg(1000 * t.optimized.distance_after_m, 0, 'f', 1)
+                .arg(1000 * t.final_distance_m, 0, 'f', 1).arg(t.optimized.normal_force_n, 0, 'f', 3)
+                .arg(t.optimized.force.norm(), 0, 'f', 3)
+                .arg(frictionConeMargin(t.optimized.force, t.candidate.push_normal, mu), 0, 'f', 3)
+                .arg(t.confidence.confidence, 0, 'f', 2).arg(t.confidence.supporting_points)
+                .arg(slideBranchName(t.slide.branch)).arg(t.in_contact ? tr("yes") : tr("no"));
+  }
+  html += "</table>";
+  if (inspected_finger_ >= 0) html += tr("<br>(picked in 3D; click empty space in the 3D view to show all five)");
+  inspector_->setHtml(html);
+}
+
 void MainWindow::setLabelingMode(bool on) {
   if (on && !session_->canLabel()) {
     reportError(tr("Labelling"), tr("Labels are placed on colour images: open a sequence with a colour stream first."));
@@ -208,6 +368,22 @@ void MainWindow::setLabelingMode(bool on) {
 void MainWindow::focusColourViewOnHand() {
   QApplication::processEvents();  // lay out first: the zoom depends on the view's size
   color_view_->zoomToMarkers();
+  focus3dOnHand();
+}
+
+void MainWindow::focus3dOnHand() {
+  // The fingertips of the inspected results, else of the ground truth.
+  const int index = session_->currentFrameIndex();
+  const int mode = session_->inspectedMode();
+  std::vector<Eigen::Vector3d> tips;
+  if (const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr)
+    tips.assign(r->tips_m.begin(), r->tips_m.end());
+  else if (const GroundTruthFrame* gt = session_->groundTruthFrame(index))
+    tips.assign(gt->tips_m.begin(), gt->tips_m.end());
+  if (tips.empty()) return;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& t : tips) centre += t / static_cast<double>(tips.size());
+  cloud_view_->focusOn(centre, 0.22);
 }
 
 bool MainWindow::loadResults(const QString& path) {
@@ -287,6 +463,7 @@ void MainWindow::showGroundTruth(int index) {
   const GroundTruthFrame* gt = session_->groundTruthFrame(index);
   if (!gt) {
     cloud_view_->clearOverlays();
+    showPhysics(index);
     return;
   }
   const auto& hand = session_->handModel();
@@ -300,6 +477,7 @@ void MainWindow::showGroundTruth(int index) {
   object_pose.matrix() = gt->object_pose;
   cloud_view_->setObjectSurface(session_->objectMesh(), object_pose);
   cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(gt->tips_m.begin(), gt->tips_m.end()));
+  showPhysics(index);
 }
 
 void MainWindow::showMarkers2d() {

@@ -3,6 +3,10 @@
 #include <QMainWindow>
 #include <vector>
 
+class QAction;
+class QMenu;
+class QTextBrowser;
+
 namespace hoi {
 
 class Session;
@@ -28,8 +32,12 @@ class MainWindow : public QMainWindow {
   void setLabelingMode(bool on);
   // Zooms the colour view on the fingertip markers of the current frame (after layout).
   void focusColourViewOnHand();
+  // Points the 3D camera at the fingertips of the current frame (results, else ground truth).
+  void focus3dOnHand();
   LabelingController* labeling() const { return labeling_; }
   EvaluationPanel* evaluationPanel() const { return evaluation_; }
+  PointCloudView* cloudView() const { return cloud_view_; }
+  QString inspectorText() const;
   QString lastError() const { return last_error_; }
 
  protected:
@@ -41,6 +49,9 @@ class MainWindow : public QMainWindow {
   void showFrame(int index);
   void showGroundTruth(int index);
   void showMarkers2d();
+  void showPhysics(int index);
+  void showInspector();
+  void buildLayerMenu(QMenu* view);
   void buildLabelMenu();
   void reportError(const QString& title, const QString& message);
   void chooseFolder();
@@ -54,8 +65,10 @@ class MainWindow : public QMainWindow {
   TimelineWidget* timeline_ = nullptr;
   LabelingController* labeling_ = nullptr;
   EvaluationPanel* evaluation_ = nullptr;
-  class QAction* labeling_action_ = nullptr;
-  std::vector<class QAction*> tip_actions_;
+  QAction* labeling_action_ = nullptr;
+  std::vector<QAction*> tip_actions_;
+  QTextBrowser* inspector_ = nullptr;
+  int inspected_finger_ = -1;  // picked in 3D; -1: all five
   QString last_error_;
 };
 

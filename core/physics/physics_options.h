@@ -40,7 +40,7 @@ struct ContactOptimizerOptions {
   double distance_unit_m = 0.001;  // distances enter E_tac and E_smo in millimetres
   // Tips farther than this from the surface take no part (f_i = 0, d~_i = d_i): a hand approaching
   // an object resting on a table is not pulled onto it from afar.
-  double max_candidate_distance_m = 0.025;
+  double max_candidate_distance_m = 0.05;
   int max_iterations = 15;
   void validate() const;
 };

@@ -5,6 +5,7 @@
 
 #include "io/error.h"
 #include "io/json_io.h"
+#include "physics/friction_cone.h"
 
 namespace hoi {
 namespace {
@@ -70,38 +71,139 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
   writeJsonFileAtomically(path, j);
 }
 
-ResultSummary readResults(const std::filesystem::path& path) {
+namespace {
+
+SlideBranch parseSlideBranch(const std::string& name, const std::string& where) {
+  for (SlideBranch b : {SlideBranch::kAllowed, SlideBranch::kPrevented, SlideBranch::kSmoothed})
+    if (name == slideBranchName(b)) return b;
+  throw InputError(where + ": slide_branch", "unknown branch \"" + name + "\"");
+}
+
+double number(const nlohmann::json& j, const char* key, const std::string& where) {
+  return requireNumber(j, key, where);
+}
+
+}  // namespace
+
+FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, const std::string& where_frames) {
+  FrameResult r;
+  r.index = requireInt(jf, "index", where_frames);
+  const std::string where = where_frames + " " + std::to_string(r.index);
+  r.physics_active = jf.value("physics_active", false);
+  r.object_carried = jf.value("object_carried", false);
+  const auto pose = [&](const char* key, HandPose* theta) {
+    const auto& j = requireField(jf, key, where);
+    if (!j.is_array() || j.size() != kHandDofCount) throw InputError(where + ": " + key, "must hold 28 numbers");
+    for (int k = 0; k < kHandDofCount; ++k) (*theta)[k] = j[k].get<double>();
+    if (!theta->allFinite()) throw InputError(where + ": " + key, "holds NaN or infinity");
+  };
+  pose("theta", &r.theta);
+  if (jf.contains("theta_kinematic")) pose("theta_kinematic", &r.theta_kinematic); else r.theta_kinematic = r.theta;
+  const auto& tips_m = requireField(jf, "tips_m", where);
+  const auto& tips_px = requireField(jf, "tips_px", where);
+  const auto& contacts = requireField(jf, "contacts", where);
+  if (tips_m.size() != kFingerCount || tips_px.size() != kFingerCount || contacts.size() != kFingerCount)
+    throw InputError(where, "tips_m, tips_px and contacts must hold five entries (thumb .. pinky)");
+  for (int f = 0; f < kFingerCount; ++f) {
+    r.tips_m[f] = vec3(tips_m[f], where + ": tips_m");
+    if (!tips_px[f].is_array() || tips_px[f].size() != 2) throw InputError(where + ": tips_px", "must be pairs of numbers");
+    r.tips_px[f] = Eigen::Vector2d(tips_px[f][0].get<double>(), tips_px[f][1].get<double>());
+    if (!r.tips_m[f].allFinite() || !r.tips_px[f].allFinite()) throw InputError(where, "NaN fingertips");
+    const auto& c = contacts[f];
+    const std::string cw = where + " " + fingerNames()[f];
+    TipResult& t = r.tips[f];
+    t.candidate.tip_point = vec3(requireField(c, "candidate_point_m", cw), cw + ": candidate_point_m");
+    t.candidate.surface_point = vec3(requireField(c, "surface_point_m", cw), cw + ": surface_point_m");
+    t.candidate.push_normal = -vec3(requireField(c, "normal", cw), cw + ": normal");
+    t.candidate.distance_m = c.value("kinematic_distance_m", 0.0);
+    t.optimized.distance_before_m = c.value("distance_before_m", 0.0);
+    t.optimized.distance_after_m = c.value("distance_after_m", 0.0);
+    t.optimized.force = c.contains("force_n") ? vec3(c["force_n"], cw + ": force_n") : Eigen::Vector3d::Zero();
+    t.optimized.normal_force_n = c.value("normal_force_n", 0.0);
+    if (c.contains("cone_coefficients") && c["cone_coefficients"].size() == 4)
+      for (int e = 0; e < 4; ++e) t.optimized.cone_coefficients[e] = c["cone_coefficients"][e].get<double>();
+    const Eigen::Vector3d outward = -t.candidate.push_normal;
+    if (outward.norm() > 0.5) t.optimized.cone = frictionConeBasis(t.candidate.push_normal, friction_mu);
+    t.optimized.refined_tip = t.candidate.surface_point + t.optimized.distance_after_m * outward;
+    t.confidence.confidence = c.value("confidence", 0.0);
+    t.confidence.supporting_points = c.value("supporting_points", 0);
+    t.slide.branch = parseSlideBranch(c.value("slide_branch", std::string("allowed")), cw);
+    t.slide.tip = c.contains("target_tip_m") ? vec3(c["target_tip_m"], cw + ": target_tip_m") : t.candidate.tip_point;
+    t.final_tip = c.contains("final_tip_m") ? vec3(c["final_tip_m"], cw + ": final_tip_m") : t.candidate.tip_point;
+    t.final_distance_m = number(c, "final_distance_m", cw);
+    t.in_contact = c.value("in_contact", false);
+  }
+  r.object_pose.matrix() = matrixFromJson(requireField(jf, "object_pose", where), where + ": object_pose");
+  if (jf.contains("energies")) {
+    const auto& e = jf["energies"];
+    r.energies = {e.value("force", 0.0), e.value("torque", 0.0), e.value("regularization", 0.0), e.value("tactile", 0.0),
+                  e.value("smooth", 0.0)};
+  }
+  if (jf.contains("residual_force_n")) r.residual_force_n = vec3(jf["residual_force_n"], where + ": residual_force_n");
+  if (jf.contains("residual_torque_nm")) r.residual_torque_nm = vec3(jf["residual_torque_nm"], where + ": residual_torque_nm");
+  r.ik_max_error_m = jf.value("ik_max_error_m", 0.0);
+  if (jf.contains("timings_ms")) {
+    r.kinematic_ms = jf["timings_ms"].value("kinematic", 0.0);
+    r.physics_ms = jf["timings_ms"].value("physics", 0.0);
+  }
+  return r;
+}
+
+LoadedResults readLoadedResults(const std::filesystem::path& path) {
   const nlohmann::json j = readJsonFile(path);
   const std::string source = path.string();
   try {
     if (requireString(j, "format", source) != kResultsFormatTag)
       throw InputError(source + ": format", std::string("expected \"") + kResultsFormatTag + "\"");
-    ResultSummary s;
-    s.sequence = j.value("sequence", std::string());
-    s.mode = requireString(j, "mode", source);
-    s.kinematics = j.value("kinematics", std::string());
-    std::vector<double> timings;
-    for (const auto& jf : requireField(j, "frames", source)) {
-      ResultFrameSummary f;
-      f.index = jf.at("index").get<int>();
-      for (int t = 0; t < kFingerCount; ++t) {
-        f.tips_m[t] = vec3(jf.at("tips_m").at(t), source + ": frames.tips_m");
-        f.tips_px[t] = Eigen::Vector2d(jf.at("tips_px").at(t).at(0).get<double>(), jf.at("tips_px").at(t).at(1).get<double>());
-        f.final_distance_m[t] = jf.at("contacts").at(t).at("final_distance_m").get<double>();
-      }
-      if (jf.contains("object_carried")) f.object_carried = jf["object_carried"].get<bool>();
-      if (!f.tips_m[0].allFinite()) throw InputError(source + ": frame " + std::to_string(f.index), "NaN fingertips");
-      if (jf.contains("timings_ms")) timings.push_back(jf["timings_ms"].value("physics", 0.0));
-      s.frames.push_back(f);
+    LoadedResults loaded;
+    loaded.sequence = j.value("sequence", std::string());
+    loaded.mode = requireString(j, "mode", source);
+    parseRefinementMode(loaded.mode);  // throws for an unknown mode
+    loaded.kinematics = j.value("kinematics", std::string());
+    const nlohmann::json parameters = j.value("parameters", nlohmann::json::object());
+    loaded.parameters_json = parameters.dump();
+    if (parameters.contains("optimizer") && parameters["optimizer"].is_object()) {
+      loaded.friction_mu = parameters["optimizer"].value("friction_mu", loaded.friction_mu);
+      loaded.max_candidate_distance_m = parameters["optimizer"].value("max_candidate_distance_m", loaded.max_candidate_distance_m);
     }
-    if (!timings.empty()) {
-      std::nth_element(timings.begin(), timings.begin() + timings.size() / 2, timings.end());
-      s.median_physics_ms = timings[timings.size() / 2];
+    const auto& frames = requireField(j, "frames", source);
+    if (!frames.is_array()) throw InputError(source + ": frames", "must be a list");
+    loaded.frames.reserve(frames.size());
+    loaded.object_carried_known = !frames.empty() && frames[0].contains("object_carried");
+    for (const auto& jf : frames) {
+      FrameResult r = frameResultFromJson(jf, loaded.friction_mu, source + ": frame");
+      r.mode = parseRefinementMode(loaded.mode);
+      loaded.frames.push_back(std::move(r));
     }
-    return s;
+    return loaded;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, std::string("malformed results: ") + e.what());
   }
 }
+
+ResultSummary summarizeResults(const LoadedResults& loaded) {
+  ResultSummary s;
+  s.sequence = loaded.sequence;
+  s.mode = loaded.mode;
+  s.kinematics = loaded.kinematics;
+  std::vector<double> timings;
+  for (const FrameResult& r : loaded.frames) {
+    ResultFrameSummary f;
+    f.index = r.index;
+    f.tips_m = r.tips_m;
+    f.tips_px = r.tips_px;
+    for (int t = 0; t < kFingerCount; ++t) f.final_distance_m[t] = r.tips[t].final_distance_m;
+    if (loaded.object_carried_known) f.object_carried = r.object_carried;
+    timings.push_back(r.physics_ms);
+    s.frames.push_back(f);
+  }
+  if (!timings.empty()) {
+    std::nth_element(timings.begin(), timings.begin() + timings.size() / 2, timings.end());
+    s.median_physics_ms = timings[timings.size() / 2];
+  }
+  return s;
+}
+
+ResultSummary readResults(const std::filesystem::path& path) { return summarizeResults(readLoadedResults(path)); }
 
 }  // namespace hoi

@@ -41,4 +41,20 @@ struct ResultSummary {
 // Throws InputError naming the file and field.
 ResultSummary readResults(const std::filesystem::path& path);
 
+// Everything a results file holds, for the workbench: the frames as the pipeline produced them
+// (frameResultToJson read back; cone bases are rebuilt from the normals and the run's mu).
+struct LoadedResults {
+  std::string sequence, mode, kinematics;
+  std::string parameters_json;  // the registry's JSON of the run ("{}" when absent)
+  double friction_mu = 0.7;     // optimizer.friction_mu of the run
+  double max_candidate_distance_m = 0.05;  // optimizer.max_candidate_distance_m of the run
+  bool object_carried_known = true;  // files of older versions lack object_carried
+  std::vector<FrameResult> frames;
+};
+// Throws InputError naming the file, the frame and the field.
+LoadedResults readLoadedResults(const std::filesystem::path& path);
+FrameResult frameResultFromJson(const nlohmann::json& json, double friction_mu, const std::string& where);
+// The part evaluation needs.
+ResultSummary summarizeResults(const LoadedResults& results);
+
 }  // namespace hoi

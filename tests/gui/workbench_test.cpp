@@ -380,7 +380,8 @@ class WorkbenchTest : public QObject {
     QCOMPARE(table->item(1, 1)->text(), QString("3.00"));
     // Against labels: one label 4 px above full's thumb on frame 2.
     reference->setCurrentIndex(0);
-    QCOMPARE(table->rowCount(), 0);  // nothing labelled yet
+    QCOMPARE(table->rowCount(), 2);  // nothing labelled yet: the ground truth stands in
+    QCOMPARE(window.evaluationPanel()->referenceName(), QString("ground truth"));
     QVERIFY(session.setCurrentFrame(2));
     window.setLabelingMode(true);
     auto* view = window.findChild<ImageView*>("color_view");
