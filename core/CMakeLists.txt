@@ -29,6 +29,7 @@ add_library(hoi_core
   eval/label_editor.cpp
   eval/coco_keypoints.cpp
   eval/metric_plots.cpp
+  eval/frame_events.cpp
   tracking/depth_preprocessing.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp

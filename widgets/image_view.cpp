@@ -201,8 +201,9 @@ void ImageView::paintEvent(QPaintEvent*) {
   painter.fillRect(rect(), QColor(30, 30, 34));
   if (!image_.isNull()) {
     const QRectF target(imageToWidget(QPointF(-0.5, -0.5)), imageToWidget(QPointF(image_.width() - 0.5, image_.height() - 0.5)));
-    // Nearest-neighbour when zoomed in, so that labellers see real pixels.
-    painter.setRenderHint(QPainter::SmoothPixmapTransform, scale() < 2.0);
+    // Nearest-neighbour sampling: real pixels when zoomed in for labelling, and a cheap scaled draw
+    // when scrubbing (smooth downscaling of a 640x480 image costs ~8 ms a paint in software).
+    painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
     painter.drawImage(target, image_);
     painter.setRenderHint(QPainter::Antialiasing);
     for (const Marker& m : markers_) {

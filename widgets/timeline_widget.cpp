@@ -1,6 +1,10 @@
 #include "widgets/timeline_widget.h"
 
+#include <QComboBox>
 #include <QHBoxLayout>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QVBoxLayout>
 #include <QLabel>
 #include <QSignalBlocker>
 #include <QSlider>
@@ -9,12 +13,44 @@
 #include <QTimer>
 #include <QToolButton>
 #include <algorithm>
+#include <cmath>
 
 namespace hoi {
 
+// Ticks of the timeline's markers, aligned with the slider's groove; a click seeks.
+class MarkerStrip : public QWidget {
+ public:
+  MarkerStrip(TimelineWidget* timeline, QSlider* slider) : QWidget(timeline), timeline_(timeline), slider_(slider) {
+    setFixedHeight(8);
+  }
+  void paintEvent(QPaintEvent*) override {
+    QPainter painter(this);
+    const int count = slider_->maximum() + 1;
+    if (count <= 1) return;
+    const int x0 = slider_->x() - x() + 6, width = slider_->width() - 12;
+    for (const auto& m : timeline_->markers()) {
+      const int x = x0 + static_cast<int>(std::lround(double(m.frame) / (count - 1) * width));
+      painter.fillRect(QRect(x - 1, 0, 2, height()), m.colour);
+    }
+  }
+  void mousePressEvent(QMouseEvent* event) override {
+    const int count = slider_->maximum() + 1;
+    const int x0 = slider_->x() - x() + 6, width = std::max(1, slider_->width() - 12);
+    const int frame = std::clamp(static_cast<int>(std::lround(double(event->pos().x() - x0) / width * (count - 1))), 0, count - 1);
+    timeline_->stepBy(frame - timeline_->currentFrame());
+  }
+
+ private:
+  TimelineWidget* timeline_;
+  QSlider* slider_;
+};
+
 TimelineWidget::TimelineWidget(QWidget* parent) : QWidget(parent) {
-  auto* layout = new QHBoxLayout(this);
-  layout->setContentsMargins(6, 2, 6, 2);
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(6, 2, 6, 2);
+  outer->setSpacing(0);
+  auto* layout = new QHBoxLayout();
+  outer->addLayout(layout);
   auto makeButton = [&](QStyle::StandardPixmap icon, const QString& tip) {
     auto* button = new QToolButton(this);
     button->setIcon(style()->standardIcon(icon));
@@ -23,9 +59,30 @@ TimelineWidget::TimelineWidget(QWidget* parent) : QWidget(parent) {
     layout->addWidget(button);
     return button;
   };
+  auto makeTextButton = [&](const QString& text, const QString& tip) {
+    auto* button = new QToolButton(this);
+    button->setText(text);
+    button->setToolTip(tip);
+    button->setFocusPolicy(Qt::NoFocus);
+    layout->addWidget(button);
+    return button;
+  };
+  auto* first = makeButton(QStyle::SP_MediaSkipBackward, tr("First frame (Home)"));
+  auto* back10 = makeTextButton("-10", tr("10 frames back (Shift+Left)"));
   auto* back = makeButton(QStyle::SP_MediaSeekBackward, tr("Previous frame (Left)"));
   play_button_ = makeButton(QStyle::SP_MediaPlay, tr("Play / pause (Space)"));
   auto* forward = makeButton(QStyle::SP_MediaSeekForward, tr("Next frame (Right)"));
+  auto* forward10 = makeTextButton("+10", tr("10 frames on (Shift+Right)"));
+  auto* last = makeButton(QStyle::SP_MediaSkipForward, tr("Last frame (End)"));
+  auto* previous_marker = makeTextButton("<M", tr("Previous marked frame (Shift+M)"));
+  auto* next_marker = makeTextButton("M>", tr("Next marked frame (M): implausible (red), contact change (blue), prevented slide (orange)"));
+  speed_box_ = new QComboBox(this);
+  speed_box_->setObjectName("timeline_speed");
+  speed_box_->setFocusPolicy(Qt::NoFocus);
+  for (double f : {0.25, 0.5, 1.0, 2.0, 4.0}) speed_box_->addItem(QString("%1x").arg(f), f);
+  speed_box_->setCurrentIndex(2);
+  speed_box_->setToolTip(tr("Playback speed"));
+  layout->addWidget(speed_box_);
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setFocusPolicy(Qt::NoFocus);
   layout->addWidget(slider_, 1);
@@ -36,7 +93,17 @@ TimelineWidget::TimelineWidget(QWidget* parent) : QWidget(parent) {
   count_label_ = new QLabel(this);
   layout->addWidget(count_label_);
   timer_ = new QTimer(this);
+  strip_ = new MarkerStrip(this, slider_);
+  outer->addWidget(strip_);
 
+  connect(first, &QToolButton::clicked, this, &TimelineWidget::goToFirst);
+  connect(last, &QToolButton::clicked, this, &TimelineWidget::goToLast);
+  connect(back10, &QToolButton::clicked, this, [this] { stepBy(-10); });
+  connect(forward10, &QToolButton::clicked, this, [this] { stepBy(10); });
+  connect(previous_marker, &QToolButton::clicked, this, &TimelineWidget::goToPreviousMarker);
+  connect(next_marker, &QToolButton::clicked, this, &TimelineWidget::goToNextMarker);
+  connect(speed_box_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int i) { setSpeed(speed_box_->itemData(i).toDouble()); });
   connect(back, &QToolButton::clicked, this, [this] { stepBy(-1); });
   connect(forward, &QToolButton::clicked, this, [this] { stepBy(1); });
   connect(play_button_, &QToolButton::clicked, this, &TimelineWidget::togglePlay);
@@ -54,8 +121,50 @@ void TimelineWidget::setFrameCount(int count, double fps) {
   slider_->setRange(0, last);
   frame_box_->setRange(0, last);
   count_label_->setText(tr("/ %1").arg(last));
-  timer_->setInterval(static_cast<int>(1000.0 / std::max(1.0, fps)));
+  fps_ = std::max(1.0, fps);
+  updateInterval();
   setEnabled(frame_count_ > 0);
+  strip_->update();
+}
+
+void TimelineWidget::updateInterval() { timer_->setInterval(std::max(1, static_cast<int>(1000.0 / (fps_ * speed_)))); }
+
+void TimelineWidget::setSpeed(double factor) {
+  speed_ = std::clamp(factor, 0.25, 4.0);
+  updateInterval();
+  const QSignalBlocker block(speed_box_);
+  const int i = speed_box_->findData(speed_);
+  if (i >= 0) speed_box_->setCurrentIndex(i);
+}
+
+void TimelineWidget::setMarkers(std::vector<Marker> markers) {
+  std::sort(markers.begin(), markers.end(), [](const Marker& a, const Marker& b) { return a.frame < b.frame; });
+  markers_ = std::move(markers);
+  strip_->update();
+}
+
+void TimelineWidget::goToFirst() {
+  if (frame_count_ > 0) emit frameRequested(0);
+}
+
+void TimelineWidget::goToLast() {
+  if (frame_count_ > 0) emit frameRequested(frame_count_ - 1);
+}
+
+void TimelineWidget::goToNextMarker() {
+  for (const Marker& m : markers_)
+    if (m.frame > current_) {
+      emit frameRequested(m.frame);
+      return;
+    }
+}
+
+void TimelineWidget::goToPreviousMarker() {
+  for (auto it = markers_.rbegin(); it != markers_.rend(); ++it)
+    if (it->frame < current_) {
+      emit frameRequested(it->frame);
+      return;
+    }
 }
 
 void TimelineWidget::setCurrentFrame(int index) {

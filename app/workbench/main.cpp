@@ -4,7 +4,9 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "widgets/session.h"
 #include "workbench/main_window.h"
@@ -29,15 +31,30 @@ int main(int argc, char** argv) {
                                    "LABELS");
   QCommandLineOption labeling_option("label", "start in labelling mode");
   QCommandLineOption focus_option("focus-hand", "zoom the colour view on the fingertips shown");
+  QCommandLineOption profile_option("profile-scrub",
+                                    "scrub K frames with every overlay on, print the median redraw time (ms) on the "
+                                    "last line and exit",
+                                    "K");
   parser.addOption(frame_option);
   parser.addOption(results_option);
   parser.addOption(labels_option);
   parser.addOption(labeling_option);
   parser.addOption(focus_option);
+  parser.addOption(profile_option);
   parser.addOption(screenshot_option);
   parser.process(app);
 
-  const bool batch = parser.isSet(screenshot_option);
+  const bool batch = parser.isSet(screenshot_option) || parser.isSet(profile_option);
+  int profile_frames = 0;
+  if (parser.isSet(profile_option)) {
+    bool ok = false;
+    profile_frames = parser.value(profile_option).toInt(&ok);
+    if (!ok || profile_frames < 1) {
+      std::fprintf(stderr, "error: --profile-scrub: must be a positive number of frames, got '%s'\n",
+                   parser.value(profile_option).toLocal8Bit().constData());
+      return 2;
+    }
+  }
   bool frame_ok = false;
   const int frame = parser.value(frame_option).toInt(&frame_ok);
   if (!frame_ok || frame < 0) {
@@ -68,10 +85,21 @@ int main(int argc, char** argv) {
     if (opened && parser.isSet(labeling_option)) window.setLabelingMode(true);
     if (opened && parser.isSet(focus_option)) window.focusColourViewOnHand();
   } else if (batch) {
-    std::fprintf(stderr, "error: --screenshot needs a sequence to open\n");
+    std::fprintf(stderr, "error: --screenshot and --profile-scrub need a sequence to open\n");
     return 2;
   }
-  if (batch) {
+  if (profile_frames > 0) {
+    QTimer::singleShot(200, &app, [&] {
+      std::vector<double> times = window.profileScrub(profile_frames);
+      std::sort(times.begin(), times.end());
+      std::printf("scrubbed %d frames of %s with every overlay: min %.2f ms, p90 %.2f ms, max %.2f ms\n",
+                  profile_frames, positional.first().toLocal8Bit().constData(), times.front(),
+                  times[times.size() * 9 / 10], times.back());
+      std::printf("median redraw ms: %.2f\n", times[times.size() / 2]);
+      std::fflush(stdout);
+      app.exit(0);
+    });
+  } else if (batch) {
     // Let the window lay out and paint once before grabbing it.
     QTimer::singleShot(200, &app, [&] { app.exit(window.saveScreenshot(parser.value(screenshot_option)) ? 0 : 2); });
   }

@@ -15,9 +15,12 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "eval/coco_keypoints.h"
+#include "eval/frame_events.h"
 #include "eval/metric_plots.h"
 #include "hand/hand_mesh.h"
 #include "io/error.h"
@@ -81,7 +84,10 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
     findChild<QDockWidget*>("inspector_dock")->show();
     showInspector();
   });
-  connect(session_, &Session::resultsChanged, this, [this] { showPhysics(session_->currentFrameIndex()); });
+  connect(session_, &Session::resultsChanged, this, [this] {
+    showPhysics(session_->currentFrameIndex());
+    showTimelineMarkers();
+  });
 
   connect(session_, &Session::labelsChanged, this, &MainWindow::showMarkers2d);
   connect(session_, &Session::resultsChanged, this, &MainWindow::showMarkers2d);
@@ -120,8 +126,13 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return false;
   if (labeling_->handleKey(*key)) return true;
   switch (key->key()) {
-    case Qt::Key_Left: timeline_->stepBy(-1); return true;
-    case Qt::Key_Right: timeline_->stepBy(1); return true;
+    case Qt::Key_Left: timeline_->stepBy(key->modifiers() & Qt::ShiftModifier ? -10 : -1); return true;
+    case Qt::Key_Right: timeline_->stepBy(key->modifiers() & Qt::ShiftModifier ? 10 : 1); return true;
+    case Qt::Key_Home: timeline_->goToFirst(); return true;
+    case Qt::Key_End: timeline_->goToLast(); return true;
+    case Qt::Key_M:
+      if (key->modifiers() & Qt::ShiftModifier) timeline_->goToPreviousMarker(); else timeline_->goToNextMarker();
+      return true;
     case Qt::Key_Space: timeline_->togglePlay(); return true;
     default: return QMainWindow::eventFilter(watched, event);
   }
@@ -252,6 +263,23 @@ void MainWindow::buildLayerMenu(QMenu* view) {
   });
 }
 
+void MainWindow::showTimelineMarkers() {
+  std::vector<TimelineWidget::Marker> markers;
+  const int mode = session_->inspectedMode();
+  if (mode >= 0) {
+    const GroundTruth* truth = session_->groundTruth();
+    const auto held = [this, truth](const FrameResult& r) {
+      if (truth)
+        if (const GroundTruthFrame* gt = session_->groundTruthFrame(r.index)) return gt->held;
+      return r.object_carried;
+    };
+    static const QColor colours[3] = {QColor(230, 60, 60), QColor(80, 140, 240), QColor(245, 150, 40)};
+    for (const FrameEvent& e : findFrameEvents(session_->loadedResults(static_cast<size_t>(mode)).frames, held))
+      markers.push_back({e.frame, colours[static_cast<int>(e.kind)], QString(frameEventName(e.kind))});
+  }
+  timeline_->setMarkers(std::move(markers));
+}
+
 void MainWindow::showPhysics(int index) {
   const int mode = session_->inspectedMode();
   const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
@@ -303,6 +331,26 @@ void MainWindow::showPhysics(int index) {
   }
   if (!session_->objectMesh().empty()) cloud_view_->setObjectSurface(session_->objectMesh(), r->object_pose);
   showInspector();
+}
+
+std::vector<double> MainWindow::profileScrub(int frames) {
+  PhysicsLayers all;
+  all.ghost = true;
+  cloud_view_->setPhysicsLayers(all);
+  QApplication::processEvents();
+  std::vector<double> times;
+  const int count = std::max(1, session_->frameCount());
+  const int start = session_->currentFrameIndex();
+  for (int k = 1; k <= frames; ++k) {
+    const auto begin = std::chrono::steady_clock::now();
+    session_->setCurrentFrame((start + k) % count);
+    cloud_view_->renderNow();
+    depth_view_->repaint();
+    color_view_->repaint();
+    timeline_->repaint();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count());
+  }
+  return times;
 }
 
 QString MainWindow::inspectorText() const { return inspector_->toPlainText(); }

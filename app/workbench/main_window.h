@@ -30,6 +30,9 @@ class MainWindow : public QMainWindow {
   bool loadResults(const QString& path);
   bool openLabels(const QString& path);
   void setLabelingMode(bool on);
+  // Steps through `frames` frames (wrapping) with every overlay on, rendering every view each step,
+  // and returns the redraw time of each step in ms (frame read and preprocessing included).
+  std::vector<double> profileScrub(int frames);
   // Zooms the colour view on the fingertip markers of the current frame (after layout).
   void focusColourViewOnHand();
   // Points the 3D camera at the fingertips of the current frame (results, else ground truth).
@@ -51,6 +54,7 @@ class MainWindow : public QMainWindow {
   void showMarkers2d();
   void showPhysics(int index);
   void showInspector();
+  void showTimelineMarkers();
   void buildLayerMenu(QMenu* view);
   void buildLabelMenu();
   void reportError(const QString& title, const QString& message);

@@ -1,0 +1,14 @@
+#include "eval/frame_events.h"
+
+namespace hoi {
+
+const char* frameEventName(FrameEventKind kind) {
+  switch (kind) {
+    case FrameEventKind::kImplausible: return "implausible";
+    case FrameEventKind::kContactChange: return "contact change";
+    case FrameEventKind::kPreventedSlide: return "prevented slide";
+  }
+  return "event";
+}
+
+}  // namespace hoi

@@ -1,0 +1,35 @@
+#!/bin/bash
+# The accuracy table of docs/benchmarks.md: the paper's Tables 1-2 on the generated benchmark with
+# perturbed-gt kinematics, every mode, averaged over perturbation seeds.
+#   scripts/accuracy.sh [WORKDIR] [SEEDS...]     (defaults: /tmp/hoi-accuracy, seeds 1 2 3)
+# Generates movebox, rotatebottle and handletoy once (seed 1, sr300 noise), runs the four modes for
+# every seed and prints one markdown row per sequence and mode: mean and per-seed values.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+hoi="${HOI:-$here/build/bin/hoi}"
+work="${1:-/tmp/hoi-accuracy}"
+shift || true
+seeds=("$@")
+[ ${#seeds[@]} -eq 0 ] && seeds=(1 2 3)
+mkdir -p "$work"
+echo "| sequence | mode | px error | tip error mm | PCK AUC | implausible | px per seed |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
+for seq in movebox rotatebottle handletoy; do
+  [ -f "$work/$seq/sequence.json" ] || "$hoi" synth --scenario "$seq" --out "$work/$seq" > /dev/null
+  for mode in bl cso cso+fri full; do
+    px=(); mm=(); auc=(); imp=()
+    for seed in "${seeds[@]}"; do
+      out="$work/${seq}_${mode}_${seed}.json"
+      "$hoi" run "$work/$seq" --kinematics perturbed-gt --mode "$mode" --set perturb.seed="$seed" --out "$out" > /dev/null
+      "$hoi" eval --sequence "$work/$seq" --results "$out" --json "$work/eval.json" > /dev/null
+      read -r p m a i < <(python3 -c "
+import json; m = json.load(open('$work/eval.json'))['modes']['$mode']
+print(m['mean_px_error'], m['mean_tip_error_mm'], m['pck_auc'], m['implausible_ratio'])")
+      px+=("$p"); mm+=("$m"); auc+=("$a"); imp+=("$i")
+    done
+    python3 -c "
+import statistics as s
+px=[$(IFS=,; echo "${px[*]}")]; mm=[$(IFS=,; echo "${mm[*]}")]; auc=[$(IFS=,; echo "${auc[*]}")]; imp=[$(IFS=,; echo "${imp[*]}")]
+print(f'| $seq | $mode | {s.mean(px):.2f} | {s.mean(mm):.2f} | {s.mean(auc):.3f} | {100*s.mean(imp):.1f} % | ' + ' / '.join(f'{v:.2f}' for v in px) + ' |')"
+  done
+done
