@@ -24,6 +24,7 @@ add_library(hoi_core
   pipeline/physics_refiner.cpp
   pipeline/perturbed_ground_truth.cpp
   pipeline/results_io.cpp
+  pipeline/sequence_run.cpp
   eval/metrics.cpp
   eval/fingertip_labels.cpp
   eval/label_editor.cpp

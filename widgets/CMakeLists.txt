@@ -12,6 +12,7 @@ add_library(hoi_widgets
   image_view.cpp
   labeling_controller.cpp
   evaluation_panel.cpp
+  tuning_panel.cpp
   point_cloud_view.cpp
   timeline_widget.cpp
 )

@@ -355,6 +355,7 @@ void PointCloudView::setPhysicsLayers(const PhysicsLayers& layers) {
 }
 
 const PhysicsLayers& PointCloudView::physicsLayers() const { return impl_->layers; }
+const PhysicsOverlay& PointCloudView::physicsOverlay() const { return impl_->overlay; }
 
 void PointCloudView::setForceScale(double metres_per_newton) {
   impl_->force_scale_m_per_n = metres_per_newton;

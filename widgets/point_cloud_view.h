@@ -67,6 +67,7 @@ class PointCloudView : public QWidget {
   void setPhysicsOverlay(const PhysicsOverlay& overlay);
   void setPhysicsLayers(const PhysicsLayers& layers);
   const PhysicsLayers& physicsLayers() const;
+  const PhysicsOverlay& physicsOverlay() const;
   // Metres of arrow per newton.
   void setForceScale(double metres_per_newton);
   // The finger whose contact is drawn nearest to widget position `at` (within 20 px), or -1.

@@ -4,15 +4,162 @@
 
 #include "io/error.h"
 #include "io/open_frame_source.h"
+#include "io/json_io.h"
 #include "io/sequence_folder.h"
+#include "pipeline/sequence_run.h"
+#include "tracking/depth_preprocessing.h"
+#include <QTimer>
 
 namespace hoi {
 
 Session::Session(QObject* parent) : QObject(parent), labels_(std::make_unique<LabelEditor>(FingertipLabels{})) {}
-Session::~Session() = default;
+Session::~Session() {
+  if (apply_thread_) {
+    apply_cancel_ = true;
+    apply_thread_->join();
+  }
+}
+
+void Session::setParameter(const std::string& name, double value) {
+  registry_.set(name, value);  // throws InputError with the range
+  emit parametersChanged();
+  resolveCurrentFrame();
+}
+
+void Session::resetParameters() {
+  registry_.resetToDefaults();
+  emit parametersChanged();
+  resolveCurrentFrame();
+}
+
+void Session::loadParameters(const QString& path) {
+  PipelineOptions backup = options_;
+  try {
+    registry_.applyJson(readJsonFile(path.toStdString()), path.toStdString());
+    options_.validate();
+  } catch (const InputError&) {
+    options_ = backup;  // nothing changes on a bad file
+    throw;
+  }
+  emit parametersChanged();
+  resolveCurrentFrame();
+}
+
+void Session::saveParameters(const QString& path) const { writeJsonFileAtomically(path.toStdString(), registry_.toJson()); }
+
+QString Session::resolveUnavailableReason() const {
+  if (!hasSequence()) return tr("open a sequence");
+  if (!hand_model_) return tr("the sequence has no hand model (hand.json)");
+  if (!physics_object_) return tr("the sequence has no object model the physics can use");
+  if (inspected_mode_ < 0) return tr("load results (File > Load results) to re-solve their frames");
+  return QString();
+}
+
+bool Session::canResolve() const { return resolveUnavailableReason().isEmpty(); }
+
+void Session::resolveCurrentFrame() {
+  if (!canResolve()) return;
+  const LoadedResults& run = loaded_[static_cast<size_t>(inspected_mode_)];
+  if (!fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_)) return;
+  try {
+    const cv::Mat depth_m = depthToMetres(current_frame_.depth, info().depth_scale_m, options_.preprocess);
+    FrameResult solved = resolveFrame(run, current_index_, *hand_model_, *physics_object_, options_, info().fps,
+                                      info().cameras, depth_m);
+    // The ghost is what was shown before: the previous re-solve of this frame, else the run's frame.
+    if (tuned_ && tuned_->index == current_index_)
+      tuned_ghost_ = tuned_;
+    else
+      tuned_ghost_ = *fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_);
+    tuned_ = std::move(solved);
+  } catch (const InputError& e) {
+    emit errorOccurred(QString::fromStdString(e.what()));
+    return;
+  }
+  emit tunedResultChanged();
+}
+
+const FrameResult* Session::tunedFrame() const {
+  return tuned_ && tuned_->index == current_index_ ? &*tuned_ : nullptr;
+}
+
+const FrameResult* Session::tunedGhost() const {
+  return tuned_ghost_ && tuned_ghost_->index == current_index_ && tunedFrame() ? &*tuned_ghost_ : nullptr;
+}
+
+bool Session::startApplyToSequence() {
+  const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
+  if (apply_thread_ || !folder || inspected_mode_ < 0 || !ground_truth_) return false;
+  apply_mode_ = results_[static_cast<size_t>(inspected_mode_)].mode;
+  apply_cancel_ = false;
+  apply_done_ = 0;
+  apply_total_ = static_cast<int>(ground_truth_->frames.size());
+  apply_output_.clear();
+  apply_error_.clear();
+  const std::filesystem::path path = folder->folder();
+  const PipelineOptions options = options_;
+  const RefinementMode mode = parseRefinementMode(apply_mode_);
+  apply_thread_ = std::make_unique<std::thread>([this, path, options, mode] {
+    try {
+      PerturbedGtInputs inputs = loadPerturbedGtInputs(path);  // its own reader: nothing shared
+      apply_output_ = runPerturbedGroundTruth(
+          inputs, options, mode, 0, [this](int done, int total) { apply_done_ = done, apply_total_ = total; },
+          &apply_cancel_);
+    } catch (const std::exception& e) {
+      apply_error_ = e.what();
+    }
+    apply_done_ = -1;  // finished
+  });
+  if (!apply_timer_) {
+    apply_timer_ = new QTimer(this);
+    apply_timer_->setInterval(100);
+    connect(apply_timer_, &QTimer::timeout, this, [this] {
+      if (apply_done_.load() < 0) {
+        finishApply();
+        return;
+      }
+      emit applyProgress(apply_done_.load(), apply_total_.load());
+    });
+  }
+  apply_timer_->start();
+  return true;
+}
+
+void Session::cancelApplyToSequence() { apply_cancel_ = true; }
+
+void Session::finishApply() {
+  apply_timer_->stop();
+  apply_thread_->join();
+  apply_thread_.reset();
+  const bool completed = !apply_cancel_ && apply_error_.empty() &&
+                         static_cast<int>(apply_output_.size()) == apply_total_.load();
+  if (!apply_error_.empty()) emit errorOccurred(QString::fromStdString(apply_error_));
+  if (completed) {
+    LoadedResults results;
+    results.sequence = info().name;
+    results.mode = apply_mode_;
+    results.kinematics = "perturbed-gt";
+    results.parameters_json = registry_.toJson().dump();
+    results.friction_mu = options_.optimizer.friction_mu;
+    results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
+    results.frames = std::move(apply_output_);
+    setResults(std::move(results));
+  }
+  apply_output_.clear();
+  emit applyFinished(completed);
+}
 
 void Session::openSequence(const QString& spec) {
   auto source = openFrameSource(spec.toStdString());  // throws InputError; state unchanged
+  if (apply_thread_) {  // a run of the previous sequence: stop it, drop what it made
+    apply_cancel_ = true;
+    apply_thread_->join();
+    apply_thread_.reset();
+    apply_timer_->stop();
+    apply_output_.clear();
+    emit applyFinished(false);
+  }
+  tuned_.reset();
+  tuned_ghost_.reset();
   source_ = std::move(source);
   spec_ = spec;
   loadGroundTruth();
@@ -30,6 +177,7 @@ void Session::openSequence(const QString& spec) {
 void Session::loadGroundTruth() {
   ground_truth_.reset();
   hand_model_.reset();
+  physics_object_.reset();
   object_mesh_ = TriangleMesh();
   ground_truth_warning_.clear();
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
@@ -42,11 +190,13 @@ void Session::loadGroundTruth() {
       hand_model_ = HandModel::load(folder->folder() / ground_truth_->hand_model_file);
     if (!ground_truth_->object_mesh_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->object_mesh_file))
       object_mesh_ = loadTriangleMesh(folder->folder() / ground_truth_->object_mesh_file);
+    physics_object_ = loadObjectModel(folder->folder(), *ground_truth_);
     if (!object_mesh_.empty())
       object_centre_of_mass_ = hollowMassProperties(object_mesh_.vertices, ground_truth_->object_mass_kg).centre_of_mass;
   } catch (const InputError& e) {
     ground_truth_.reset();
     hand_model_.reset();
+    physics_object_.reset();
     object_mesh_ = TriangleMesh();
     ground_truth_warning_ = QString::fromStdString(e.what());
   }
@@ -126,10 +276,16 @@ const FrameResult* Session::fullResultFrame(size_t mode_index, int index) const 
 
 void Session::loadResults(const QString& path) {
   LoadedResults loaded = readLoadedResults(path.toStdString());
-  ResultSummary results = summarizeResults(loaded);
-  if (hasSequence() && !results.sequence.empty() && !info().name.empty() && results.sequence != info().name)
-    throw InputError(path.toStdString(), "holds results of sequence \"" + results.sequence + "\", not \"" + info().name + "\"",
+  if (hasSequence() && !loaded.sequence.empty() && !info().name.empty() && loaded.sequence != info().name)
+    throw InputError(path.toStdString(), "holds results of sequence \"" + loaded.sequence + "\", not \"" + info().name + "\"",
                      "load the results of this sequence");
+  setResults(std::move(loaded));
+}
+
+void Session::setResults(LoadedResults loaded) {
+  ResultSummary results = summarizeResults(loaded);
+  tuned_.reset();
+  tuned_ghost_.reset();
   std::map<int, size_t> by_index;
   for (size_t k = 0; k < results.frames.size(); ++k) by_index[results.frames[k].index] = k;
   for (size_t k = 0; k < results_.size(); ++k)

@@ -2,15 +2,20 @@
 // The document of the workbench: the open sequence and the current frame. Views observe it
 // through its signals; it never draws.
 #include <QObject>
+#include <QTimer>
 #include <QString>
+#include <atomic>
 #include <map>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include <optional>
 
 #include "eval/label_editor.h"
 #include "hand/hand_model.h"
+#include "object/object_shape.h"
+#include "pipeline/pipeline_options.h"
 #include "pipeline/results_io.h"
 #include "io/error.h"
 #include "io/frame_source.h"
@@ -68,6 +73,29 @@ class Session : public QObject {
   // Centre of mass of the object mesh in its own frame (Eq. 4, hollow), when a mesh is loaded.
   const Eigen::Vector3d& objectCentreOfMass() const { return object_centre_of_mass_; }
 
+  // The parameters (one registry, the paper's defaults): the tuning panel edits them; each change
+  // re-solves the current frame of the inspected mode (tunedFrame), keeping the result shown before
+  // as a ghost (tunedGhost). setParameter throws InputError for an unknown name or a bad value.
+  ParameterRegistry& parameters() { return registry_; }
+  const PipelineOptions& options() const { return options_; }
+  void setParameter(const std::string& name, double value);
+  void resetParameters();
+  void loadParameters(const QString& path);        // throws InputError
+  void saveParameters(const QString& path) const;  // atomic; throws InputError
+  // Re-solving needs the hand, the object model (generated sequences) and loaded results.
+  bool canResolve() const;
+  QString resolveUnavailableReason() const;
+  void resolveCurrentFrame();
+  const FrameResult* tunedFrame() const;
+  const FrameResult* tunedGhost() const;
+  // Runs the inspected mode over the whole sequence with the current parameters in the background
+  // (perturbed-gt kinematics); the result replaces that mode's results. Progress and cancel.
+  bool startApplyToSequence();
+  void cancelApplyToSequence();
+  bool isApplying() const { return apply_thread_ != nullptr; }
+  // Adds results computed in memory (replacing those of the same mode).
+  void setResults(LoadedResults results);
+
   // Fingertip labels (annotations/README.md) on the colour images. Opening a sequence folder loads
   // <folder>/fingertip_labels.json when it exists, else starts empty and autosaves there after the first
   // edit. A file that cannot be read or belongs to another sequence is never overwritten: the labels
@@ -100,6 +128,10 @@ class Session : public QObject {
   void errorOccurred(const QString& message);
   void labelsChanged();
   void resultsChanged();
+  void parametersChanged();
+  void tunedResultChanged();
+  void applyProgress(int done, int total);
+  void applyFinished(bool completed);
 
  private:
   void loadGroundTruth();
@@ -121,6 +153,18 @@ class Session : public QObject {
   Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::vector<std::map<int, size_t>> result_frame_of_index_;  // per results_, frame index -> position
   std::unique_ptr<LabelEditor> labels_;
+  PipelineOptions options_;
+  ParameterRegistry registry_ = makeParameterRegistry(options_);
+  std::unique_ptr<ObjectShape> physics_object_;  // the model re-solving uses
+  std::optional<FrameResult> tuned_, tuned_ghost_;
+  // Background run.
+  std::unique_ptr<std::thread> apply_thread_;
+  std::atomic<bool> apply_cancel_{false};
+  std::atomic<int> apply_done_{0}, apply_total_{0};
+  std::vector<FrameResult> apply_output_;
+  std::string apply_mode_, apply_error_;
+  QTimer* apply_timer_ = nullptr;
+  void finishApply();
   QString labels_warning_;
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -15,28 +16,20 @@
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
+#include "pipeline/sequence_run.h"
 #include "synth/ground_truth.h"
 
 namespace hoi::cli {
 namespace {
 
-volatile std::sig_atomic_t g_interrupted = 0;  // set by SIGINT: stop after the current frame
-void onInterrupt(int) { g_interrupted = 1; }
+std::atomic<bool> g_interrupted{false};  // set by SIGINT: stop after the current frame
+void onInterrupt(int) { g_interrupted = true; }
 
 struct RunArguments {
   std::string sequence, mode = "full", kinematics = "perturbed-gt", out, config;
   std::vector<std::string> assignments;
   int frames = 0;
 };
-
-// The object model the physics uses: the analytic shape for the generated objects, else the mesh.
-std::unique_ptr<ObjectShape> loadObjectModel(const std::filesystem::path& folder, const GroundTruth& truth) {
-  if (truth.object_name == "box" || truth.object_name == "bottle" || truth.object_name == "toy")
-    return makeObjectByName(truth.object_name);
-  if (truth.object_mesh_file.empty())
-    throw InputError((folder / "ground_truth.json").string(), "names no object mesh", "the physics needs the object model");
-  return makeMeshShape(loadTriangleMesh(folder / truth.object_mesh_file), truth.object_name);
-}
 
 }  // namespace
 
@@ -61,44 +54,24 @@ CommandRunner registerRunCommand(CLI::App& app) {
     options.validate();
     const RefinementMode mode = parseRefinementMode(args->mode);
 
-    SequenceFolderSource source(args->sequence);
-    const std::filesystem::path gt_path = source.folder() / "ground_truth.json";
-    if (!std::filesystem::exists(gt_path))
-      throw InputError(gt_path.string(), "missing", "perturbed-gt kinematics need a generated sequence (hoi synth --scenario ...)");
-    const GroundTruth truth = readGroundTruth(gt_path);
-    if (truth.hand_model_file.empty())
-      throw InputError(gt_path.string(), "names no hand model", "perturbed-gt needs the sphere-mesh hand (hand.json)");
-    const HandModel hand = HandModel::load(source.folder() / truth.hand_model_file);
-    const auto object = loadObjectModel(source.folder(), truth);
-    PhysicsRefiner refiner(hand, *object, options, mode, source.info().fps, source.info().cameras);
-    PerturbedGroundTruth kinematics(hand, options.perturb);
-
-    const int total = args->frames > 0 ? std::min<int>(args->frames, truth.frames.size()) : static_cast<int>(truth.frames.size());
-    std::vector<FrameResult> results;
-    results.reserve(total);
+    PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
     const bool tty = ::isatty(fileno(stderr));
-    g_interrupted = 0;
+    g_interrupted = false;
     auto previous = std::signal(SIGINT, onInterrupt);
-    for (int i = 0; i < total && !g_interrupted; ++i) {
-      const GroundTruthFrame& gt = truth.frames[i];
-      HandPose theta_kin;
-      Eigen::Isometry3d object_pose;
-      kinematics.next(gt, &theta_kin, &object_pose);
-      const Frame frame = source.read(gt.index);
-      const cv::Mat depth_m = depthToMetres(frame.depth, source.info().depth_scale_m, options.preprocess);
-      results.push_back(refiner.process(gt.index, theta_kin, object_pose, depth_m));
-      // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
-      if (mode != RefinementMode::kBaseline) kinematics.feedback(results.back().theta);
-      if (tty && (i % 10 == 0 || i + 1 == total)) fmt::print(stderr, "\r{} {}/{}", refinementModeName(mode), i + 1, total);
-    }
+    const std::vector<FrameResult> results = runPerturbedGroundTruth(
+        inputs, options, mode, args->frames,
+        [&](int done, int total) {
+          if (tty && (done % 10 == 1 || done == total)) fmt::print(stderr, "\r{} {}/{}", refinementModeName(mode), done, total);
+        },
+        &g_interrupted);
     std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
-    writeResults(args->out, source.info().name, refinementModeName(mode), args->kinematics, registry.toJson(), results);
+    writeResults(args->out, inputs.source->info().name, refinementModeName(mode), args->kinematics, registry.toJson(), results);
     std::vector<double> physics;
     for (const auto& r : results) physics.push_back(r.physics_ms);
     std::sort(physics.begin(), physics.end());
     fmt::print("{}: {} frames of {} in mode {} -> {} (median physics {:.3f} ms a frame){}\n", args->kinematics,
-               results.size(), source.info().name, refinementModeName(mode), args->out,
+               results.size(), inputs.source->info().name, refinementModeName(mode), args->out,
                physics.empty() ? 0.0 : physics[physics.size() / 2], g_interrupted ? " [interrupted]" : "");
     return g_interrupted ? 130 : kExitOk;
   };

@@ -25,6 +25,7 @@
 #include "hand/hand_mesh.h"
 #include "io/error.h"
 #include "io/json_io.h"
+#include <nlohmann/json.hpp>
 #include "physics/friction_cone.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
@@ -33,6 +34,7 @@
 #include "widgets/point_cloud_view.h"
 #include "widgets/session.h"
 #include "widgets/timeline_widget.h"
+#include "widgets/tuning_panel.h"
 
 namespace hoi {
 
@@ -66,6 +68,15 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   evaluation_dock->setWidget(evaluation_);
   addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
   evaluation_dock->hide();
+  tuning_ = new TuningPanel(session_, this);
+  tuning_->setObjectName("tuning_panel");
+  auto* tuning_dock = new QDockWidget(tr("Tuning"), this);
+  tuning_dock->setObjectName("tuning_dock");
+  tuning_dock->setWidget(tuning_);
+  addDockWidget(Qt::LeftDockWidgetArea, tuning_dock);
+  tuning_dock->hide();
+  connect(tuning_, &TuningPanel::errorOccurred, this, [this](const QString& m) { reportError(tr("Parameters"), m); });
+  connect(session_, &Session::tunedResultChanged, this, [this] { showPhysics(session_->currentFrameIndex()); });
   inspector_ = new QTextBrowser(this);
   inspector_->setObjectName("inspector");
   auto* inspector_dock = new QDockWidget(tr("Inspector"), this);
@@ -78,6 +89,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   QMenu* view_menu = menuBar()->findChild<QMenu*>("view_menu");
   view_menu->addAction(evaluation_dock->toggleViewAction());
   view_menu->addAction(inspector_dock->toggleViewAction());
+  view_menu->addAction(tuning_dock->toggleViewAction());
   buildLayerMenu(view_menu);
   connect(cloud_view_, &PointCloudView::contactPicked, this, [this](int finger) {
     inspected_finger_ = finger;
@@ -147,6 +159,22 @@ void MainWindow::buildMenus() {
     const QStringList paths = QFileDialog::getOpenFileNames(this, tr("Load results of hoi run"), QString(),
                                                             tr("Results (*.json)"));
     for (const QString& path : paths) loadResults(path);
+  });
+  file->addAction(tr("&Save results of the inspected mode..."), this, [this] {
+    const int mode = session_->inspectedMode();
+    if (mode < 0) {
+      reportError(tr("Save results"), tr("No results are loaded."));
+      return;
+    }
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save results"), QString(), tr("Results (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      const LoadedResults& run = session_->loadedResults(static_cast<size_t>(mode));
+      writeResults(path.toStdString(), run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json),
+                   run.frames);
+    } catch (const std::exception& e) {
+      reportError(tr("Cannot save results"), QString::fromStdString(e.what()));
+    }
   });
   file->addSeparator();
   file->addAction(tr("&Quit"), qApp, &QApplication::quit, QKeySequence::Quit);
@@ -282,7 +310,8 @@ void MainWindow::showTimelineMarkers() {
 
 void MainWindow::showPhysics(int index) {
   const int mode = session_->inspectedMode();
-  const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+  const FrameResult* tuned = session_->tunedFrame();
+  const FrameResult* r = tuned ? tuned : mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
   if (!r) {
     cloud_view_->setPhysicsOverlay(PhysicsOverlay());
     showInspector();
@@ -290,19 +319,20 @@ void MainWindow::showPhysics(int index) {
   }
   const LoadedResults& run = session_->loadedResults(static_cast<size_t>(mode));
   PhysicsOverlay overlay;
-  overlay.friction_mu = run.friction_mu;
+  overlay.friction_mu = tuned ? session_->options().optimizer.friction_mu : run.friction_mu;
+  const double max_candidate_m = tuned ? session_->options().optimizer.max_candidate_distance_m : run.max_candidate_distance_m;
   for (int f = 0; f < kFingerCount; ++f) {
     const TipResult& t = r->tips[f];
     ContactOverlay c;
     c.finger = f;
-    c.candidate = r->physics_active && t.candidate.distance_m <= run.max_candidate_distance_m;
+    c.candidate = r->physics_active && t.candidate.distance_m <= max_candidate_m;
     c.surface_point = t.candidate.surface_point;
     c.outward_normal = -t.candidate.push_normal;
     c.tip_before = t.candidate.tip_point;
     c.tip_after = t.final_tip;
     c.force_n = t.optimized.force;
     c.normal_force_n = t.optimized.normal_force_n;
-    c.cone_margin = frictionConeMargin(t.optimized.force, t.candidate.push_normal, run.friction_mu);
+    c.cone_margin = frictionConeMargin(t.optimized.force, t.candidate.push_normal, overlay.friction_mu);
     c.distance_before_m = t.candidate.distance_m;
     c.distance_after_m = t.optimized.distance_after_m;
     c.final_distance_m = t.final_distance_m;
@@ -319,10 +349,16 @@ void MainWindow::showPhysics(int index) {
     overlay.residual_force_n = r->residual_force_n;
     overlay.residual_torque_nm = r->residual_torque_nm;
   }
-  for (int back = 1; back <= 5; ++back)
-    if (const FrameResult* earlier = session_->fullResultFrame(static_cast<size_t>(mode), index - back))
-      for (const TipResult& t : earlier->tips)
-        if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
+  if (const FrameResult* ghost = session_->tunedGhost()) {
+    // After a parameter change: the result shown before it.
+    for (const TipResult& t : ghost->tips)
+      if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
+  } else {
+    for (int back = 1; back <= 5; ++back)
+      if (const FrameResult* earlier = session_->fullResultFrame(static_cast<size_t>(mode), index - back))
+        for (const TipResult& t : earlier->tips)
+          if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
+  }
   cloud_view_->setPhysicsOverlay(overlay);
   if (const auto& hand = session_->handModel()) {
     const HandSurfaceMesh surface = tessellateHand(*hand, hand->pose(r->theta), 1, 12);
@@ -358,13 +394,15 @@ QString MainWindow::inspectorText() const { return inspector_->toPlainText(); }
 void MainWindow::showInspector() {
   const int index = session_->currentFrameIndex();
   const int mode = session_->inspectedMode();
-  const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+  const FrameResult* tuned = session_->tunedFrame();
+  const FrameResult* r = tuned ? tuned : mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
   if (!r) {
     inspector_->setPlainText(tr("No results for frame %1 (File > Load results).").arg(index));
     return;
   }
-  QString html = QString("<b>%1</b>, frame %2, physics %3<br>").arg(QString::fromStdString(session_->results()[mode].mode))
-                     .arg(index).arg(r->physics_active ? tr("on") : tr("off"));
+  QString html = QString("<b>%1</b>%4, frame %2, physics %3<br>").arg(QString::fromStdString(session_->results()[mode].mode))
+                     .arg(index).arg(r->physics_active ? tr("on") : tr("off"))
+                     .arg(tuned ? tr(" (re-solved with the tuning panel's parameters)") : QString());
   html += QString("energies: force %1, torque %2, reg %3, tactile %4, smooth %5<br>")
               .arg(r->energies.force, 0, 'g', 3).arg(r->energies.torque, 0, 'g', 3)
               .arg(r->energies.regularization, 0, 'g', 3).arg(r->energies.tactile, 0, 'g', 3)
@@ -373,7 +411,7 @@ void MainWindow::showInspector() {
               .arg(r->residual_torque_nm.norm(), 0, 'f', 5);
   html += "<table border=1 cellspacing=0 cellpadding=2><tr><th>tip</th><th>d before mm</th><th>d~ mm</th><th>final mm</th>"
           "<th>F_N N</th><th>|F| N</th><th>cone margin</th><th>confidence</th><th>points</th><th>slide</th><th>contact</th></tr>";
-  const double mu = session_->loadedResults(static_cast<size_t>(mode)).friction_mu;
+  const double mu = tuned ? session_->options().optimizer.friction_mu : session_->loadedResults(static_cast<size_t>(mode)).friction_mu;
   for (int f = 0; f < kFingerCount; ++f) {
     if (inspected_finger_ >= 0 && f != inspected_finger_) continue;
     const TipResult& t = r->tips[f];

@@ -15,6 +15,7 @@ class PointCloudView;
 class TimelineWidget;
 class LabelingController;
 class EvaluationPanel;
+class TuningPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -40,6 +41,7 @@ class MainWindow : public QMainWindow {
   LabelingController* labeling() const { return labeling_; }
   EvaluationPanel* evaluationPanel() const { return evaluation_; }
   PointCloudView* cloudView() const { return cloud_view_; }
+  TuningPanel* tuningPanel() const { return tuning_; }
   QString inspectorText() const;
   QString lastError() const { return last_error_; }
 
@@ -69,6 +71,7 @@ class MainWindow : public QMainWindow {
   TimelineWidget* timeline_ = nullptr;
   LabelingController* labeling_ = nullptr;
   EvaluationPanel* evaluation_ = nullptr;
+  TuningPanel* tuning_ = nullptr;
   QAction* labeling_action_ = nullptr;
   std::vector<QAction*> tip_actions_;
   QTextBrowser* inspector_ = nullptr;

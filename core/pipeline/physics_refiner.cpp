@@ -70,6 +70,23 @@ void PhysicsRefiner::reset() {
   previous_final_tips_.reset();
 }
 
+void PhysicsRefiner::restoreHistory(const Eigen::Isometry3d& first_object_pose,
+                                    const std::vector<Eigen::Isometry3d>& recent_object_poses,
+                                    const std::optional<std::array<Eigen::Vector3d, kFingerCount>>& previous_final_tips) {
+  reset();
+  support_level_ = lowestPointAlongGravity(first_object_pose);
+  for (const auto& W : recent_object_poses) {
+    activation_window_.push_back(W);
+    previous_poses_.push_back(W);
+  }
+  // The window holds the current pose too: keep room for it.
+  while (static_cast<int>(activation_window_.size()) > options_.dynamics.activation_window_frames - 1 &&
+         !activation_window_.empty())
+    activation_window_.pop_front();
+  while (previous_poses_.size() > 2) previous_poses_.pop_front();
+  previous_final_tips_ = previous_final_tips;
+}
+
 FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const Eigen::Isometry3d& W,
                                     const cv::Mat& depth_m, bool physics_active) {
   const auto start = std::chrono::steady_clock::now();

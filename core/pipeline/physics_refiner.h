@@ -2,7 +2,9 @@
 // Stages II-III for a sequence, frame after frame (paper Secs. 4.2-4.3):
 // ContactStatus + ObjectDynamics -> ContactOptimizer -> SlidePrevention -> TipIK -> FrameResult.
 // Keeps W^{t-1}, W^{t-2} and the final tips T^(f) of the previous frame.
+#include <array>
 #include <deque>
+#include <vector>
 #include <optional>
 #include <opencv2/core/mat.hpp>
 
@@ -24,6 +26,11 @@ class PhysicsRefiner {
   FrameResult process(int index, const HandPose& theta_kinematic, const Eigen::Isometry3d& object_pose,
                       const cv::Mat& depth_m, bool physics_active = true);
   void reset();
+  // The state before a frame, from an earlier run: the first frame's object pose (support level),
+  // the object poses of the frames just before (oldest first) and the final tips T^(f) of the
+  // frame before (none: the slide rule has no reference yet).
+  void restoreHistory(const Eigen::Isometry3d& first_object_pose, const std::vector<Eigen::Isometry3d>& recent_object_poses,
+                      const std::optional<std::array<Eigen::Vector3d, kFingerCount>>& previous_final_tips);
   const PipelineOptions& options() const { return options_; }
   RefinementMode mode() const { return mode_; }
 

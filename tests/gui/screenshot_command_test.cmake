@@ -24,3 +24,21 @@ if(NOT err MATCHES "missing")
   message(FATAL_ERROR "missing sequence: message does not name the folder: ${err}")
 endif()
 message(STATUS "screenshot ${size} bytes; missing sequence -> exit 2: ${err}")
+
+# --profile-scrub K: scrubs, prints the median redraw time on its last line, exits 0.
+execute_process(COMMAND ${launcher} ${WORKBENCH} ${OUT_DIR}/demo --profile-scrub 6
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hoi-workbench --profile-scrub failed (${rc}): ${err}")
+endif()
+string(STRIP "${out}" out)
+string(REGEX MATCH "[^\n]*$" last_line "${out}")
+if(NOT last_line MATCHES "^median redraw ms: [0-9]+\\.[0-9]+$")
+  message(FATAL_ERROR "--profile-scrub: unexpected last line '${last_line}'")
+endif()
+execute_process(COMMAND ${launcher} ${WORKBENCH} ${OUT_DIR}/demo --profile-scrub zero
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "--profile-scrub zero: expected exit code 2, got ${rc}")
+endif()
+message(STATUS "profile-scrub: ${last_line}")

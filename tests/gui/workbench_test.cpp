@@ -13,6 +13,12 @@
 #include "eval/fingertip_labels.h"
 #include "eval/metrics.h"
 #include "pipeline/results_io.h"
+#include "pipeline/sequence_run.h"
+#include "widgets/point_cloud_view.h"
+#include "widgets/timeline_widget.h"
+#include "widgets/tuning_panel.h"
+#include <QAction>
+#include <QDoubleSpinBox>
 #include "synth/scenario_writer.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_view.h"
@@ -68,6 +74,38 @@ class WorkbenchTest : public QObject {
       for (int x = region.left(); x <= region.right(); x += 2) colours.insert(image.pixel(x, y));
     return colours.size();
   }
+
+  // movebox with a full run written by the same code as `hoi run`, loaded into a window.
+  struct PhysicsFixture {
+    QTemporaryDir dir;
+    QString seq, results;
+  };
+  static bool makePhysicsFixture(PhysicsFixture& f, int frames) {
+    f.seq = freshSequence(f.dir, "movebox", frames);
+    if (f.seq.isEmpty()) return false;
+    PerturbedGtInputs inputs = loadPerturbedGtInputs(f.seq.toStdString());
+    PipelineOptions options;
+    const auto run = runPerturbedGroundTruth(inputs, options, RefinementMode::kFull, 0);
+    ParameterRegistry registry = makeParameterRegistry(options);
+    f.results = f.dir.filePath("full.json");
+    writeResults(f.results.toStdString(), "movebox", "full", "perturbed-gt", registry.toJson(), run);
+    return true;
+  }
+  // One 200-frame movebox with a full run, shared by the physics tests (made on first use).
+  std::unique_ptr<PhysicsFixture> physics_;
+  PhysicsFixture& physics() {
+    if (!physics_) {
+      physics_ = std::make_unique<PhysicsFixture>();
+      if (!makePhysicsFixture(*physics_, 200)) qFatal("cannot make the movebox fixture");
+    }
+    return *physics_;
+  }
+  static int firstActiveFrame(const Session& session) {
+    for (const FrameResult& r : session.loadedResults(0).frames)
+      if (r.physics_active && r.contactCount() >= 2) return r.index;
+    return -1;
+  }
+
 
  private slots:
   void initTestCase() {
@@ -395,6 +433,116 @@ class WorkbenchTest : public QObject {
     QVERIFY(window.saveScreenshot(dir.filePath("evaluation.png")));
     QVERIFY(!window.loadResults(dir.filePath("missing.json")));
     QVERIFY(window.lastError().contains("missing.json"));
+  }
+
+  void physicsLayersMarkersAndInspector() {
+    PhysicsFixture& f = physics();
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1400, 800);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(f.seq));
+    QVERIFY(window.loadResults(f.results));
+    const int frame = firstActiveFrame(session);
+    QVERIFY(frame > 0);
+    QVERIFY(session.setCurrentFrame(frame));
+    PointCloudView* view = window.cloudView();
+    const int all_lines = view->physicsLineCount();
+    QVERIFY(all_lines > 10);
+    // Layer toggles: cones off removes their eight lines per candidate.
+    QAction* cones = window.findChild<QAction*>("layer_cones");
+    QVERIFY(cones);
+    cones->setChecked(false);
+    QVERIFY(view->physicsLineCount() < all_lines);
+    cones->setChecked(true);
+    QCOMPARE(view->physicsLineCount(), all_lines);
+    window.findChild<QAction*>("layer_finger_0")->setChecked(false);
+    QVERIFY(view->physicsLineCount() < all_lines);
+    window.findChild<QAction*>("layer_finger_0")->setChecked(true);
+    // The inspector lists the five tips of the frame.
+    QVERIFY(window.inspectorText().contains("thumb"));
+    QVERIFY(window.inspectorText().contains("pinky"));
+    // Timeline markers, and M jumps to the next one.
+    auto* timeline = window.findChild<TimelineWidget*>();
+    QVERIFY(timeline);
+    QVERIFY(!timeline->markers().empty());
+    QVERIFY(session.setCurrentFrame(0));
+    QTest::keyClick(&window, Qt::Key_M);
+    QCOMPARE(session.currentFrameIndex(), timeline->markers().front().frame);
+    QTest::keyClick(&window, Qt::Key_End);
+    QCOMPARE(session.currentFrameIndex(), 199);
+    QTest::keyClick(&window, Qt::Key_Left, Qt::ShiftModifier);
+    QCOMPARE(session.currentFrameIndex(), 189);
+    QTest::keyClick(&window, Qt::Key_Home);
+    QCOMPARE(session.currentFrameIndex(), 0);
+    QVERIFY(window.saveScreenshot(f.dir.filePath("physics.png")));
+  }
+
+  void changingMuResolvesTheFrameAndChangesTheCone() {
+    PhysicsFixture& f = physics();
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1400, 800);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(f.seq));
+    QVERIFY(window.loadResults(f.results));
+    const int frame = firstActiveFrame(session);
+    QVERIFY(session.setCurrentFrame(frame));
+    QCOMPARE(window.cloudView()->physicsOverlay().friction_mu, 0.7);
+    auto* mu = qobject_cast<QDoubleSpinBox*>(window.tuningPanel()->editor("optimizer.friction_mu"));
+    QVERIFY(mu);
+    QSignalSpy resolved(&session, &Session::tunedResultChanged);
+    mu->setValue(0.3);
+    QCOMPARE(resolved.count(), 1);
+    QVERIFY(session.tunedFrame());
+    QVERIFY(session.tunedGhost());  // the run's frame, shown as the ghost
+    QCOMPARE(window.cloudView()->physicsOverlay().friction_mu, 0.3);  // the cones narrowed
+    double change = 0;
+    for (int t = 0; t < kFingerCount; ++t)
+      change += (session.tunedFrame()->tips[t].optimized.force - session.tunedGhost()->tips[t].optimized.force).norm();
+    QVERIFY2(change > 1e-4, "mu 0.3 left every force as it was");
+    QVERIFY(!window.cloudView()->physicsOverlay().ghost_forces.empty());
+    QVERIFY(window.inspectorText().contains("re-solved"));
+    // A bad value is refused with a message, nothing changes.
+    QVERIFY_EXCEPTION_THROWN(session.setParameter("slide.alpha", -1.0), InputError);
+    QCOMPARE(session.options().slide.alpha, 0.3);
+    // Saved and loaded parameter sets; reset to the paper's values.
+    const QString saved = f.dir.filePath("params.json");
+    session.saveParameters(saved);
+    session.resetParameters();
+    QCOMPARE(session.options().optimizer.friction_mu, 0.7);
+    session.loadParameters(saved);
+    QCOMPARE(session.options().optimizer.friction_mu, 0.3);
+    window.tuningPanel()->refreshValues();
+    QCOMPARE(mu->value(), 0.3);
+  }
+
+  void applyToTheSequenceRunsInTheBackground() {
+    PhysicsFixture& f = physics();
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    QVERIFY(window.openSequence(f.seq));
+    QVERIFY(window.loadResults(f.results));
+    session.setParameter("optimizer.friction_mu", 0.4);
+    QSignalSpy progress(&session, &Session::applyProgress);
+    QSignalSpy finished(&session, &Session::applyFinished);
+    QVERIFY(session.startApplyToSequence());
+    QVERIFY(!session.startApplyToSequence());  // one run at a time
+    QVERIFY(session.isApplying());
+    QVERIFY(finished.wait(120000));
+    QCOMPARE(finished.front().front().toBool(), true);
+    QVERIFY(progress.count() >= 1);
+    QCOMPARE(session.loadedResults(0).friction_mu, 0.4);
+    QCOMPARE(static_cast<int>(session.loadedResults(0).frames.size()), 200);
+    // Cancel: stops early and keeps the previous results.
+    QVERIFY(session.startApplyToSequence());
+    session.cancelApplyToSequence();
+    QVERIFY(finished.wait(120000));
+    QCOMPARE(finished.back().front().toBool(), false);
+    QCOMPARE(static_cast<int>(session.loadedResults(0).frames.size()), 200);
   }
 };
 

@@ -168,3 +168,55 @@ TEST(PhysicsRefiner, FarFingersKeepTheirKinematicPose) {
 
 }  // namespace
 }  // namespace hoi
+
+#include "pipeline/sequence_run.h"
+
+namespace hoi {
+namespace {
+
+// A frame re-solved from a run's results with the run's parameters is the frame of the run; other
+// parameters give another solution.
+TEST(SequenceRun, ResolvingAFrameFromResultsReproducesTheRun) {
+  const Scenario s = buildScenario("movebox", 220);
+  PipelineOptions options;
+  PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, sr300CameraRig());
+  PerturbedGroundTruth kinematics(s.hand, options.perturb);
+  LoadedResults run;
+  run.mode = "full";
+  for (const auto& f : s.frames) {
+    GroundTruthFrame gt;
+    gt.index = f.index;
+    gt.has_theta = true;
+    gt.theta = f.theta;
+    gt.object_pose = f.object_pose.matrix();
+    gt.tips_visible = {true, false, false, false, false};
+    HandPose theta;
+    Eigen::Isometry3d W;
+    kinematics.next(gt, &theta, &W);
+    const FrameResult r = refiner.process(f.index, theta, W, cv::Mat());
+    kinematics.feedback(r.theta);
+    // Through JSON, as the workbench reads it.
+    run.frames.push_back(frameResultFromJson(frameResultToJson(r), options.optimizer.friction_mu, "frame"));
+  }
+  int compared = 0;
+  for (int index : {150, 180, 210}) {
+    const FrameResult& original = run.frames[index];
+    if (!original.physics_active) continue;
+    const FrameResult again = resolveFrame(run, index, s.hand, *s.object, options, 30.0, sr300CameraRig(), cv::Mat());
+    EXPECT_LT((again.theta - original.theta).cwiseAbs().maxCoeff(), 1e-6) << "frame " << index;
+    for (int t = 0; t < kFingerCount; ++t)
+      EXPECT_NEAR(again.tips[t].optimized.normal_force_n, original.tips[t].optimized.normal_force_n, 1e-6);
+    PipelineOptions slippery = options;
+    slippery.optimizer.friction_mu = 0.2;
+    const FrameResult other = resolveFrame(run, index, s.hand, *s.object, slippery, 30.0, sr300CameraRig(), cv::Mat());
+    double change = 0;
+    for (int t = 0; t < kFingerCount; ++t) change += (other.tips[t].optimized.force - original.tips[t].optimized.force).norm();
+    EXPECT_GT(change, 1e-3) << "mu 0.2 left the forces of frame " << index << " unchanged";
+    ++compared;
+  }
+  EXPECT_GE(compared, 2);
+  EXPECT_THROW(resolveFrame(run, 5000, s.hand, *s.object, options, 30.0, sr300CameraRig(), cv::Mat()), InputError);
+}
+
+}  // namespace
+}  // namespace hoi

@@ -1,0 +1,48 @@
+#pragma once
+// Running Stages II-III over a generated sequence with perturbed-gt kinematics (what `hoi run` and
+// the workbench's "apply to the sequence" do), and re-solving one frame of an earlier run with other
+// parameters (the workbench's live tuning).
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "io/sequence_folder.h"
+#include "object/object_shape.h"
+#include "pipeline/physics_refiner.h"
+#include "pipeline/results_io.h"
+#include "synth/ground_truth.h"
+
+namespace hoi {
+
+// The object model the physics uses: the analytic shape for the generated objects, else the mesh
+// named by the ground truth. Throws InputError naming ground_truth.json.
+std::unique_ptr<ObjectShape> loadObjectModel(const std::filesystem::path& folder, const GroundTruth& truth);
+
+// Everything a perturbed-gt run needs from a sequence folder: frames, ground truth, hand, object.
+struct PerturbedGtInputs {
+  std::unique_ptr<SequenceFolderSource> source;
+  GroundTruth truth;
+  std::unique_ptr<HandModel> hand;
+  std::unique_ptr<ObjectShape> object;
+};
+// Throws InputError naming the missing or bad file.
+PerturbedGtInputs loadPerturbedGtInputs(const std::filesystem::path& folder);
+
+// The first `frames` frames (0: all) in order, the refined pose feeding the next frame (the paper's
+// feedback; bl keeps its own). progress(done, total) after each frame; `cancel` set stops after the
+// current frame and returns what was done.
+std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, const PipelineOptions& options,
+                                                 RefinementMode mode, int frames,
+                                                 const std::function<void(int, int)>& progress = {},
+                                                 const std::atomic<bool>* cancel = nullptr);
+
+// Frame `index` of `run` solved again with `options`: the refiner is primed with the run's object
+// poses before the frame and its final tips of the frame before, and fed the run's kinematic pose.
+// depth_m (may be empty) for the confidence. Throws InputError when the run lacks the frame.
+FrameResult resolveFrame(const LoadedResults& run, int index, const HandModel& hand, const ObjectShape& object,
+                         const PipelineOptions& options, double fps, const RgbdCameraRig& cameras,
+                         const cv::Mat& depth_m);
+
+}  // namespace hoi

@@ -1,0 +1,170 @@
+#include "widgets/tuning_panel.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSignalBlocker>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "widgets/session.h"
+
+namespace hoi {
+
+TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), session_(session) {
+  auto* layout = new QVBoxLayout(this);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  auto* content = new QWidget(scroll);
+  auto* groups = new QVBoxLayout(content);
+  std::map<std::string, QFormLayout*> forms;
+  for (const ParameterInfo& p : session_->parameters().parameters()) {
+    const std::string stage = p.name.substr(0, p.name.find('.'));
+    if (!forms.count(stage)) {
+      auto* box = new QGroupBox(QString::fromStdString(stage), content);
+      forms[stage] = new QFormLayout(box);
+      groups->addWidget(box);
+    }
+    const QString tip = QString("%1\n%2 .. %3, default %4")
+                            .arg(QString::fromStdString(p.description))
+                            .arg(p.min_value)
+                            .arg(p.max_value)
+                            .arg(p.default_value);
+    const std::string name = p.name;
+    QAbstractSpinBox* editor = nullptr;
+    if (p.is_integer || p.is_bool) {
+      auto* box = new QSpinBox(content);
+      box->setRange(static_cast<int>(p.min_value), static_cast<int>(std::min(p.max_value, 2e9)));
+      box->setValue(static_cast<int>(session_->parameters().get(name)));
+      connect(box, qOverload<int>(&QSpinBox::valueChanged), this, [this, name](int v) {
+        try {
+          session_->setParameter(name, v);
+        } catch (const InputError& e) {
+          emit errorOccurred(QString::fromStdString(e.what()));
+        }
+      });
+      editor = box;
+    } else {
+      auto* box = new QDoubleSpinBox(content);
+      box->setDecimals(6);
+      box->setRange(p.min_value, p.max_value);
+      box->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+      box->setValue(session_->parameters().get(name));
+      box->setKeyboardTracking(false);  // re-solve when the value is entered, not at every keystroke
+      connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, name](double v) {
+        try {
+          session_->setParameter(name, v);
+        } catch (const InputError& e) {
+          emit errorOccurred(QString::fromStdString(e.what()));
+        }
+      });
+      editor = box;
+    }
+    editor->setObjectName(QString::fromStdString("param_" + name));
+    editor->setToolTip(tip);
+    forms[stage]->addRow(QString::fromStdString(p.name.substr(p.name.find('.') + 1)), editor);
+    editors_[name] = editor;
+  }
+  groups->addStretch(1);
+  scroll->setWidget(content);
+  layout->addWidget(scroll, 1);
+
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  auto* buttons = new QHBoxLayout();
+  auto* reset = new QPushButton(tr("Paper defaults"), this);
+  auto* save = new QPushButton(tr("Save..."), this);
+  auto* load = new QPushButton(tr("Load..."), this);
+  buttons->addWidget(reset);
+  buttons->addWidget(save);
+  buttons->addWidget(load);
+  layout->addLayout(buttons);
+  auto* run = new QHBoxLayout();
+  apply_button_ = new QPushButton(tr("Apply to the sequence"), this);
+  apply_button_->setObjectName("apply_to_sequence");
+  apply_button_->setToolTip(tr("Run the inspected mode over every frame with these parameters (in the background)"));
+  cancel_button_ = new QPushButton(tr("Cancel"), this);
+  cancel_button_->setEnabled(false);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  run->addWidget(apply_button_);
+  run->addWidget(progress_, 1);
+  run->addWidget(cancel_button_);
+  layout->addLayout(run);
+
+  connect(reset, &QPushButton::clicked, this, [this] {
+    session_->resetParameters();
+    refreshValues();
+  });
+  connect(save, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save parameters"), QString(), tr("Parameters (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      session_->saveParameters(path);
+    } catch (const InputError& e) {
+      emit errorOccurred(QString::fromStdString(e.what()));
+    }
+  });
+  connect(load, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Load parameters"), QString(), tr("Parameters (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      session_->loadParameters(path);
+    } catch (const InputError& e) {
+      emit errorOccurred(QString::fromStdString(e.what()));
+    }
+    refreshValues();
+  });
+  connect(apply_button_, &QPushButton::clicked, this, [this] {
+    if (!session_->startApplyToSequence()) {
+      emit errorOccurred(tr("Apply to the sequence needs a generated sequence with ground truth and loaded results."));
+      return;
+    }
+    apply_button_->setEnabled(false);
+    cancel_button_->setEnabled(true);
+  });
+  connect(cancel_button_, &QPushButton::clicked, session_, &Session::cancelApplyToSequence);
+  connect(session_, &Session::applyProgress, this, [this](int done, int total) {
+    progress_->setRange(0, std::max(1, total));
+    progress_->setValue(done);
+  });
+  connect(session_, &Session::applyFinished, this, [this](bool completed) {
+    apply_button_->setEnabled(true);
+    cancel_button_->setEnabled(false);
+    progress_->setValue(completed ? progress_->maximum() : 0);
+    status_->setText(completed ? tr("The sequence was re-run with these parameters.") : tr("Run cancelled."));
+  });
+  const auto update_status = [this] {
+    status_->setText(session_->canResolve() ? tr("Each change re-solves the current frame; the previous result is the ghost.")
+                                            : tr("Re-solving is off: %1.").arg(session_->resolveUnavailableReason()));
+  };
+  connect(session_, &Session::resultsChanged, this, update_status);
+  connect(session_, &Session::sequenceOpened, this, update_status);
+  update_status();
+}
+
+void TuningPanel::refreshValues() {
+  for (auto& [name, editor] : editors_) {
+    const QSignalBlocker block(editor);
+    const double value = session_->parameters().get(name);
+    if (auto* d = qobject_cast<QDoubleSpinBox*>(editor)) d->setValue(value);
+    if (auto* i = qobject_cast<QSpinBox*>(editor)) i->setValue(static_cast<int>(value));
+  }
+}
+
+QAbstractSpinBox* TuningPanel::editor(const std::string& name) const {
+  const auto it = editors_.find(name);
+  return it == editors_.end() ? nullptr : it->second;
+}
+
+}  // namespace hoi

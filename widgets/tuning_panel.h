@@ -1,0 +1,40 @@
+#pragma once
+// The tuning panel, generated from the parameter registry (one editor per parameter, grouped by
+// stage, the range and the paper's value in the tooltip). Editing a value sets it in the Session,
+// which re-solves the current frame at once. Reset to the paper's defaults, save and load parameter
+// sets as JSON, and apply to the whole sequence in the background with progress and cancel.
+#include <QWidget>
+#include <map>
+#include <string>
+
+class QAbstractSpinBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+
+namespace hoi {
+
+class Session;
+
+class TuningPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TuningPanel(Session* session, QWidget* parent = nullptr);
+  // Shows the registry's current values (after a reset or a load).
+  void refreshValues();
+  // The editor of one parameter ("optimizer.friction_mu"), null for an unknown name.
+  QAbstractSpinBox* editor(const std::string& name) const;
+
+ signals:
+  void errorOccurred(const QString& message);
+
+ private:
+  Session* session_;
+  std::map<std::string, QAbstractSpinBox*> editors_;
+  QLabel* status_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QPushButton* apply_button_ = nullptr;
+  QPushButton* cancel_button_ = nullptr;
+};
+
+}  // namespace hoi
