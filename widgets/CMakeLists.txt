@@ -1,6 +1,7 @@
 # hoi_widgets: Qt + VTK views of a Session. Views render and emit user intents; they compute
 # nothing of the method (that lives in hoi_core).
-find_package(Qt5 REQUIRED COMPONENTS Widgets)
+find_package(Qt5 REQUIRED COMPONENTS Widgets PrintSupport)
+find_package(QCustomPlot REQUIRED)
 find_package(VTK REQUIRED COMPONENTS
   GUISupportQt RenderingOpenGL2 RenderingCore RenderingAnnotation InteractionStyle
   CommonCore CommonDataModel FiltersSources)
@@ -13,10 +14,11 @@ add_library(hoi_widgets
   labeling_controller.cpp
   evaluation_panel.cpp
   tuning_panel.cpp
+  plots_panel.cpp
   point_cloud_view.cpp
   timeline_widget.cpp
 )
 target_include_directories(hoi_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(hoi_widgets PUBLIC hoi_core Qt5::Widgets PRIVATE ${VTK_LIBRARIES})
+target_link_libraries(hoi_widgets PUBLIC hoi_core Qt5::Widgets PRIVATE ${VTK_LIBRARIES} QCustomPlot::QCustomPlot)
 target_compile_options(hoi_widgets PRIVATE ${HOI_WARNINGS})
 vtk_module_autoinit(TARGETS hoi_widgets MODULES ${VTK_LIBRARIES})

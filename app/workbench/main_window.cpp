@@ -34,6 +34,7 @@
 #include "widgets/point_cloud_view.h"
 #include "widgets/session.h"
 #include "widgets/timeline_widget.h"
+#include "widgets/plots_panel.h"
 #include "widgets/tuning_panel.h"
 
 namespace hoi {
@@ -68,6 +69,14 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   evaluation_dock->setWidget(evaluation_);
   addDockWidget(Qt::RightDockWidgetArea, evaluation_dock);
   evaluation_dock->hide();
+  plots_ = new PlotsPanel(session_, this);
+  plots_->setObjectName("plots_panel");
+  auto* plots_dock = new QDockWidget(tr("Plots"), this);
+  plots_dock->setObjectName("plots_dock");
+  plots_dock->setWidget(plots_);
+  addDockWidget(Qt::BottomDockWidgetArea, plots_dock);
+  plots_dock->hide();
+  connect(plots_, &PlotsPanel::frameRequested, this, [this](int frame) { session_->setCurrentFrame(frame); });
   tuning_ = new TuningPanel(session_, this);
   tuning_->setObjectName("tuning_panel");
   auto* tuning_dock = new QDockWidget(tr("Tuning"), this);
@@ -90,6 +99,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   view_menu->addAction(evaluation_dock->toggleViewAction());
   view_menu->addAction(inspector_dock->toggleViewAction());
   view_menu->addAction(tuning_dock->toggleViewAction());
+  view_menu->addAction(plots_dock->toggleViewAction());
   buildLayerMenu(view_menu);
   connect(cloud_view_, &PointCloudView::contactPicked, this, [this](int finger) {
     inspected_finger_ = finger;

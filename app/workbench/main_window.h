@@ -16,6 +16,7 @@ class TimelineWidget;
 class LabelingController;
 class EvaluationPanel;
 class TuningPanel;
+class PlotsPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +43,7 @@ class MainWindow : public QMainWindow {
   EvaluationPanel* evaluationPanel() const { return evaluation_; }
   PointCloudView* cloudView() const { return cloud_view_; }
   TuningPanel* tuningPanel() const { return tuning_; }
+  PlotsPanel* plotsPanel() const { return plots_; }
   QString inspectorText() const;
   QString lastError() const { return last_error_; }
 
@@ -72,6 +74,7 @@ class MainWindow : public QMainWindow {
   LabelingController* labeling_ = nullptr;
   EvaluationPanel* evaluation_ = nullptr;
   TuningPanel* tuning_ = nullptr;
+  PlotsPanel* plots_ = nullptr;
   QAction* labeling_action_ = nullptr;
   std::vector<QAction*> tip_actions_;
   QTextBrowser* inspector_ = nullptr;

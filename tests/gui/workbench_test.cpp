@@ -14,7 +14,9 @@
 #include "eval/metrics.h"
 #include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
+#include "widgets/plots_panel.h"
 #include "widgets/point_cloud_view.h"
+#include <QDockWidget>
 #include "widgets/timeline_widget.h"
 #include "widgets/tuning_panel.h"
 #include <QAction>
@@ -476,6 +478,22 @@ class WorkbenchTest : public QObject {
     QCOMPARE(session.currentFrameIndex(), 189);
     QTest::keyClick(&window, Qt::Key_Home);
     QCOMPARE(session.currentFrameIndex(), 0);
+    // Plots over time: five tips of normal force, one contact count; a click seeks.
+    PlotsPanel* plots = window.plotsPanel();
+    QCOMPARE(plots->graphCount(), 5);
+    plots->setQuantity(PlotsPanel::Quantity::kContactCount);
+    QCOMPARE(plots->graphCount(), 1);
+    plots->setQuantity(PlotsPanel::Quantity::kPixelError);
+    QCOMPARE(plots->graphCount(), 1);  // one mode loaded, against the ground truth
+    window.findChild<QDockWidget*>("plots_dock")->show();
+    QApplication::processEvents();
+    QWidget* plot = plots->findChild<QWidget*>("plot");
+    QVERIFY(plot);
+    const QPoint at(plot->width() / 2, plot->height() / 2);
+    const int expected = plots->frameAt(at.x());
+    QVERIFY(expected > 0);
+    QTest::mouseClick(plot, Qt::LeftButton, Qt::NoModifier, at);
+    QCOMPARE(session.currentFrameIndex(), expected);
     QVERIFY(window.saveScreenshot(f.dir.filePath("physics.png")));
   }
 
