@@ -447,6 +447,31 @@ void PointCloudView::focusOn(const Eigen::Vector3d& point, double distance_m, do
   impl_->widget->update();
 }
 
+std::vector<double> PointCloudView::cameraState() const {
+  vtkCamera* c = impl_->renderer->GetActiveCamera();
+  std::vector<double> s(9);
+  c->GetPosition(&s[0]);
+  c->GetFocalPoint(&s[3]);
+  c->GetViewUp(&s[6]);
+  return s;
+}
+
+void PointCloudView::setCameraState(const std::vector<double>& s) {
+  if (s.size() != 9) return;
+  vtkCamera* c = impl_->renderer->GetActiveCamera();
+  c->SetPosition(s[0], s[1], s[2]);
+  c->SetFocalPoint(s[3], s[4], s[5]);
+  c->SetViewUp(s[6], s[7], s[8]);
+  impl_->camera_placed = true;
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->widget->update();
+}
+
+QImage PointCloudView::renderToImage() {
+  impl_->window->Render();
+  return impl_->widget->grabFramebuffer();
+}
+
 void PointCloudView::resetCameraOnNextCloud() { impl_->camera_placed = false; }
 
 void PointCloudView::renderNow() { impl_->window->Render(); }

@@ -87,6 +87,12 @@ class PointCloudView : public QWidget {
   void resetCamera(double azimuth_deg = 20.0);
   // Orbit centre at `point`, the camera `distance_m` from it on the sensor's side, turned by azimuth.
   void focusOn(const Eigen::Vector3d& point, double distance_m = 0.25, double azimuth_deg = 25.0);
+  // The 3D camera as 9 numbers (position, focal point, view up), to persist it; setCameraState
+  // ignores a list of another length.
+  std::vector<double> cameraState() const;
+  void setCameraState(const std::vector<double>& state);
+  // The 3D view alone as an image.
+  QImage renderToImage();
   // The next setCloud() places the camera on that cloud (for a newly opened sequence).
   void resetCameraOnNextCloud();
   // Renders now (instead of at the next paint event).

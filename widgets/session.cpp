@@ -20,6 +20,55 @@ Session::~Session() {
   }
 }
 
+bool Session::nextStreamFrame() {
+  if (!source_) return false;
+  try {
+    std::optional<Frame> frame = source_->next();
+    if (!frame) {
+      if (recorder_) stopRecording();
+      return false;
+    }
+    preprocessor_.process(frame->depth, source_->info().depth_scale_m, source_->info().cameras.depth);
+    if (recorder_) recorder_->write(*frame);
+    current_frame_ = std::move(*frame);
+    current_index_ = streamed_frames_++;
+  } catch (const InputError& e) {
+    const int kept = recorder_ ? stopRecording() : -1;
+    QString message = QString::fromStdString(e.what());
+    if (kept >= 0) message += tr("\nThe recording was finished: %1 frames were kept.").arg(kept);
+    emit errorOccurred(message);
+    return false;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (streamed_frames_ > 1) {
+    const double dt = std::chrono::duration<double>(now - last_stream_frame_).count();
+    if (dt > 0) stream_fps_ = stream_fps_ > 0 ? 0.9 * stream_fps_ + 0.1 / dt : 1.0 / dt;
+  }
+  last_stream_frame_ = now;
+  emit currentFrameChanged(current_index_);
+  return true;
+}
+
+void Session::startRecording(const QString& folder) {
+  if (!source_) throw InputError(folder.toStdString(), "nothing to record", "open a device or an .oni file first");
+  SequenceInfo info = source_->info();
+  info.frame_count = 0;
+  if (info.name.empty()) info.name = std::filesystem::path(folder.toStdString()).filename().string();
+  recorder_ = std::make_unique<SequenceFolderWriter>(folder.toStdString(), info);  // throws InputError
+}
+
+int Session::stopRecording() {
+  if (!recorder_) return 0;
+  int written = recorder_->framesWritten();
+  try {
+    recorder_->finish();
+  } catch (const InputError& e) {
+    emit errorOccurred(QString::fromStdString(e.what()));
+  }
+  recorder_.reset();
+  return written;
+}
+
 void Session::setParameter(const std::string& name, double value) {
   registry_.set(name, value);  // throws InputError with the range
   emit parametersChanged();
@@ -160,6 +209,9 @@ void Session::openSequence(const QString& spec) {
   }
   tuned_.reset();
   tuned_ghost_.reset();
+  if (recorder_) stopRecording();
+  streamed_frames_ = 0;
+  stream_fps_ = 0.0;
   source_ = std::move(source);
   spec_ = spec;
   loadGroundTruth();

@@ -5,6 +5,7 @@
 #include <QTimer>
 #include <QString>
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "pipeline/results_io.h"
 #include "io/error.h"
 #include "io/frame_source.h"
+#include "io/sequence_folder.h"
 #include "object/triangle_mesh.h"
 #include "synth/ground_truth.h"
 #include "tracking/depth_preprocessing.h"
@@ -96,6 +98,19 @@ class Session : public QObject {
   // Adds results computed in memory (replacing those of the same mode).
   void setResults(LoadedResults results);
 
+  // Capture: the stream of a live device or an .oni file, frame after frame. nextStreamFrame() reads,
+  // preprocesses and shows the next frame, writing it to the recording when one is on; it returns
+  // false at the end of the stream or when the device fails (errorOccurred says why; the recording
+  // is finished so that what was recorded stays readable). streamFps() is the measured rate.
+  bool nextStreamFrame();
+  double streamFps() const { return stream_fps_; }
+  int streamedFrames() const { return streamed_frames_; }
+  // Records the incoming frames to a new sequence folder (InputError when it cannot be created).
+  void startRecording(const QString& folder);
+  // Finishes sequence.json; returns the number of frames written.
+  int stopRecording();
+  bool isRecording() const { return recorder_ != nullptr; }
+
   // Fingertip labels (annotations/README.md) on the colour images. Opening a sequence folder loads
   // <folder>/fingertip_labels.json when it exists, else starts empty and autosaves there after the first
   // edit. A file that cannot be read or belongs to another sequence is never overwritten: the labels
@@ -153,6 +168,10 @@ class Session : public QObject {
   Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::vector<std::map<int, size_t>> result_frame_of_index_;  // per results_, frame index -> position
   std::unique_ptr<LabelEditor> labels_;
+  std::unique_ptr<SequenceFolderWriter> recorder_;
+  double stream_fps_ = 0.0;
+  int streamed_frames_ = 0;
+  std::chrono::steady_clock::time_point last_stream_frame_;
   PipelineOptions options_;
   ParameterRegistry registry_ = makeParameterRegistry(options_);
   std::unique_ptr<ObjectShape> physics_object_;  // the model re-solving uses

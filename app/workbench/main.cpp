@@ -30,6 +30,11 @@ int main(int argc, char** argv) {
   QCommandLineOption labels_option("labels", "fingertip label file to open (default: SEQ/fingertip_labels.json)",
                                    "LABELS");
   QCommandLineOption labeling_option("label", "start in labelling mode");
+  QCommandLineOption view_option("view", "with --screenshot: the view to capture (window, depth, colour, 3d)", "VIEW",
+                                 "window");
+  QCommandLineOption export_option("export-frames", "write frames --frame .. --last of --view as PNG files into DIR and exit",
+                                   "DIR");
+  QCommandLineOption last_option("last", "with --export-frames: the last frame (default: the last of the sequence)", "M");
   QCommandLineOption focus_option("focus-hand", "zoom the colour view on the fingertips shown");
   QCommandLineOption profile_option("profile-scrub",
                                     "scrub K frames with every overlay on, print the median redraw time (ms) on the "
@@ -40,11 +45,14 @@ int main(int argc, char** argv) {
   parser.addOption(labels_option);
   parser.addOption(labeling_option);
   parser.addOption(focus_option);
+  parser.addOption(view_option);
+  parser.addOption(export_option);
+  parser.addOption(last_option);
   parser.addOption(profile_option);
   parser.addOption(screenshot_option);
   parser.process(app);
 
-  const bool batch = parser.isSet(screenshot_option) || parser.isSet(profile_option);
+  const bool batch = parser.isSet(screenshot_option) || parser.isSet(profile_option) || parser.isSet(export_option);
   int profile_frames = 0;
   if (parser.isSet(profile_option)) {
     bool ok = false;
@@ -65,6 +73,7 @@ int main(int argc, char** argv) {
 
   hoi::Session session;
   hoi::MainWindow window(&session, !batch);
+  if (!batch) window.restoreLayout();  // figures and profiles use the default layout
   window.show();
   const QStringList positional = parser.positionalArguments();
   if (!positional.isEmpty()) {
@@ -99,9 +108,18 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
       app.exit(0);
     });
+  } else if (parser.isSet(export_option)) {
+    QTimer::singleShot(200, &app, [&] {
+      const int last = parser.isSet(last_option) ? parser.value(last_option).toInt() : session.frameCount() - 1;
+      const int written = window.exportFrameRange(parser.value(view_option), frame, last, parser.value(export_option));
+      std::printf("wrote %d frames to %s\n", written, parser.value(export_option).toLocal8Bit().constData());
+      app.exit(written > 0 ? 0 : 2);
+    });
   } else if (batch) {
     // Let the window lay out and paint once before grabbing it.
-    QTimer::singleShot(200, &app, [&] { app.exit(window.saveScreenshot(parser.value(screenshot_option)) ? 0 : 2); });
+    QTimer::singleShot(200, &app, [&] {
+      app.exit(window.saveViewImage(parser.value(view_option), parser.value(screenshot_option)) ? 0 : 2);
+    });
   }
   return app.exec();
 }

@@ -3,6 +3,9 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QDockWidget>
+#include <QCloseEvent>
+#include <QDir>
+#include <QSettings>
 #include <QTextBrowser>
 #include <QToolBar>
 #include <QApplication>
@@ -188,8 +191,30 @@ void MainWindow::buildMenus() {
   });
   file->addSeparator();
   file->addAction(tr("&Quit"), qApp, &QApplication::quit, QKeySequence::Quit);
+  QMenu* capture = menuBar()->addMenu(tr("&Capture"));
+  capture->addAction(tr("&Start the stream"), this, [this] { startCapture(); });
+  capture->addAction(tr("Start and &record to a folder..."), this, [this] {
+    const QString folder = QFileDialog::getSaveFileName(this, tr("New sequence folder for the recording"));
+    if (!folder.isEmpty()) startCapture(folder);
+  });
+  capture->addAction(tr("S&top"), this, [this] { stopCapture(); });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName("view_menu");
+  QMenu* shots = view->addMenu(tr("&Screenshot"));
+  for (const char* name : {"window", "depth", "colour", "3d"}) {
+    shots->addAction(tr("of the %1...").arg(name), this, [this, name] {
+      const QString path = QFileDialog::getSaveFileName(this, tr("Save screenshot"), QString(), tr("PNG (*.png)"));
+      if (!path.isEmpty()) saveViewImage(name, path);
+    });
+  }
+  view->addAction(tr("Export frame range as PNG..."), this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Folder for the frames"));
+    if (folder.isEmpty()) return;
+    const int first = timeline_->currentFrame();
+    const int last = std::min(session_->frameCount() - 1, first + 99);
+    const int written = exportFrameRange("window", first, last, folder);
+    statusBar()->showMessage(tr("wrote %1 frames to %2").arg(written).arg(folder), 5000);
+  });
   view->addAction(tr("Focus 3D on the hand"), this, [this] {
     focus3dOnHand();
     cloud_view_->renderNow();
@@ -529,7 +554,8 @@ bool MainWindow::openSequence(const QString& spec) {
 void MainWindow::showSequence() {
   const SequenceInfo& info = session_->info();
   timeline_->setFrameCount(session_->frameCount(), info.fps);
-  cloud_view_->resetCameraOnNextCloud();
+  if (!camera_restored_) cloud_view_->resetCameraOnNextCloud();
+  camera_restored_ = false;  // a restored camera serves the first sequence only
   setWindowTitle(tr("hoi workbench - %1").arg(session_->sequenceSpec()));
   if (!session_->groundTruthWarning().isEmpty())
     reportError(tr("Ground truth not shown"), session_->groundTruthWarning());
@@ -617,6 +643,106 @@ void MainWindow::reportError(const QString& title, const QString& message) {
   last_error_ = message;
   std::fprintf(stderr, "error: %s\n", message.toLocal8Bit().constData());
   if (interactive_) QMessageBox::warning(this, title, message);
+}
+
+bool MainWindow::saveViewImage(const QString& view, const QString& path) {
+  QApplication::processEvents();
+  QImage image;
+  if (view == "window") return saveScreenshot(path);
+  if (view == "3d") image = cloud_view_->renderToImage();
+  else if (view == "depth") image = depth_view_->grab().toImage();
+  else if (view == "colour" || view == "color") image = color_view_->grab().toImage();
+  else {
+    reportError(tr("Screenshot"), tr("%1: unknown view (depth, colour, 3d or window)").arg(view));
+    return false;
+  }
+  if (image.isNull() || !image.save(path)) {
+    reportError(tr("Screenshot"), tr("%1: cannot be written").arg(path));
+    return false;
+  }
+  return true;
+}
+
+int MainWindow::exportFrameRange(const QString& view, int first, int last, const QString& folder) {
+  if (!QDir().mkpath(folder)) {
+    reportError(tr("Export"), tr("%1: cannot be created").arg(folder));
+    return 0;
+  }
+  int written = 0;
+  for (int i = std::max(0, first); i <= std::min(last, session_->frameCount() - 1); ++i) {
+    if (!session_->setCurrentFrame(i)) break;
+    if (!saveViewImage(view, QDir(folder).filePath(QString("frame_%1.png").arg(i, 6, 10, QChar('0'))))) break;
+    ++written;
+  }
+  return written;
+}
+
+void MainWindow::startCapture(const QString& record_folder) {
+  if (!session_->hasSequence()) {
+    reportError(tr("Capture"), tr("Open a live device or an .oni file first (File menu)."));
+    return;
+  }
+  if (!record_folder.isEmpty()) {
+    try {
+      session_->startRecording(record_folder);
+    } catch (const InputError& e) {
+      reportError(tr("Cannot record"), QString::fromStdString(e.what()));
+      return;
+    }
+  }
+  timeline_->stop();
+  if (!capture_timer_) {
+    capture_timer_ = new QTimer(this);
+    capture_timer_->setInterval(0);  // as fast as frames come (a device's read blocks until the next)
+    connect(capture_timer_, &QTimer::timeout, this, [this] {
+      if (!session_->nextStreamFrame()) {
+        stopCapture();
+        return;
+      }
+      statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3")
+                                   .arg(session_->streamedFrames())
+                                   .arg(session_->streamFps(), 0, 'f', 1)
+                                   .arg(session_->isRecording() ? tr(", recording") : QString()));
+    });
+  }
+  capture_timer_->start();
+}
+
+void MainWindow::stopCapture() {
+  if (capture_timer_) capture_timer_->stop();
+  if (session_->isRecording()) {
+    const int kept = session_->stopRecording();
+    statusBar()->showMessage(tr("recording finished: %1 frames").arg(kept), 8000);
+  }
+}
+
+bool MainWindow::isCapturing() const { return capture_timer_ && capture_timer_->isActive(); }
+
+void MainWindow::saveLayout() const {
+  QSettings settings("hoi", "workbench");
+  settings.setValue("geometry", saveGeometry());
+  settings.setValue("state", saveState());
+  QVariantList camera;
+  for (double v : cloud_view_->cameraState()) camera << v;
+  settings.setValue("camera", camera);
+  settings.setValue("layers/cones", cloud_view_->physicsLayers().cones);
+}
+
+void MainWindow::restoreLayout() {
+  QSettings settings("hoi", "workbench");
+  if (settings.contains("geometry")) restoreGeometry(settings.value("geometry").toByteArray());
+  if (settings.contains("state")) restoreState(settings.value("state").toByteArray());
+  std::vector<double> camera;
+  for (const QVariant& v : settings.value("camera").toList()) camera.push_back(v.toDouble());
+  if (camera.size() == 9) {
+    cloud_view_->setCameraState(camera);
+    camera_restored_ = true;
+  }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (interactive_) saveLayout();
+  QMainWindow::closeEvent(event);
 }
 
 bool MainWindow::saveScreenshot(const QString& path) {

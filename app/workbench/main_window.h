@@ -28,6 +28,18 @@ class MainWindow : public QMainWindow {
   bool openSequence(const QString& spec);
   // Renders every view now and writes the window image; false (and a message) on failure.
   bool saveScreenshot(const QString& path);
+  // One view ("depth", "colour", "3d") or the window ("window") as a PNG; false and a message on failure.
+  bool saveViewImage(const QString& view, const QString& path);
+  // Frames first..last (inclusive) of `view` as folder/frame_NNNNNN.png; returns the number written.
+  int exportFrameRange(const QString& view, int first, int last, const QString& folder);
+  // Window layout, docks and the 3D camera, kept between sessions (QSettings).
+  void saveLayout() const;
+  void restoreLayout();
+  // Capture: reads the open stream frame after frame (as fast as it comes) until stopped, the
+  // stream ends or the device fails; with a folder, records it there.
+  void startCapture(const QString& record_folder = QString());
+  void stopCapture();
+  bool isCapturing() const;
   // Loads results.json of one mode / a label file; on failure reports the error and returns false.
   bool loadResults(const QString& path);
   bool openLabels(const QString& path);
@@ -49,6 +61,7 @@ class MainWindow : public QMainWindow {
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
 
  private:
   void buildMenus();
@@ -79,6 +92,8 @@ class MainWindow : public QMainWindow {
   std::vector<QAction*> tip_actions_;
   QTextBrowser* inspector_ = nullptr;
   int inspected_finger_ = -1;  // picked in 3D; -1: all five
+  bool camera_restored_ = false;
+  class QTimer* capture_timer_ = nullptr;
   QString last_error_;
 };
 

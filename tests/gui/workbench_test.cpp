@@ -17,6 +17,8 @@
 #include "widgets/plots_panel.h"
 #include "widgets/point_cloud_view.h"
 #include <QDockWidget>
+#include <QSettings>
+#include "io/sequence_folder.h"
 #include "widgets/timeline_widget.h"
 #include "widgets/tuning_panel.h"
 #include <QAction>
@@ -561,6 +563,77 @@ class WorkbenchTest : public QObject {
     QVERIFY(finished.wait(120000));
     QCOMPARE(finished.back().front().toBool(), false);
     QCOMPARE(static_cast<int>(session.loadedResults(0).frames.size()), 200);
+  }
+
+  // The capture path on a folder source (no device here): stream every frame, record them, and the
+  // recording is a valid sequence; a frame that fails mid-stream ends the capture with a message
+  // and keeps what was recorded.
+  void captureRecordsTheStreamAndKeepsItOnFailure() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 6);
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    QVERIFY(window.openSequence(seq));
+    const QString recorded = dir.filePath("recorded");
+    window.startCapture(recorded);
+    QVERIFY(window.isCapturing());
+    QTRY_VERIFY_WITH_TIMEOUT(!window.isCapturing(), 10000);  // the stream ends after 6 frames
+    QCOMPARE(session.streamedFrames(), 6);
+    QVERIFY(session.streamFps() > 0);
+    SequenceFolderSource again(recorded.toStdString());
+    QCOMPARE(again.info().frame_count, 6);
+    QCOMPARE(again.read(5).depth.at<uint16_t>(120, 160), SequenceFolderSource(seq.toStdString()).read(5).depth.at<uint16_t>(120, 160));
+
+    QFile corrupt(seq + "/depth/000004.png");
+    QVERIFY(corrupt.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    corrupt.write("unplugged");
+    corrupt.close();
+    QVERIFY(window.openSequence(seq));
+    const QString partial = dir.filePath("partial");
+    window.startCapture(partial);
+    QTRY_VERIFY_WITH_TIMEOUT(!window.isCapturing(), 10000);
+    QVERIFY(window.lastError().contains("000004.png"));
+    QVERIFY(window.lastError().contains("4 frames were kept"));
+    QCOMPARE(SequenceFolderSource(partial.toStdString()).info().frame_count, 4);
+    // Recording into a folder that holds a sequence is refused.
+    window.startCapture(recorded);
+    QVERIFY(!window.isCapturing());
+    QVERIFY(window.lastError().contains("recorded"));
+  }
+
+  void layoutAndCameraPersistAndViewsCanBeSaved() {
+    QTemporaryDir dir;
+    qputenv("XDG_CONFIG_HOME", dir.path().toLocal8Bit());
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, dir.path());
+    const QString seq = freshSequence(dir, "demo", 3);
+    std::vector<double> camera;
+    {
+      Session session;
+      MainWindow window(&session, false);
+      window.resize(1200, 700);
+      window.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&window));
+      QVERIFY(window.openSequence(seq));
+      window.cloudView()->focusOn(Eigen::Vector3d(0.01, 0.02, 0.5), 0.3, 40.0);
+      camera = window.cloudView()->cameraState();
+      window.saveLayout();
+      for (const char* view : {"depth", "colour", "3d", "window"}) {
+        const QString path = dir.filePath(QString(view) + ".png");
+        QVERIFY(window.saveViewImage(view, path));
+        QVERIFY2(QImage(path).width() > 100, view);
+      }
+      QVERIFY(!window.saveViewImage("sideways", dir.filePath("x.png")));
+      QCOMPARE(window.exportFrameRange("colour", 0, 2, dir.filePath("frames")), 3);
+      QVERIFY(QFile::exists(dir.filePath("frames/frame_000002.png")));
+    }
+    Session session;
+    MainWindow window(&session, false);
+    window.restoreLayout();
+    window.show();
+    QVERIFY(window.openSequence(seq));
+    const std::vector<double> restored = window.cloudView()->cameraState();
+    for (int k = 0; k < 6; ++k) QVERIFY(std::abs(restored[k] - camera[k]) < 1e-9);
   }
 };
 
