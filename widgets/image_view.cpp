@@ -25,7 +25,8 @@ void ImageView::setImage(const QImage& image) {
     zoom_ = 1.0;
     centre_px_.reset();
   }
-  image_ = image;
+  // RGB32 is what the raster paint engine draws without a conversion at every paint.
+  image_ = image.format() == QImage::Format_RGB32 ? image : image.convertToFormat(QImage::Format_RGB32);
   update();
 }
 

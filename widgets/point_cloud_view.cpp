@@ -58,6 +58,7 @@ struct PointCloudView::Impl {
   PhysicsOverlay overlay;
   PhysicsLayers layers;
   double force_scale_m_per_n = 0.02;
+  int point_budget = 40000;  // a 320x240 frame shows every second point: half the llvmpipe draw time
   QPoint press_position;
   void rebuildPhysics();
 };
@@ -279,29 +280,36 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
 
 PointCloudView::~PointCloudView() = default;
 
+void PointCloudView::setPointBudget(int max_points) { impl_->point_budget = std::max(0, max_points); }
+
 void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m) {
+  // Above the budget every stride-th point is shown (display only; the core keeps them all).
+  const size_t budget = impl_->point_budget > 0 ? static_cast<size_t>(impl_->point_budget) : cloud.size();
+  const size_t stride = std::max<size_t>(1, (cloud.size() + budget - 1) / std::max<size_t>(1, budget));
+  const size_t shown = (cloud.size() + stride - 1) / stride;
   vtkNew<vtkPoints> points;
-  points->SetNumberOfPoints(static_cast<vtkIdType>(cloud.size()));
+  points->SetNumberOfPoints(static_cast<vtkIdType>(shown));
   vtkNew<vtkUnsignedCharArray> colours;
   colours->SetNumberOfComponents(3);
   colours->SetName("colour");
-  colours->SetNumberOfTuples(static_cast<vtkIdType>(cloud.size()));
+  colours->SetNumberOfTuples(static_cast<vtkIdType>(shown));
   vtkNew<vtkCellArray> vertices;
   const double span = std::max(1e-6, far_m - near_m);
-  for (size_t i = 0; i < cloud.size(); ++i) {
+  for (size_t k = 0; k < shown; ++k) {
+    const size_t i = k * stride;
     const Eigen::Vector3f& p = cloud.points[i];
-    points->SetPoint(static_cast<vtkIdType>(i), p.x(), p.y(), p.z());
+    points->SetPoint(static_cast<vtkIdType>(k), p.x(), p.y(), p.z());
     // Shade by depth (near bright) and by normal facing for a sense of shape.
     const double nearness = std::clamp((far_m - p.z()) / span, 0.0, 1.0);
     const Eigen::Vector3f& n = cloud.normals[i];
     const double facing = n.squaredNorm() > 0 ? std::abs(n.z()) : 0.6;
     const double light = 0.35 + 0.65 * facing;
-    colours->SetTuple3(static_cast<vtkIdType>(i), 255 * light * (0.3 + 0.7 * nearness),
+    colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * (0.3 + 0.7 * nearness),
                        255 * light * (0.45 + 0.3 * nearness), 255 * light * (1.0 - 0.6 * nearness));
   }
-  vertices->AllocateExact(1, static_cast<vtkIdType>(cloud.size()));
-  vertices->InsertNextCell(static_cast<vtkIdType>(cloud.size()));
-  for (size_t i = 0; i < cloud.size(); ++i) vertices->InsertCellPoint(static_cast<vtkIdType>(i));
+  vertices->AllocateExact(1, static_cast<vtkIdType>(shown));
+  vertices->InsertNextCell(static_cast<vtkIdType>(shown));
+  for (size_t k = 0; k < shown; ++k) vertices->InsertCellPoint(static_cast<vtkIdType>(k));
   impl_->cloud->SetPoints(points);
   impl_->cloud->SetVerts(vertices);
   impl_->cloud->GetPointData()->SetScalars(colours);

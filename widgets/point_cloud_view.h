@@ -53,6 +53,8 @@ class PointCloudView : public QWidget {
 
   // Replaces the displayed cloud; colours by depth between near_m and far_m.
   void setCloud(const DepthPointCloud& cloud, double near_m, double far_m);
+  // At most this many points are drawn (every n-th above it; default 40000); 0: all.
+  void setPointBudget(int max_points);
   // Overlays (world = depth-camera frame). An empty mesh hides the layer.
   void setHandSurface(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals);
   void setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose);
