@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   QCommandLineOption export_option("export-frames", "write frames --frame .. --last of --view as PNG files into DIR and exit",
                                    "DIR");
   QCommandLineOption last_option("last", "with --export-frames: the last frame (default: the last of the sequence)", "M");
+  QCommandLineOption panels_option("panels", "panels to show, comma-separated: evaluation, tuning, plots, inspector",
+                                   "LIST");
   QCommandLineOption focus_option("focus-hand", "zoom the colour view on the fingertips shown");
   QCommandLineOption profile_option("profile-scrub",
                                     "scrub K frames with every overlay on, print the median redraw time (ms) on the "
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   parser.addOption(labels_option);
   parser.addOption(labeling_option);
   parser.addOption(focus_option);
+  parser.addOption(panels_option);
   parser.addOption(view_option);
   parser.addOption(export_option);
   parser.addOption(last_option);
@@ -92,6 +95,9 @@ int main(int argc, char** argv) {
       }
     }
     if (opened && parser.isSet(labeling_option)) window.setLabelingMode(true);
+    if (opened && parser.isSet(panels_option))
+      for (const QString& panel : parser.value(panels_option).split(',', Qt::SkipEmptyParts))
+        if (!window.showPanel(panel.trimmed()) && batch) return 2;
     if (opened && parser.isSet(focus_option)) window.focusColourViewOnHand();
   } else if (batch) {
     std::fprintf(stderr, "error: --screenshot and --profile-scrub need a sequence to open\n");

@@ -486,6 +486,16 @@ void MainWindow::setLabelingMode(bool on) {
   showMarkers2d();
 }
 
+bool MainWindow::showPanel(const QString& name) {
+  auto* dock = findChild<QDockWidget*>(name + "_dock");
+  if (!dock) {
+    reportError(tr("Panels"), tr("%1: unknown panel (evaluation, tuning, plots, inspector)").arg(name));
+    return false;
+  }
+  dock->show();
+  return true;
+}
+
 void MainWindow::focusColourViewOnHand() {
   QApplication::processEvents();  // lay out first: the zoom depends on the view's size
   color_view_->zoomToMarkers();

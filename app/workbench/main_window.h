@@ -44,6 +44,8 @@ class MainWindow : public QMainWindow {
   bool loadResults(const QString& path);
   bool openLabels(const QString& path);
   void setLabelingMode(bool on);
+  // Shows a dock: "evaluation", "tuning", "plots" or "inspector"; false (and a message) otherwise.
+  bool showPanel(const QString& name);
   // Steps through `frames` frames (wrapping) with every overlay on, rendering every view each step,
   // and returns the redraw time of each step in ms (frame read and preprocessing included).
   std::vector<double> profileScrub(int frames);
