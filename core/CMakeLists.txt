@@ -32,6 +32,7 @@ add_library(hoi_core
   eval/metric_plots.cpp
   eval/frame_events.cpp
   tracking/depth_preprocessing.cpp
+  tracking/model_segmentation.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp
   synth/demo_scenario.cpp

@@ -18,6 +18,7 @@ add_executable(hoi_core_tests
   core/hand/hand_model_test.cpp
   core/object/object_shape_test.cpp
   core/tracking/depth_preprocessing_test.cpp
+  core/tracking/model_segmentation_test.cpp
   core/synth/primitive_scene_test.cpp
   core/synth/scenario_writer_test.cpp
   core/synth/scenario_test.cpp

@@ -282,7 +282,9 @@ PointCloudView::~PointCloudView() = default;
 
 void PointCloudView::setPointBudget(int max_points) { impl_->point_budget = std::max(0, max_points); }
 
-void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m) {
+void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m,
+                              const std::vector<PointLabel>* segmentation) {
+  if (segmentation && segmentation->size() != cloud.size()) segmentation = nullptr;
   // Above the budget every stride-th point is shown (display only; the core keeps them all).
   const size_t budget = impl_->point_budget > 0 ? static_cast<size_t>(impl_->point_budget) : cloud.size();
   const size_t stride = std::max<size_t>(1, (cloud.size() + budget - 1) / std::max<size_t>(1, budget));
@@ -304,8 +306,16 @@ void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, doubl
     const Eigen::Vector3f& n = cloud.normals[i];
     const double facing = n.squaredNorm() > 0 ? std::abs(n.z()) : 0.6;
     const double light = 0.35 + 0.65 * facing;
-    colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * (0.3 + 0.7 * nearness),
-                       255 * light * (0.45 + 0.3 * nearness), 255 * light * (1.0 - 0.6 * nearness));
+    const PointLabel label = segmentation ? (*segmentation)[i] : PointLabel::kBackground;
+    if (label == PointLabel::kHand)
+      colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * 0.95, 255 * light * 0.62, 255 * light * 0.45);
+    else if (label == PointLabel::kObject)
+      colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * 0.25, 255 * light * 0.55, 255 * light * 0.98);
+    else {
+      const double dim = segmentation ? 0.55 : 1.0;
+      colours->SetTuple3(static_cast<vtkIdType>(k), 255 * dim * light * (0.3 + 0.7 * nearness),
+                         255 * dim * light * (0.45 + 0.3 * nearness), 255 * dim * light * (1.0 - 0.6 * nearness));
+    }
   }
   vertices->AllocateExact(1, static_cast<vtkIdType>(shown));
   vertices->InsertNextCell(static_cast<vtkIdType>(shown));

@@ -10,6 +10,7 @@
 
 #include "object/triangle_mesh.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/model_segmentation.h"
 
 namespace hoi {
 
@@ -52,7 +53,10 @@ class PointCloudView : public QWidget {
   ~PointCloudView() override;
 
   // Replaces the displayed cloud; colours by depth between near_m and far_m.
-  void setCloud(const DepthPointCloud& cloud, double near_m, double far_m);
+  // With `segmentation` (one label a point), hand points are skin, object points blue and the rest
+  // shaded by depth, dimmed.
+  void setCloud(const DepthPointCloud& cloud, double near_m, double far_m,
+                const std::vector<PointLabel>* segmentation = nullptr);
   // At most this many points are drawn (every n-th above it; default 40000); 0: all.
   void setPointBudget(int max_points);
   // Overlays (world = depth-camera frame). An empty mesh hides the layer.

@@ -74,6 +74,8 @@ class Session : public QObject {
   void setInspectedMode(int mode_index);
   // Centre of mass of the object mesh in its own frame (Eq. 4, hollow), when a mesh is loaded.
   const Eigen::Vector3d& objectCentreOfMass() const { return object_centre_of_mass_; }
+  // The object model the physics uses (null without one).
+  const ObjectShape* physicsObject() const { return physics_object_.get(); }
 
   // The parameters (one registry, the paper's defaults): the tuning panel edits them; each change
   // re-solves the current frame of the inspected mode (tunedFrame), keeping the result shown before

@@ -215,6 +215,12 @@ void MainWindow::buildMenus() {
     const int written = exportFrameRange("window", first, last, folder);
     statusBar()->showMessage(tr("wrote %1 frames to %2").arg(written).arg(folder), 5000);
   });
+  QAction* segment = view->addAction(tr("Colour the cloud by segmentation"), this, [this](bool on) {
+    segment_cloud_ = on;
+    if (session_->hasSequence()) showFrame(session_->currentFrameIndex());
+  });
+  segment->setCheckable(true);
+  segment->setChecked(true);
   view->addAction(tr("Focus 3D on the hand"), this, [this] {
     focus3dOnHand();
     cloud_view_->renderNow();
@@ -580,7 +586,22 @@ void MainWindow::showFrame(int index) {
   depth_view_->setImage(qimageFromDepth(frame.depth, info.depth_scale_m, options.min_depth_m,
                                         options.max_depth_m));
   color_view_->setImage(qimageFromBgr(frame.color));
-  cloud_view_->setCloud(session_->currentCloud(), options.min_depth_m, options.max_depth_m);
+  // Colour the cloud by the models at the shown pose: the inspected results, else the ground truth.
+  std::vector<PointLabel> segmentation;
+  if (segment_cloud_) {
+    const int mode = session_->inspectedMode();
+    const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+    const GroundTruthFrame* gt = session_->groundTruthFrame(index);
+    const auto& hand = session_->handModel();
+    if (hand && (r || (gt && gt->has_theta))) {
+      const PosedHand posed = hand->pose(r ? r->theta : gt->theta);
+      Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
+      if (r) W = r->object_pose; else W.matrix() = gt->object_pose;
+      segmentation = segmentByModels(session_->currentCloud(), &*hand, &posed, session_->physicsObject(), W);
+    }
+  }
+  cloud_view_->setCloud(session_->currentCloud(), options.min_depth_m, options.max_depth_m,
+                        segmentation.empty() ? nullptr : &segmentation);
   showGroundTruth(index);
   timeline_->setCurrentFrame(index);
   statusBar()->showMessage(tr("frame %1 of %2   %3 points   t = %4 s")
@@ -628,6 +649,8 @@ void MainWindow::showMarkers2d() {
       m.radius = 3.0;
       if (f == 0) m.label = QString::fromStdString(session_->results()[k].mode);
       color_markers.push_back(m);
+      const Eigen::Vector2d d = session_->info().cameras.depth.project(r->tips_m[f]);
+      depth_markers.push_back({QPointF(d.x(), d.y()), m.colour, QString(), false, -1, Qt::SolidLine, false, 2.5});
     }
   }
   if (const GroundTruthFrame* gt = session_->groundTruthFrame(index)) {

@@ -95,6 +95,7 @@ class MainWindow : public QMainWindow {
   QTextBrowser* inspector_ = nullptr;
   int inspected_finger_ = -1;  // picked in 3D; -1: all five
   bool camera_restored_ = false;
+  bool segment_cloud_ = true;
   class QTimer* capture_timer_ = nullptr;
   QString last_error_;
 };

@@ -12,6 +12,7 @@
 #include "synth/primitive_scene.h"
 #include "synth/sr300_cameras.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/model_segmentation.h"
 
 namespace hoi {
 namespace {
@@ -90,6 +91,34 @@ void BM_RenderScenarioDepth320x240WithNoise(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RenderScenarioDepth320x240WithNoise)->Unit(benchmark::kMillisecond);
+
+// The workbench's cloud colouring: a rendered movebox frame (hand on the box) segmented by the models.
+void BM_ModelSegmentation320x240(benchmark::State& state) {
+  static const Scenario scenario = buildScenario("movebox", 480);
+  const ScenarioFrame& frame = scenario.frames[250];
+  const RgbdCameraRig rig = sr300CameraRig();
+  const std::vector<Eigen::Vector3d> object_normals = scenario.object->mesh().vertexNormals();
+  const HandSurfaceMesh hand = tessellateHand(scenario.hand, scenario.hand.pose(frame.theta));
+  const std::vector<MeshInstance> instances = {
+      {&scenario.object->mesh(), &object_normals, frame.object_pose, SceneLabel::kObject, {}},
+      {&hand.mesh, &hand.normals, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
+  MeshRenderOptions render;
+  render.with_color = false;
+  const cv::Mat raw = quantizeDepth(renderMeshes(instances, rig.depth, Eigen::Isometry3d::Identity(), render).depth_m,
+                                    kSr300DepthScaleM);
+  DepthPreprocessor preprocessor;
+  preprocessor.process(raw, kSr300DepthScaleM, rig.depth);
+  const PosedHand posed = scenario.hand.pose(frame.theta);
+  size_t hand_points = 0;
+  for (auto _ : state) {
+    const auto labels = segmentByModels(preprocessor.cloud(), &scenario.hand, &posed, scenario.object.get(), frame.object_pose);
+    hand_points = std::count(labels.begin(), labels.end(), PointLabel::kHand);
+    benchmark::DoNotOptimize(labels.data());
+  }
+  state.counters["points"] = static_cast<double>(preprocessor.cloud().size());
+  state.counters["hand_points"] = static_cast<double>(hand_points);
+}
+BENCHMARK(BM_ModelSegmentation320x240)->Unit(benchmark::kMillisecond);
 
 // Stages II+III with IK for one frame of five fingertips (the paper: 8 ms on a Ryzen 5700G):
 // perturbed-gt kinematics on movebox, frames of the carry phase, mode full, one thread.
