@@ -104,6 +104,13 @@ class WorkbenchTest : public QObject {
     }
     return *physics_;
   }
+  // Opens the fixture with its results; returns the first frame with physics and two contacts.
+  static int openPhysicsWindow(PhysicsFixture& f, Session& session, MainWindow& window) {
+    window.resize(1400, 800);
+    window.show();
+    if (!QTest::qWaitForWindowExposed(&window) || !window.openSequence(f.seq) || !window.loadResults(f.results)) return -1;
+    return firstActiveFrame(session);
+  }
   static int firstActiveFrame(const Session& session) {
     for (const FrameResult& r : session.loadedResults(0).frames)
       if (r.physics_active && r.contactCount() >= 2) return r.index;
@@ -443,12 +450,7 @@ class WorkbenchTest : public QObject {
     PhysicsFixture& f = physics();
     Session session;
     MainWindow window(&session, false);
-    window.resize(1400, 800);
-    window.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QVERIFY(window.openSequence(f.seq));
-    QVERIFY(window.loadResults(f.results));
-    const int frame = firstActiveFrame(session);
+    const int frame = openPhysicsWindow(f, session, window);
     QVERIFY(frame > 0);
     QVERIFY(session.setCurrentFrame(frame));
     PointCloudView* view = window.cloudView();
@@ -503,12 +505,7 @@ class WorkbenchTest : public QObject {
     PhysicsFixture& f = physics();
     Session session;
     MainWindow window(&session, false);
-    window.resize(1400, 800);
-    window.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QVERIFY(window.openSequence(f.seq));
-    QVERIFY(window.loadResults(f.results));
-    const int frame = firstActiveFrame(session);
+    const int frame = openPhysicsWindow(f, session, window);
     QVERIFY(session.setCurrentFrame(frame));
     QCOMPARE(window.cloudView()->physicsOverlay().friction_mu, 0.7);
     auto* mu = qobject_cast<QDoubleSpinBox*>(window.tuningPanel()->editor("optimizer.friction_mu"));
