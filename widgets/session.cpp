@@ -257,6 +257,7 @@ void Session::loadGroundTruth() {
 void Session::loadDefaultLabels() {
   FingertipLabels empty;
   empty.sequence = info().name;
+  empty.sequence_frame_count = std::max(0, info().frame_count);
   if (info().hasColor()) {
     empty.image_width = info().cameras.color->width;
     empty.image_height = info().cameras.color->height;

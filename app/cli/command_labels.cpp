@@ -99,6 +99,7 @@ CommandRunner registerLabelsCommand(CLI::App& app) {
       const auto& color = *sequence.info().cameras.color;
       FingertipLabels labels = labelsFromGroundTruth(truth, color.width, color.height);
       if (labels.sequence.empty()) labels.sequence = sequence.info().name;
+      labels.sequence_frame_count = sequence.info().frame_count;
       requireLabelsMatchSequence(labels, sequence.info(), args->out);
       refuseToReplace(args->out, args->overwrite);
       writeLabels(labels, args->out);

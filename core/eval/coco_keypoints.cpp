@@ -75,6 +75,7 @@ FingertipLabels labelsFromCoco(const nlohmann::json& coco, const std::string& so
   if (!coco.is_object()) throw InputError(source, "must be a COCO JSON object with images, annotations, categories");
   FingertipLabels labels;
   labels.sequence = info.name;
+  labels.sequence_frame_count = std::max(0, info.frame_count);
   if (!info.hasColor())
     throw InputError(info.name, "has no colour stream", "fingertip labels are placed on colour images");
   labels.image_width = info.cameras.color->width;

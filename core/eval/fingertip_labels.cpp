@@ -89,6 +89,7 @@ nlohmann::json labelsToJson(const FingertipLabels& labels) {
   j["format"] = kLabelsFormatTag;
   j["sequence"] = labels.sequence;
   j["image_size"] = {labels.image_width, labels.image_height};
+  if (labels.sequence_frame_count > 0) j["sequence_frames"] = labels.sequence_frame_count;
   j["frames"] = nlohmann::json::array();
   for (const auto& [index, tips] : labels.frames) {
     nlohmann::json jtips = nlohmann::json::object();
@@ -117,6 +118,7 @@ FingertipLabels labelsFromJson(const nlohmann::json& j, const std::string& sourc
     throw InputError(source + ": image_size", "must be [width, height] in pixels");
   labels.image_width = size[0].get<int>();
   labels.image_height = size[1].get<int>();
+  if (j.contains("sequence_frames")) labels.sequence_frame_count = requireInt(j, "sequence_frames", source);
   const nlohmann::json& frames = requireField(j, "frames", source);
   if (!frames.is_array()) throw InputError(source + ": frames", "must be a list of {index, tips}");
   for (const auto& jf : frames) {
@@ -170,6 +172,11 @@ void requireLabelsMatchSequence(const FingertipLabels& labels, const SequenceInf
                            std::to_string(color.height),
                        "these labels were placed on another sequence");
   }
+  if (labels.sequence_frame_count > 0 && info.frame_count > 0 && labels.sequence_frame_count != info.frame_count)
+    throw InputError(source + ": sequence_frames",
+                     "labels were placed on a sequence of " + std::to_string(labels.sequence_frame_count) +
+                         " frames; this one has " + std::to_string(info.frame_count),
+                     "these labels belong to another sequence of the same name");
   if (info.frame_count > 0 && !labels.frames.empty() && labels.frames.rbegin()->first >= info.frame_count)
     throw InputError(source + ": frame " + std::to_string(labels.frames.rbegin()->first),
                      "is beyond the sequence's " + std::to_string(info.frame_count) + " frames",

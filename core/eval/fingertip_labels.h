@@ -45,6 +45,7 @@ struct FingertipLabels {
   std::string sequence;
   int image_width = 0;   // colour image the labels were placed on
   int image_height = 0;
+  int sequence_frame_count = 0;  // frames of the sequence labelled (0: unknown); tells same-named sequences apart
   std::map<int, FrameLabels> frames;  // frame index -> labels; a frame without a labelled tip is absent
 
   // Null when frame `index` has no labels.
@@ -67,7 +68,7 @@ FingertipLabels readLabels(const std::filesystem::path& path);
 void writeLabels(const FingertipLabels& labels, const std::filesystem::path& path);
 
 // Throws InputError naming `source` when the labels belong to another sequence: another name, another
-// colour image size, or frame indices beyond the sequence's length.
+// colour image size, another frame count, or frame indices beyond the sequence's length.
 void requireLabelsMatchSequence(const FingertipLabels& labels, const SequenceInfo& info, const std::string& source);
 
 // Labels from a generated sequence's ground truth: every tip labelled, v = 2 where the ground truth

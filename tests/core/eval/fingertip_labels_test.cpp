@@ -83,6 +83,13 @@ TEST(FingertipLabels, LabelsOfAnotherSequenceAreRejected) {
   info.name = "small";
   labels.image_width = 640;
   EXPECT_THROW(requireLabelsMatchSequence(labels, info, "l.json"), InputError);
+  // Same name and size, another length: another sequence.
+  labels.image_width = 64;
+  labels.sequence_frame_count = 60;
+  EXPECT_THROW(requireLabelsMatchSequence(labels, info, "l.json"), InputError);
+  labels.sequence_frame_count = 10;
+  EXPECT_NO_THROW(requireLabelsMatchSequence(labels, info, "l.json"));
+  EXPECT_EQ(labelsFromJson(labelsToJson(labels), "m").sequence_frame_count, 10);
 }
 
 TEST(FingertipLabels, InterpolationFillsGapsAndKeepsHandPlacedPoints) {
