@@ -15,6 +15,7 @@ add_executable(hoi_core_tests
   core/eval/coco_keypoints_test.cpp
   core/eval/metrics_test.cpp
   core/eval/metric_plots_test.cpp
+  core/eval/frame_events_test.cpp
   core/hand/hand_model_test.cpp
   core/object/object_shape_test.cpp
   core/tracking/depth_preprocessing_test.cpp
