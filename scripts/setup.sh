@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs the Debian packages hoi needs
 # (idempotent), configures and builds, then does what the first argument asks:
-#   demo   (default) generate the demo sequence and open the workbench on it; without a display,
-#          print the CLI report of the sequence instead
+#   demo   (default) generate a movebox sequence, run the physics (bl and full) and open the
+#          workbench on it; without a display, print the CLI report and Tables 1-2 instead
 #   test   run the whole test suite (GUI tests under Xvfb)
 #   sanitize  build the core and CLI tests with AddressSanitizer + UBSan and run them
 #   build  only install and build
@@ -53,14 +53,23 @@ case "$ACTION" in
     ;;
   demo)
     configure_and_build "$BUILD_DIR"
-    DEMO="$BUILD_DIR/demo-sequence"
-    "$BUILD_DIR/bin/hoi" synth --scenario demo --out "$DEMO" --overwrite
+    # The main job on a generated sequence: movebox (a hand lifts and carries a box), the physics
+    # refinement in the baseline and full modes, then the workbench on it (or the report).
+    DEMO="$BUILD_DIR/demo-movebox"
+    HOI="$BUILD_DIR/bin/hoi"
+    if [ ! -f "$DEMO/sequence.json" ]; then
+      log "generating $DEMO (300 frames of movebox with ground truth)"
+      "$HOI" synth --scenario movebox --frames 300 --out "$DEMO" --overwrite
+    fi
+    for mode in bl full; do "$HOI" run "$DEMO" --mode "$mode" --out "$DEMO/results-$mode.json"; done
     if [ -n "${DISPLAY:-}" ]; then
       log "opening the workbench on $DEMO"
-      exec "$BUILD_DIR/bin/hoi-workbench" "$DEMO"
+      exec "$BUILD_DIR/bin/hoi-workbench" "$DEMO" --results "$DEMO/results-bl.json" --results "$DEMO/results-full.json" \
+        --frame 200 --focus-hand --panels evaluation,inspector
     else
       log "no display: the CLI report of $DEMO (run with a display to open the workbench)"
-      "$BUILD_DIR/bin/hoi" info "$DEMO"
+      "$HOI" info "$DEMO"
+      "$HOI" eval --sequence "$DEMO" --results "$DEMO/results-bl.json" "$DEMO/results-full.json"
     fi
     ;;
   test)
