@@ -15,10 +15,6 @@
 
 namespace hoi {
 
-namespace {
-constexpr double kContactEpsM = 0.004;  // the same default as `hoi eval --contact-eps`
-}
-
 EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(parent), session_(session) {
   auto* layout = new QVBoxLayout(this);
   reference_ = new QComboBox(this);
@@ -94,7 +90,7 @@ void EvaluationPanel::refresh() {
   QStringList problems;
   for (const auto& results : session_->results()) {
     try {
-      metrics_.push_back(evaluateResults(results, reference, kContactEpsM));
+      metrics_.push_back(evaluateResults(results, reference, session_->options().eval.contact_eps_m));
     } catch (const InputError& e) {
       problems << QString::fromStdString(e.what());
     }

@@ -342,7 +342,7 @@ void MainWindow::showTimelineMarkers() {
 void MainWindow::showPhysics(int index) {
   const int mode = session_->inspectedMode();
   const FrameResult* tuned = session_->tunedFrame();
-  const FrameResult* r = tuned ? tuned : mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+  const FrameResult* r = shownResult(index);
   if (!r) {
     cloud_view_->setPhysicsOverlay(PhysicsOverlay());
     showInspector();
@@ -426,7 +426,7 @@ void MainWindow::showInspector() {
   const int index = session_->currentFrameIndex();
   const int mode = session_->inspectedMode();
   const FrameResult* tuned = session_->tunedFrame();
-  const FrameResult* r = tuned ? tuned : mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+  const FrameResult* r = shownResult(index);
   if (!r) {
     inspector_->setPlainText(tr("No results for frame %1 (File > Load results).").arg(index));
     return;
@@ -501,9 +501,8 @@ void MainWindow::focusColourViewOnHand() {
 void MainWindow::focus3dOnHand() {
   // The fingertips of the inspected results, else of the ground truth.
   const int index = session_->currentFrameIndex();
-  const int mode = session_->inspectedMode();
   std::vector<Eigen::Vector3d> tips;
-  if (const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr)
+  if (const FrameResult* r = shownResult(index))
     tips.assign(r->tips_m.begin(), r->tips_m.end());
   else if (const GroundTruthFrame* gt = session_->groundTruthFrame(index))
     tips.assign(gt->tips_m.begin(), gt->tips_m.end());
@@ -579,8 +578,7 @@ void MainWindow::showFrame(int index) {
   // Colour the cloud by the models at the shown pose: the inspected results, else the ground truth.
   std::vector<PointLabel> segmentation;
   if (segment_cloud_) {
-    const int mode = session_->inspectedMode();
-    const FrameResult* r = mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+    const FrameResult* r = shownResult(index);
     const GroundTruthFrame* gt = session_->groundTruthFrame(index);
     const auto& hand = session_->handModel();
     if (hand && (r || (gt && gt->has_theta))) {
@@ -601,9 +599,20 @@ void MainWindow::showFrame(int index) {
                                .arg(frame.timestamp_s, 0, 'f', 3));
 }
 
+const FrameResult* MainWindow::shownResult(int index) const {
+  if (const FrameResult* tuned = session_->tunedFrame(); tuned && tuned->index == index) return tuned;
+  const int mode = session_->inspectedMode();
+  return mode >= 0 ? session_->fullResultFrame(static_cast<size_t>(mode), index) : nullptr;
+}
+
 void MainWindow::showGroundTruth(int index) {
   showMarkers2d();
   const GroundTruthFrame* gt = session_->groundTruthFrame(index);
+  // A shown result draws its own hand, object and tips (showPhysics): tessellate once, not twice.
+  if (gt && shownResult(index)) {
+    showPhysics(index);
+    return;
+  }
   if (!gt) {
     cloud_view_->clearOverlays();
     showPhysics(index);

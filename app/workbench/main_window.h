@@ -3,6 +3,9 @@
 #include <QMainWindow>
 #include <vector>
 
+namespace hoi {
+struct FrameResult;
+}
 class QAction;
 class QMenu;
 class QTextBrowser;
@@ -72,6 +75,9 @@ class MainWindow : public QMainWindow {
   void showGroundTruth(int index);
   void showMarkers2d();
   void showPhysics(int index);
+  // The frame the 3D view and the inspector show: the tuning panel's re-solve of it, else the
+  // inspected mode's; null without results for the frame.
+  const FrameResult* shownResult(int index) const;
   void showInspector();
   void showTimelineMarkers();
   void buildLayerMenu(QMenu* view);

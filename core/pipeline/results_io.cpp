@@ -79,10 +79,6 @@ SlideBranch parseSlideBranch(const std::string& name, const std::string& where) 
   throw InputError(where + ": slide_branch", "unknown branch \"" + name + "\"");
 }
 
-double number(const nlohmann::json& j, const char* key, const std::string& where) {
-  return requireNumber(j, key, where);
-}
-
 }  // namespace
 
 FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, const std::string& where_frames) {
@@ -130,7 +126,7 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
     t.slide.branch = parseSlideBranch(c.value("slide_branch", std::string("allowed")), cw);
     t.slide.tip = c.contains("target_tip_m") ? vec3(c["target_tip_m"], cw + ": target_tip_m") : t.candidate.tip_point;
     t.final_tip = c.contains("final_tip_m") ? vec3(c["final_tip_m"], cw + ": final_tip_m") : t.candidate.tip_point;
-    t.final_distance_m = number(c, "final_distance_m", cw);
+    t.final_distance_m = requireNumber(c, "final_distance_m", cw);
     t.in_contact = c.value("in_contact", false);
   }
   r.object_pose.matrix() = matrixFromJson(requireField(jf, "object_pose", where), where + ": object_pose");
