@@ -12,6 +12,8 @@ add_library(hoi_core
   hand/hand_mesh.cpp
   object/triangle_mesh.cpp
   object/object_shape.cpp
+  object/tsdf_volume.cpp
+  object/fused_object_shape.cpp
   physics/friction_cone.cpp
   physics/contact_wrench.cpp
   physics/tip_ik.cpp
@@ -33,6 +35,10 @@ add_library(hoi_core
   eval/frame_events.cpp
   tracking/depth_preprocessing.cpp
   tracking/model_segmentation.cpp
+  tracking/hand_object_segmentation.cpp
+  tracking/object_icp.cpp
+  tracking/hand_icp.cpp
+  tracking/kinematic_tracker.cpp
   synth/primitive_scene.cpp
   synth/sr300_cameras.cpp
   synth/demo_scenario.cpp
@@ -46,6 +52,6 @@ add_library(hoi_core
 target_include_directories(hoi_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hoi_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::OPENNI2 Ceres::ceres ${PCL_LIBRARIES})
+  PRIVATE PkgConfig::OPENNI2 Ceres::ceres ${PCL_LIBRARIES} OpenMP::OpenMP_CXX)
 target_include_directories(hoi_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_options(hoi_core PRIVATE ${HOI_WARNINGS})

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -26,7 +27,7 @@ std::atomic<bool> g_interrupted{false};  // set by SIGINT: stop after the curren
 void onInterrupt(int) { g_interrupted = true; }
 
 struct RunArguments {
-  std::string sequence, mode = "full", kinematics = "perturbed-gt", out, config;
+  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose;
   std::vector<std::string> assignments;
   int frames = 0;
 };
@@ -39,9 +40,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--mode", args->mode, "bl, cso, cso+fri or full")
       ->check(CLI::IsMember({"bl", "cso", "cso+fri", "full", "cso+fri+conf"}))
       ->capture_default_str();
-  app.add_option("--kinematics", args->kinematics, "Stage I source: perturbed-gt (the depth tracker comes later)")
-      ->check(CLI::IsMember({"perturbed-gt"}))
+  app.add_option("--kinematics", args->kinematics,
+                 "Stage I: tracker (the depth tracker) or perturbed-gt (the ground truth with a tracker's typical errors)")
+      ->check(CLI::IsMember({"tracker", "perturbed-gt"}))
       ->capture_default_str();
+  app.add_option("--hand", args->hand, "sphere-mesh hand (JSON) for the tracker; default: the sequence's");
+  app.add_option("--init-pose", args->init_pose, "hoi-pose/1 file with the first frame's theta and object pose (tracker); "
+                                                 "default: the ground truth's first frame");
   app.add_option("--out", args->out, "results.json to write")->required();
   app.add_option("--set", args->assignments, "stage.field=value (repeatable); see hoi params");
   app.add_option("--config", args->config, "JSON parameter file ({\"stage\": {\"field\": value}})");
@@ -54,25 +59,47 @@ CommandRunner registerRunCommand(CLI::App& app) {
     options.validate();
     const RefinementMode mode = parseRefinementMode(args->mode);
 
-    PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
     const bool tty = ::isatty(fileno(stderr));
+    const auto started = std::chrono::steady_clock::now();
+    auto progress = [&](int done, int total) {
+      if (!tty || (done % 5 != 1 && done != total)) return;
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      const int width = 30, filled = total > 0 ? width * done / total : width;
+      fmt::print(stderr, "\r{} [{}{}] {}/{} {:.1f} fps", refinementModeName(mode), std::string(filled, '#'),
+                 std::string(width - filled, ' '), done, total, seconds > 0 ? done / seconds : 0.0);
+    };
     g_interrupted = false;
     auto previous = std::signal(SIGINT, onInterrupt);
-    const std::vector<FrameResult> results = runPerturbedGroundTruth(
-        inputs, options, mode, args->frames,
-        [&](int done, int total) {
-          if (tty && (done % 10 == 1 || done == total)) fmt::print(stderr, "\r{} {}/{}", refinementModeName(mode), done, total);
-        },
-        &g_interrupted);
+    std::vector<FrameResult> results;
+    std::string name;
+    try {
+      if (args->kinematics == "tracker") {
+        TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
+        name = inputs.source->info().name;
+        fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
+        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted);
+      } else {
+        PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
+        name = inputs.source->info().name;
+        results = runPerturbedGroundTruth(inputs, options, mode, args->frames, progress, &g_interrupted);
+      }
+    } catch (...) {
+      std::signal(SIGINT, previous);
+      throw;
+    }
     std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
-    writeResults(args->out, inputs.source->info().name, refinementModeName(mode), args->kinematics, registry.toJson(), results);
-    std::vector<double> physics;
-    for (const auto& r : results) physics.push_back(r.physics_ms);
-    std::sort(physics.begin(), physics.end());
-    fmt::print("{}: {} frames of {} in mode {} -> {} (median physics {:.3f} ms a frame){}\n", args->kinematics,
-               results.size(), inputs.source->info().name, refinementModeName(mode), args->out,
-               physics.empty() ? 0.0 : physics[physics.size() / 2], g_interrupted ? " [interrupted]" : "");
+    writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results);
+    auto median = [&](auto field) {
+      std::vector<double> values;
+      for (const auto& r : results) values.push_back(field(r));
+      std::sort(values.begin(), values.end());
+      return values.empty() ? 0.0 : values[values.size() / 2];
+    };
+    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}\n",
+               args->kinematics, results.size(), name, refinementModeName(mode), args->out,
+               median([](const FrameResult& r) { return r.kinematic_ms; }),
+               median([](const FrameResult& r) { return r.physics_ms; }), g_interrupted ? " [interrupted]" : "");
     return g_interrupted ? 130 : kExitOk;
   };
 }

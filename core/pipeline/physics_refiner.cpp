@@ -36,7 +36,7 @@ int FrameResult::contactCount() const {
 
 PhysicsRefiner::PhysicsRefiner(const HandModel& hand, const ObjectShape& object, PipelineOptions options,
                                RefinementMode mode, double fps, RgbdCameraRig cameras)
-    : hand_(hand), object_(object), options_(options), mode_(mode), dt_s_(1.0 / fps), cameras_(std::move(cameras)) {
+    : hand_(hand), object_(&object), options_(options), mode_(mode), dt_s_(1.0 / fps), cameras_(std::move(cameras)) {
   options_.validate();
   if (!(fps > 0)) throw InputError("fps", "must be positive");
   mass_ = hollowMassProperties(object.mesh().vertices, options_.dynamics.object_mass_kg);
@@ -44,7 +44,7 @@ PhysicsRefiner::PhysicsRefiner(const HandModel& hand, const ObjectShape& object,
 
 double PhysicsRefiner::lowestPointAlongGravity(const Eigen::Isometry3d& W) const {
   double lowest = -std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& v : object_.mesh().vertices) lowest = std::max(lowest, (W * v).y());  // gravity along +y
+  for (const Eigen::Vector3d& v : object_->mesh().vertices) lowest = std::max(lowest, (W * v).y());  // gravity along +y
   return lowest;
 }
 
@@ -63,7 +63,14 @@ bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
   return rotationAngleBetween(W, activation_window_.front()) >= o.activation_rotation_rad;
 }
 
+void PhysicsRefiner::setObjectModel(const ObjectShape& object) {
+  object_ = &object;
+  mass_ = hollowMassProperties(object.mesh().vertices, options_.dynamics.object_mass_kg);
+  if (first_pose_) support_level_ = lowestPointAlongGravity(*first_pose_);
+}
+
 void PhysicsRefiner::reset() {
+  first_pose_.reset();
   previous_poses_.clear();
   activation_window_.clear();
   support_level_.reset();
@@ -74,6 +81,7 @@ void PhysicsRefiner::restoreHistory(const Eigen::Isometry3d& first_object_pose,
                                     const std::vector<Eigen::Isometry3d>& recent_object_poses,
                                     const std::optional<std::array<Eigen::Vector3d, kFingerCount>>& previous_final_tips) {
   reset();
+  first_pose_ = first_object_pose;
   support_level_ = lowestPointAlongGravity(first_object_pose);
   for (const auto& W : recent_object_poses) {
     activation_window_.push_back(W);
@@ -97,9 +105,12 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   result.theta_kinematic = theta_kin;
   result.object_pose = W;
   const PosedHand posed_kin = hand_.pose(theta_kin);  // throws on NaN theta
-  const auto candidates = computeContactStatus(hand_, posed_kin, object_, W, options_.contact);
+  const auto candidates = computeContactStatus(hand_, posed_kin, *object_, W, options_.contact);
   HandPose theta = theta_kin;
-  if (!support_level_) support_level_ = lowestPointAlongGravity(W);
+  if (!support_level_) {
+    first_pose_ = W;
+    support_level_ = lowestPointAlongGravity(W);
+  }
   activation_window_.push_back(W);
   while (static_cast<int>(activation_window_.size()) > options_.dynamics.activation_window_frames) activation_window_.pop_front();
   result.object_carried = objectIsCarried(W);
@@ -145,7 +156,7 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   }
   result.theta = theta;
   const PosedHand posed = hand_.pose(theta);
-  const auto final_candidates = computeContactStatus(hand_, posed, object_, W, options_.contact);
+  const auto final_candidates = computeContactStatus(hand_, posed, *object_, W, options_.contact);
   std::array<Eigen::Vector3d, kFingerCount> final_tips;
   for (int f = 0; f < kFingerCount; ++f) {
     TipResult& tip = result.tips[f];

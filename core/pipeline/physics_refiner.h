@@ -26,6 +26,9 @@ class PhysicsRefiner {
   FrameResult process(int index, const HandPose& theta_kinematic, const Eigen::Isometry3d& object_pose,
                       const cv::Mat& depth_m, bool physics_active = true);
   void reset();
+  // Swaps in another object model (the tracker's fused model grows, then freezes); the mass
+  // properties (Eq. 4) and the support level follow it. `object` must outlive the refiner's use.
+  void setObjectModel(const ObjectShape& object);
   // The state before a frame, from an earlier run: the first frame's object pose (support level),
   // the object poses of the frames just before (oldest first) and the final tips T^(f) of the
   // frame before (none: the slide rule has no reference yet).
@@ -36,7 +39,7 @@ class PhysicsRefiner {
 
  private:
   const HandModel& hand_;
-  const ObjectShape& object_;
+  const ObjectShape* object_;
   MassProperties mass_;
   PipelineOptions options_;
   RefinementMode mode_;
@@ -50,6 +53,7 @@ class PhysicsRefiner {
   std::deque<Eigen::Isometry3d> previous_poses_;  // W^{t-1} at the back
   std::deque<Eigen::Isometry3d> activation_window_;  // the newest pose at the back
   std::optional<double> support_level_;             // lowestPointAlongGravity of the first frame
+  std::optional<Eigen::Isometry3d> first_pose_;     // the first frame's W (for the support level)
   std::optional<std::array<Eigen::Vector3d, kFingerCount>> previous_final_tips_;
 };
 

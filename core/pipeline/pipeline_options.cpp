@@ -31,6 +31,7 @@ void PipelineOptions::validate() const {
   ik.validate();
   eval.validate();
   perturb.validate();
+  tracker.validate();
 }
 
 ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
@@ -83,6 +84,34 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("perturb.jump_rad", &o.perturb.jump_rad, 0, 3, "perturbed-gt: size of a finger jump");
   r.addDouble("perturb.object_noise_m", &o.perturb.object_noise_m, 0, 0.1, "perturbed-gt: object translation noise");
   r.addDouble("perturb.object_rotation_noise_rad", &o.perturb.object_rotation_noise_rad, 0, 1, "perturbed-gt: object rotation noise");
+  // Stage I (the depth tracker).
+  TrackerOptions& t = o.tracker;
+  r.addDouble("segment.roi_margin_m", &t.segment.roi_margin_m, 0.0, 0.5, "Stage I: margin of the hand and object regions of interest (m)");
+  r.addDouble("segment.hand_band_m", &t.segment.hand_band_m, 0.001, 0.1, "Stage I: a point this near the predicted hand may be hand (m)");
+  r.addDouble("segment.object_band_m", &t.segment.object_band_m, 0.0005, 0.1, "Stage I: a point whose fused distance is below this may be object (m)");
+  r.addDouble("segment.support_band_m", &t.segment.support_band_m, 0.0, 0.05, "Stage I: table points within this of the fitted plane are background (m); 0: no plane");
+  r.addBool("segment.use_colour", &t.segment.use_colour, "Stage I: skin colour decides between hand and object");
+  r.addInt("object_icp.max_iterations", &t.object_icp.max_iterations, 0, 200, "Stage I: object ICP iterations");
+  r.addInt("object_icp.max_points", &t.object_icp.max_points, 10, 1000000, "Stage I: object points used by the ICP");
+  r.addDouble("object_icp.huber_m", &t.object_icp.huber_m, 1e-5, 0.1, "Stage I: robust scale of the object ICP (m)");
+  r.addDouble("object_icp.motion_prior_weight", &t.object_icp.motion_prior_weight, 0.0, 100.0, "Stage I: damping towards the predicted object pose");
+  r.addInt("hand_icp.max_iterations", &t.hand_icp.max_iterations, 0, 200, "Stage I: hand LM iterations");
+  r.addInt("hand_icp.max_points", &t.hand_icp.max_points, 10, 100000, "Stage I: hand points used by the articulated ICP");
+  r.addDouble("hand_icp.data_weight", &t.hand_icp.data_weight, 0.0, 1e6, "Stage I: weight of the point-to-surface term");
+  r.addDouble("hand_icp.data_huber_mm", &t.hand_icp.data_huber_mm, 0.1, 100.0, "Stage I: robust scale of the data term (mm)");
+  r.addDouble("hand_icp.silhouette_weight", &t.hand_icp.silhouette_weight, 0.0, 1e6, "Stage I: weight of the model-to-silhouette term");
+  r.addDouble("hand_icp.limit_weight", &t.hand_icp.limit_weight, 0.0, 1e8, "Stage I: weight of the joint limits");
+  r.addDouble("hand_icp.temporal_weight", &t.hand_icp.temporal_weight, 0.0, 1e6, "Stage I: weight of the temporal smoothness");
+  r.addDouble("hand_icp.collision_weight", &t.hand_icp.collision_weight, 0.0, 1e6, "Stage I: weight of the finger-finger collision term");
+  r.addDouble("hand_icp.penetration_weight", &t.hand_icp.penetration_weight, 0.0, 1e6, "Stage I: weight of the hand-object non-penetration term");
+  r.addInt("tsdf.resolution", &t.tsdf.resolution, 8, 512, "Stage I: TSDF voxels along a side");
+  r.addDouble("tsdf.volume_size_m", &t.tsdf.volume_size_m, 0.02, 2.0, "Stage I: TSDF cube side (m)");
+  r.addDouble("tsdf.truncation_m", &t.tsdf.truncation_m, 0.001, 0.1, "Stage I: TSDF truncation (m)");
+  r.addDouble("tsdf.max_weight", &t.tsdf.max_weight, 1.0, 10000.0, "Stage I: TSDF weight cap");
+  r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
+  r.addDouble("tracker.completion_growth_ratio", &t.completion.growth_ratio, 0.0, 10.0, "... by less than this fraction");
+  r.addInt("tracker.completion_min_frames", &t.completion.min_frames, 1, 100000, "... after at least this many fused frames");
+  r.addInt("tracker.complete_at_frame", &t.completion.complete_at_frame, -1, 10000000, "force the object complete at this frame (-1: by the rule)");
   return r;
 }
 

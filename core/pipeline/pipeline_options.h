@@ -6,6 +6,7 @@
 #include "physics/tip_ik.h"
 #include "pipeline/parameter_registry.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/kinematic_tracker.h"
 
 namespace hoi {
 
@@ -41,6 +42,7 @@ struct PipelineOptions {
   TipIkOptions ik;
   ContactEvaluationOptions eval;
   PerturbationOptions perturb;
+  TrackerOptions tracker;  // Stage I: segment.*, object_icp.*, hand_icp.*, tsdf.*, tracker.*
   void validate() const;
 };
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 
+#include "geometry/rigid_transform.h"
 #include "io/error.h"
+#include "io/json_io.h"
+#include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
 #include "tracking/depth_preprocessing.h"
 
@@ -54,6 +57,96 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
     // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
     if (mode != RefinementMode::kBaseline) kinematics.feedback(results.back().theta);
     if (progress) progress(i + 1, total);
+  }
+  return results;
+}
+
+TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file,
+                                const std::filesystem::path& pose_file) {
+  TrackerInputs inputs;
+  inputs.source = std::make_unique<SequenceFolderSource>(folder);
+  const std::filesystem::path gt_path = folder / "ground_truth.json";
+  std::optional<GroundTruth> truth;
+  if (std::filesystem::exists(gt_path)) truth = readGroundTruth(gt_path);
+  if (!hand_file.empty())
+    inputs.hand = std::make_unique<HandModel>(HandModel::load(hand_file));
+  else if (truth && !truth->hand_model_file.empty())
+    inputs.hand = std::make_unique<HandModel>(HandModel::load(folder / truth->hand_model_file));
+  else if (std::filesystem::exists(folder / "hand.json"))
+    inputs.hand = std::make_unique<HandModel>(HandModel::load(folder / "hand.json"));
+  else
+    inputs.hand = std::make_unique<HandModel>(HandModel::makeDefaultRightHand());
+  if (!pose_file.empty()) {
+    const nlohmann::json json = readJsonFile(pose_file);
+    const std::string where = pose_file.string();
+    if (!json.is_object() || json.value("format", "") != "hoi-pose/1")
+      throw InputError(where, "is not a hoi-pose/1 file", "write {\"format\": \"hoi-pose/1\", \"theta\": [...28], \"object_pose\": [[4x4]]}");
+    if (!json.contains("theta") || !json["theta"].is_array() || json["theta"].size() != kHandDofCount)
+      throw InputError(where + ": theta", "must hold 28 numbers");
+    for (int i = 0; i < kHandDofCount; ++i) {
+      if (!json["theta"][i].is_number()) throw InputError(where + ": theta[" + std::to_string(i) + "]", "is not a number");
+      inputs.initial_theta[i] = json["theta"][i].get<double>();
+    }
+    if (!inputs.initial_theta.allFinite()) throw InputError(where + ": theta", "holds NaN or infinity");
+    if (!json.contains("object_pose") || !json["object_pose"].is_array() || json["object_pose"].size() != 4)
+      throw InputError(where + ": object_pose", "must be a 4x4 matrix");
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      const auto& row = json["object_pose"][r];
+      if (!row.is_array() || row.size() != 4) throw InputError(where + ": object_pose", "must be a 4x4 matrix");
+      for (int c = 0; c < 4; ++c) {
+        if (!row[c].is_number()) throw InputError(where + ": object_pose", "holds a value that is not a number");
+        m(r, c) = row[c].get<double>();
+      }
+    }
+    validateRigid(m, where + ": object_pose");
+    inputs.initial_object_pose = Eigen::Isometry3d(m);
+    inputs.first_frame = json.value("frame", 0);
+    inputs.initialisation = "pose file " + where;
+  } else {
+    if (!truth || truth->frames.empty())
+      throw InputError(folder.string(), "has no ground truth to start the tracker from", "pass --init-pose POSE.json (hoi-pose/1)");
+    if (!truth->frames.front().has_theta)
+      throw InputError(gt_path.string(), "has no hand pose for the first frame", "pass --init-pose POSE.json (hoi-pose/1)");
+    inputs.initial_theta = truth->frames.front().theta;
+    inputs.initial_object_pose = Eigen::Isometry3d(truth->frames.front().object_pose);
+    inputs.first_frame = truth->frames.front().index;
+    inputs.initialisation = "ground truth of frame " + std::to_string(inputs.first_frame);
+  }
+  if (inputs.first_frame < 0 || inputs.first_frame >= inputs.source->info().frame_count)
+    throw InputError(pose_file.empty() ? gt_path.string() : pose_file.string(), "starts at a frame the sequence does not have");
+  return inputs;
+}
+
+std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
+                                    int frames, const std::function<void(int, int)>& progress,
+                                    const std::atomic<bool>* cancel) {
+  options.validate();
+  SequenceFolderSource& source = *inputs.source;
+  const SequenceInfo& info = source.info();
+  KinematicTracker tracker(*inputs.hand, info.cameras, options.preprocess, options.tracker);
+  tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+  const int available = info.frame_count - inputs.first_frame;
+  const int total = frames > 0 ? std::min(frames, available) : available;
+  std::unique_ptr<PhysicsRefiner> refiner;
+  std::vector<FrameResult> results;
+  results.reserve(total);
+  for (int k = 0; k < total; ++k) {
+    if (cancel && cancel->load()) break;
+    const Frame frame = source.read(inputs.first_frame + k);
+    const KinematicEstimate estimate = tracker.track(frame, info.depth_scale_m);
+    if (!tracker.objectModel()) throw InputError(info.name + " frame " + std::to_string(frame.index), "shows no object to fuse", "check the initial object pose");
+    if (!refiner)
+      refiner = std::make_unique<PhysicsRefiner>(*inputs.hand, *tracker.objectModel(), options, mode, info.fps, info.cameras);
+    else if (estimate.model_changed)
+      refiner->setObjectModel(*tracker.objectModel());
+    FrameResult result = refiner->process(frame.index, estimate.theta, estimate.object_pose, tracker.filteredDepthMetres(),
+                                          estimate.object_complete);
+    result.kinematic_ms = estimate.total_ms;
+    // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
+    if (mode != RefinementMode::kBaseline && result.physics_active) tracker.feedback(result.theta);
+    results.push_back(std::move(result));
+    if (progress) progress(k + 1, total);
   }
   return results;
 }

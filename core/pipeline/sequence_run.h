@@ -38,6 +38,29 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
                                                  const std::function<void(int, int)>& progress = {},
                                                  const std::atomic<bool>* cancel = nullptr);
 
+// Everything a tracker run needs: frames, the hand model, the initial poses and where they came from.
+struct TrackerInputs {
+  std::unique_ptr<SequenceFolderSource> source;
+  std::unique_ptr<HandModel> hand;
+  HandPose initial_theta = HandPose::Zero();
+  Eigen::Isometry3d initial_object_pose = Eigen::Isometry3d::Identity();
+  int first_frame = 0;
+  std::string initialisation;  // "ground truth of frame 0" or "pose file P" (the CLI prints it)
+};
+
+// The hand: hand_file, else the one the ground truth names, else SEQ/hand.json, else the default
+// right hand. The initial pose: pose_file (`hoi-pose/1`: "frame", "theta" (28 numbers),
+// "object_pose" (4x4)), else the ground truth's first frame. Throws InputError naming the file.
+TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file = {},
+                                const std::filesystem::path& pose_file = {});
+
+// The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
+// fused object is complete and its refined pose initialises the tracker's next frame (the paper's
+// feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth.
+std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
+                                    int frames, const std::function<void(int, int)>& progress = {},
+                                    const std::atomic<bool>* cancel = nullptr);
+
 // Frame `index` of `run` solved again with `options`: the refiner is primed with the run's object
 // poses before the frame and its final tips of the frame before, and fed the run's kinematic pose.
 // depth_m (may be empty) for the confidence. Throws InputError when the run lacks the frame.

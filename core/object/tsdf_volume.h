@@ -1,0 +1,86 @@
+#pragma once
+// The object's static model S = {d(x), w(x)} of Stage I (paper Sec. 4.1, Eq. 1): a truncated signed
+// distance volume in the object's canonical frame, fused from depth as in KinectFusion (projective
+// distance, running weighted average, weights capped), with free-space carving so that the fused
+// model is a closed solid, trilinear distance and gradient queries, and surface extraction.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+#include "geometry/camera.h"
+#include "object/triangle_mesh.h"
+
+namespace hoi {
+
+struct TsdfOptions {
+  int resolution = 128;          // voxels along each side
+  double volume_size_m = 0.30;   // side of the cube
+  double truncation_m = 0.01;    // |d| is clipped to this (the band the tracker's ICP uses)
+  double max_weight = 64.0;      // weights saturate, so that the model keeps adapting a little
+  // Throws InputError naming "tsdf.<field>" and its range.
+  void validate() const;
+};
+
+// What each depth pixel shows, from the tracker's segmentation (paper Sec. 4.1): only object pixels
+// write distances; background surfaces carve the space in front of and behind them (the object cannot
+// be inside the table or the wall); the hand only carves the space in front of it (it may hide the
+// object); invalid pixels say nothing.
+enum class PixelClass : std::uint8_t { kInvalid = 0, kBackground = 1, kHand = 2, kObject = 3 };
+
+class TsdfVolume {
+ public:
+  // The cube is centred on `centre_canonical` (object frame, metres). Validates the options.
+  TsdfVolume(TsdfOptions options, const Eigen::Vector3d& centre_canonical);
+
+  // Fuses one depth map (CV_32FC1 metres, 0 = missing) with its per-pixel classes (CV_8UC1 of
+  // PixelClass, same size). camera_from_object = W^t (object canonical -> camera).
+  void integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
+                 const Eigen::Isometry3d& camera_from_object);
+
+  // Trilinear distance in metres at a canonical point; false when the point is outside the volume
+  // or next to a voxel no view has reached (no distance there).
+  bool distance(const Eigen::Vector3f& p, float* d) const;
+  // Trilinear value where unobserved voxels count as inside (-truncation): what the segmentation
+  // asks (space no view has carved may still be object). False outside the volume.
+  bool hullDistance(const Eigen::Vector3f& p, float* d) const;
+  // Distance and its gradient (central differences of the trilinear field, metres per metre).
+  bool distanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const;
+
+  // The zero level set (Eq. 1) as a closed triangle mesh in the canonical frame, wound outwards.
+  // Voxels no view has reached count as inside: the unseen part of the object is the hull that the
+  // carving leaves (it shrinks onto the object as the object turns in front of the camera).
+  // Extraction by marching tetrahedra (six per cube, along the main diagonal): the marching-cubes
+  // family without a case table and without its ambiguous faces, so the mesh is watertight.
+  TriangleMesh extractSurface() const;
+
+  // Voxels observed inside the object (d < 0 with weight > 0): what the completion rule watches.
+  int observedInsideVoxelCount() const;
+  int observedVoxelCount() const;
+  int integratedFrames() const { return integrated_frames_; }
+
+  const TsdfOptions& options() const { return options_; }
+  double voxelSizeM() const { return voxel_size_; }
+  const Eigen::Vector3d& origin() const { return origin_; }  // canonical position of voxel (0,0,0)
+
+  // Raw access (index = x + n * (y + n * z)), for tests and the benchmark.
+  const std::vector<float>& distances() const { return tsdf_; }
+  const std::vector<float>& weights() const { return weight_; }
+
+ private:
+  size_t index(int x, int y, int z) const { return static_cast<size_t>(x) + n_ * (static_cast<size_t>(y) + n_ * z); }
+  // Value used for extraction: the fused distance, or -truncation where unobserved.
+  float extractionValue(size_t i) const;
+
+  TsdfOptions options_;
+  size_t n_;
+  double voxel_size_;
+  Eigen::Vector3d origin_;
+  std::vector<float> tsdf_;    // metres, in [-truncation, truncation]
+  std::vector<float> weight_;  // 0 = never observed
+  int integrated_frames_ = 0;
+};
+
+}  // namespace hoi

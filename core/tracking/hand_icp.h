@@ -1,0 +1,72 @@
+#pragma once
+// Articulated sphere-mesh hand tracking of Stage I (Tagliasacchi et al. 2015, Tkach et al. 2016;
+// paper Sec. 4.1): Levenberg-Marquardt over theta (28 DOF) on analytic Jacobians of
+//   E = w_data E_data + w_sil E_sil + w_limit E_limit + w_temporal E_temporal + w_collision E_collision
+//       + w_penetration E_penetration
+//  E_data        point-to-surface: signed distance of each hand point to the sphere-mesh (mm, Huber);
+//  E_sil         model-to-silhouette: the camera-facing point of each sphere that projects outside the
+//                hand's mask (and is not hidden by something in front) is pulled to the nearest hand
+//                pixel (pixels, distance transform);
+//  E_limit       joint limits (radians beyond a bound; the step is also clamped into the limits);
+//  E_temporal    stay near the previous frame's pose (radians, mm for the wrist translation);
+//  E_collision   spheres of different fingers may not overlap (mm);
+//  E_penetration hand spheres may not enter the fused object (mm, the TSDF at the sphere centre).
+// Each term is normalised by its count, so that the weights are comparable.
+#include <vector>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "geometry/camera.h"
+#include "hand/hand_model.h"
+#include "object/tsdf_volume.h"
+
+namespace hoi {
+
+struct HandIcpOptions {
+  int max_iterations = 8;
+  int max_points = 400;              // hand points used, spread evenly over those given
+  double data_weight = 1.0;
+  double data_huber_mm = 4.0;
+  double silhouette_weight = 0.3;    // per pixel
+  double limit_weight = 100.0;
+  double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
+  double collision_weight = 1.0;
+  double penetration_weight = 1.0;
+  double initial_damping = 1e-3;     // LM lambda, relative to the diagonal
+  void validate() const;  // throws InputError naming "hand_icp.<field>"
+};
+
+struct HandIcpInput {
+  std::vector<Eigen::Vector3f> points;  // camera-frame hand points
+  cv::Mat hand_mask;                    // CV_8UC1, non-zero where a pixel is hand (depth image size)
+  cv::Mat depth_m;                      // CV_32FC1 (for the silhouette's occlusion test)
+  PinholeIntrinsics intrinsics;
+  const TsdfVolume* object = nullptr;   // may be null: no penetration term
+  Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
+};
+
+struct HandIcpResult {
+  HandPose theta = HandPose::Zero();
+  int iterations = 0;
+  double energy_before = 0.0;
+  double energy_after = 0.0;
+  double data_rms_mm = 0.0;
+  int points_used = 0;
+};
+
+// Nearest-hand-pixel lookup of E_sil: for every pixel the coordinates of the nearest mask pixel.
+class NearestMaskPixel {
+ public:
+  explicit NearestMaskPixel(const cv::Mat& mask);  // CV_8UC1
+  bool empty() const { return pixels_.empty(); }
+  Eigen::Vector2f nearest(int u, int v) const;
+ private:
+  cv::Mat labels_;
+  std::vector<Eigen::Vector2f> pixels_;
+};
+
+HandIcpResult trackHand(const HandModel& hand, const HandPose& initial, const HandPose& previous,
+                        const HandIcpInput& input, const HandIcpOptions& options);
+
+}  // namespace hoi

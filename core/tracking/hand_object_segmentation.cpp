@@ -1,0 +1,127 @@
+#include "tracking/hand_object_segmentation.h"
+
+#include <Eigen/Geometry>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "io/error.h"
+
+namespace hoi {
+
+void SegmentationOptions::validate() const {
+  requireInRange(roi_margin_m, 0.0, 0.5, "segment.roi_margin_m");
+  requireInRange(hand_band_m, 0.001, 0.1, "segment.hand_band_m");
+  requireInRange(object_band_m, 0.0005, 0.1, "segment.object_band_m");
+  requireInRange(support_band_m, 0.0, 0.05, "segment.support_band_m");
+  requireInRange(skin_cr_min, 0, 255, "segment.skin_cr_min");
+  requireInRange(skin_cr_max, skin_cr_min, 255, "segment.skin_cr_max");
+  requireInRange(skin_cb_min, 0, 255, "segment.skin_cb_min");
+  requireInRange(skin_cb_max, skin_cb_min, 255, "segment.skin_cb_max");
+}
+
+std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m) {
+  if (cloud.size() < 100 || band_m <= 0.0) return std::nullopt;
+  auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  const size_t stride = std::max<size_t>(1, cloud.size() / 8000);
+  for (size_t i = 0; i < cloud.size(); i += stride)
+    points->push_back(pcl::PointXYZ(cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()));
+  pcl::SACSegmentation<pcl::PointXYZ> ransac;
+  ransac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  ransac.setMethodType(pcl::SAC_RANSAC);
+  ransac.setAxis(Eigen::Vector3f::UnitY());
+  ransac.setEpsAngle(40.0 * M_PI / 180.0);
+  ransac.setDistanceThreshold(band_m);
+  ransac.setMaxIterations(200);
+  ransac.setInputCloud(points);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  ransac.segment(inliers, coefficients);
+  if (coefficients.values.size() != 4 || inliers.indices.size() < points->size() / 10) return std::nullopt;
+  SupportPlane plane;
+  plane.normal = Eigen::Vector3f(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+  plane.offset = coefficients.values[3];
+  const float length = plane.normal.norm();
+  if (!(length > 0.0f)) return std::nullopt;
+  plane.normal /= length;
+  plane.offset /= length;
+  if (plane.offset < 0.0f) {  // the camera (origin) on the positive side
+    plane.normal = -plane.normal;
+    plane.offset = -plane.offset;
+  }
+  return plane;
+}
+
+namespace {
+
+bool isSkin(const cv::Vec3b& bgr, const SegmentationOptions& o) {
+  const double b = bgr[0], g = bgr[1], r = bgr[2];
+  const double y = 0.299 * r + 0.587 * g + 0.114 * b;
+  const double cr = (r - y) * 0.713 + 128.0, cb = (b - y) * 0.564 + 128.0;
+  return cr >= o.skin_cr_min && cr <= o.skin_cr_max && cb >= o.skin_cb_min && cb <= o.skin_cb_max;
+}
+
+}  // namespace
+
+Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrinsics& depth_intrinsics,
+                               const cv::Mat& colour, const RgbdCameraRig& cameras, const HandModel& hand,
+                               const PosedHand& predicted_hand, const TsdfVolume& volume,
+                               const Eigen::Isometry3d& predicted_object_pose, const std::optional<SupportPlane>& plane,
+                               const SegmentationOptions& options) {
+  Segmentation out;
+  out.classes = cv::Mat(depth_intrinsics.height, depth_intrinsics.width, CV_8UC1, cv::Scalar(0));
+  Eigen::AlignedBox3f hand_box;
+  for (size_t s = 0; s < predicted_hand.centres.size(); ++s) {
+    const float r = static_cast<float>(hand.spheres()[s].radius + options.hand_band_m + options.roi_margin_m);
+    hand_box.extend(predicted_hand.centres[s].cast<float>() - Eigen::Vector3f::Constant(r));
+    hand_box.extend(predicted_hand.centres[s].cast<float>() + Eigen::Vector3f::Constant(r));
+  }
+  const Eigen::Vector3f volume_centre =
+      (predicted_object_pose * (volume.origin() + Eigen::Vector3d::Constant(0.5 * volume.options().volume_size_m))).cast<float>();
+  const float object_radius = static_cast<float>(0.5 * std::sqrt(3.0) * volume.options().volume_size_m + options.roi_margin_m);
+  const Eigen::Isometry3f to_object = predicted_object_pose.inverse().cast<float>();
+  const bool have_colour = options.use_colour && !colour.empty() && cameras.color;
+  const float hand_band = static_cast<float>(options.hand_band_m), object_band = static_cast<float>(options.object_band_m);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    const Eigen::Vector2i& pixel = cloud.pixels[i];
+    std::uint8_t& label = out.classes.at<std::uint8_t>(pixel.y(), pixel.x());
+    label = static_cast<std::uint8_t>(PixelClass::kBackground);
+    const bool in_hand_roi = hand_box.contains(p);
+    const bool in_object_roi = (p - volume_centre).norm() <= object_radius;
+    if (!in_hand_roi && !in_object_roi) continue;
+    if (plane && plane->signedDistance(p) < options.support_band_m) continue;  // on or below the table
+    float hand_distance = std::numeric_limits<float>::infinity();
+    if (in_hand_roi) hand_distance = static_cast<float>(hand.querySurface(predicted_hand, p.cast<double>()).signed_distance);
+    float object_distance = std::numeric_limits<float>::infinity();
+    if (in_object_roi && !volume.hullDistance(to_object * p, &object_distance)) object_distance = std::numeric_limits<float>::infinity();
+    const bool hand_like = hand_distance < hand_band;
+    const bool object_like = object_distance < object_band;
+    PixelClass decided = PixelClass::kBackground;
+    if (hand_like && object_like) {
+      if (have_colour) {
+        const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
+        const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
+        if (u >= 0 && v >= 0 && u < colour.cols && v < colour.rows)
+          decided = isSkin(colour.at<cv::Vec3b>(v, u), options) ? PixelClass::kHand : PixelClass::kObject;
+        else
+          decided = std::abs(hand_distance) <= std::abs(object_distance) ? PixelClass::kHand : PixelClass::kObject;
+      } else {
+        decided = std::abs(hand_distance) <= std::abs(object_distance) ? PixelClass::kHand : PixelClass::kObject;
+      }
+    } else if (hand_like) {
+      decided = PixelClass::kHand;
+    } else if (object_like) {
+      decided = PixelClass::kObject;
+    }
+    label = static_cast<std::uint8_t>(decided);
+    if (decided == PixelClass::kHand) out.hand_points.push_back(static_cast<int>(i));
+    if (decided == PixelClass::kObject) out.object_points.push_back(static_cast<int>(i));
+  }
+  // Pixels without depth stay kInvalid (0).
+  return out;
+}
+
+}  // namespace hoi

@@ -1,0 +1,61 @@
+#pragma once
+// Stage I segmentation of a depth frame into hand, object and background (paper Sec. 4.1; Zhang et
+// al. 2021 use a network and a wristband, we use geometry and colour):
+//  1. range gate (DepthPreprocessOptions) and region of interest: the predicted hand's bounding box
+//     and the object volume's bounding sphere, grown by roi_margin_m; everything else is background;
+//  2. the support plane (table), fitted once by RANSAC, is background within support_band_m;
+//  3. model-based assignment: a point near the predicted hand surface is hand, a point the object
+//     volume does not rule out (fused distance below object_band_m, or space no view has carved yet)
+//     is object; where both could explain it, skin colour decides (the hand is skin, the object is
+//     not), and without colour the nearer model wins.
+// Failure modes (docs/tracker.md): an object of skin colour without a better model; a hand that
+// jumps farther than hand_band_m in a frame (its points become object or background); objects
+// wider than the volume.
+#include <optional>
+#include <vector>
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "geometry/camera.h"
+#include "hand/hand_model.h"
+#include "object/tsdf_volume.h"
+#include "tracking/depth_preprocessing.h"
+
+namespace hoi {
+
+struct SegmentationOptions {
+  double roi_margin_m = 0.05;
+  double hand_band_m = 0.02;          // a point this near the predicted hand surface may be hand
+  double object_band_m = 0.008;       // a point whose fused distance is below this may be object
+  double support_band_m = 0.008;      // the table's points within this of its plane
+  bool use_colour = true;
+  // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).
+  double skin_cr_min = 133, skin_cr_max = 180, skin_cb_min = 77, skin_cb_max = 135;
+  void validate() const;  // throws InputError naming "segment.<field>"
+};
+
+// A plane n.x + offset = 0 with n pointing towards the camera side.
+struct SupportPlane {
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitY();
+  float offset = 0.0f;
+  float signedDistance(const Eigen::Vector3f& p) const { return normal.dot(p) + offset; }
+};
+
+// RANSAC (PCL) for the largest plane within 40 degrees of perpendicular to the camera's y axis,
+// holding at least 10 % of the points; none otherwise.
+std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m);
+
+struct Segmentation {
+  cv::Mat classes;                  // CV_8UC1 PixelClass per depth pixel
+  std::vector<int> hand_points;     // indices into the cloud
+  std::vector<int> object_points;
+};
+
+// colour (CV_8UC3 BGR, may be empty) with the rig's depth-to-colour mapping.
+Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrinsics& depth_intrinsics,
+                               const cv::Mat& colour, const RgbdCameraRig& cameras, const HandModel& hand,
+                               const PosedHand& predicted_hand, const TsdfVolume& object_volume,
+                               const Eigen::Isometry3d& predicted_object_pose, const std::optional<SupportPlane>& plane,
+                               const SegmentationOptions& options);
+
+}  // namespace hoi

@@ -1,0 +1,175 @@
+#include "tracking/kinematic_tracker.h"
+
+#include <chrono>
+
+#include "geometry/rigid_transform.h"
+#include "io/error.h"
+#include "object/fused_object_shape.h"
+
+namespace hoi {
+namespace {
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void ObjectCompletionOptions::validate() const {
+  requireInRange(window_frames, 1, 100000, "tracker.completion_window_frames");
+  requireInRange(growth_ratio, 0.0, 10.0, "tracker.completion_growth_ratio");
+  requireInRange(min_frames, 1, 100000, "tracker.completion_min_frames");
+  requireInRange(complete_at_frame, -1, 10000000, "tracker.complete_at_frame");
+}
+
+void TrackerOptions::validate() const {
+  segment.validate();
+  object_icp.validate();
+  hand_icp.validate();
+  tsdf.validate();
+  completion.validate();
+}
+
+KinematicTracker::KinematicTracker(const HandModel& hand, RgbdCameraRig cameras, DepthPreprocessOptions preprocess,
+                                   TrackerOptions options)
+    : hand_(hand), cameras_(std::move(cameras)), preprocessor_(preprocess), options_(std::move(options)) {
+  options_.validate();
+  cameras_.validate();
+}
+
+void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d& camera_from_object) {
+  if (!theta.allFinite()) throw InputError("initial theta", "holds NaN or infinity", "give a finite initial hand pose");
+  validateRigid(camera_from_object, "initial object pose");
+  theta_ = theta_previous_ = hand_.limits().clamp(theta);
+  object_pose_ = object_pose_previous_ = camera_from_object;
+  volume_.reset();
+  model_.reset();
+  complete_ = false;
+  plane_fitted_ = false;
+  plane_.reset();
+  inside_history_.clear();
+  frames_tracked_ = 0;
+  initialised_ = true;
+}
+
+void KinematicTracker::feedback(const HandPose& refined_theta) {
+  if (refined_theta.allFinite()) theta_ = hand_.limits().clamp(refined_theta);
+}
+
+void KinematicTracker::forceObjectComplete() {
+  if (complete_ || !volume_) return;
+  complete_ = true;
+  rebuildModel();
+}
+
+void KinematicTracker::rebuildModel() {
+  TriangleMesh surface = volume_->extractSurface();
+  if (surface.empty()) return;
+  model_ = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
+  model_changed_ = true;
+}
+
+void KinematicTracker::updateCompletion(int frame_index) {
+  inside_history_.push_back(volume_->observedInsideVoxelCount());
+  const auto& o = options_.completion;
+  if (o.complete_at_frame >= 0 && frame_index >= o.complete_at_frame) {
+    complete_ = true;
+    return;
+  }
+  const int n = static_cast<int>(inside_history_.size());
+  if (n < o.min_frames || n <= o.window_frames) return;
+  const double before = std::max(1, inside_history_[n - 1 - o.window_frames]);
+  if ((inside_history_.back() - before) / before < o.growth_ratio) complete_ = true;
+}
+
+KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale_m) {
+  if (!initialised_) throw InputError("tracker", "has no initial pose", "initialise it from a pose file or the ground truth");
+  if (frame.depth.cols != cameras_.depth.width || frame.depth.rows != cameras_.depth.height)
+    throw InputError("depth frame " + std::to_string(frame.index), "has the wrong size", "check sequence.json");
+  const auto start = std::chrono::steady_clock::now();
+  KinematicEstimate estimate;
+  model_changed_ = false;
+
+  auto step = std::chrono::steady_clock::now();
+  const DepthPointCloud& cloud = preprocessor_.process(frame.depth, depth_scale_m, cameras_.depth);
+  const cv::Mat& depth_m = preprocessor_.filteredDepthMetres();
+  estimate.preprocess_ms = millisecondsSince(step);
+
+  // Prediction: the object at constant velocity, the hand where the last frame (or the physics) left it.
+  const Eigen::Isometry3d predicted_object =
+      frames_tracked_ == 0 ? object_pose_ : orthonormalized(object_pose_ * object_pose_previous_.inverse() * object_pose_);
+  const PosedHand predicted_hand = hand_.pose(theta_);
+
+  step = std::chrono::steady_clock::now();
+  if (!plane_fitted_) {
+    plane_ = fitSupportPlane(cloud, options_.segment.support_band_m);
+    plane_fitted_ = true;
+  }
+  if (!volume_) {
+    // Centre the volume on the first frame's object points (the object's origin need not be its middle).
+    volume_ = std::make_unique<TsdfVolume>(options_.tsdf, Eigen::Vector3d::Zero());
+    const Segmentation first = segmentHandObject(cloud, cameras_.depth, frame.color, cameras_, hand_, predicted_hand,
+                                                 *volume_, predicted_object, plane_, options_.segment);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i : first.object_points) centre += predicted_object.inverse() * cloud.points[i].cast<double>();
+    if (!first.object_points.empty()) {
+      centre /= static_cast<double>(first.object_points.size());
+      volume_ = std::make_unique<TsdfVolume>(options_.tsdf, centre);
+    }
+  }
+  const Segmentation segmentation = segmentHandObject(cloud, cameras_.depth, frame.color, cameras_, hand_, predicted_hand,
+                                                      *volume_, predicted_object, plane_, options_.segment);
+  classes_ = segmentation.classes;
+  estimate.segment_ms = millisecondsSince(step);
+  estimate.hand_points = static_cast<int>(segmentation.hand_points.size());
+  estimate.object_points = static_cast<int>(segmentation.object_points.size());
+
+  step = std::chrono::steady_clock::now();
+  Eigen::Isometry3d object_pose = predicted_object;
+  if (volume_->integratedFrames() > 0) {
+    std::vector<Eigen::Vector3f> object_points;
+    object_points.reserve(segmentation.object_points.size());
+    for (int i : segmentation.object_points) object_points.push_back(cloud.points[i]);
+    const ObjectIcpResult icp = trackObject(object_points, *volume_, predicted_object, options_.object_icp);
+    object_pose = icp.camera_from_object;
+    estimate.object_rms_mm = 1000.0 * icp.rms_m;
+  }
+  estimate.object_ms = millisecondsSince(step);
+
+  step = std::chrono::steady_clock::now();
+  if (!complete_) {
+    volume_->integrate(depth_m, classes_, cameras_.depth, object_pose);
+    updateCompletion(frame.index);
+    // The physics' model follows the fusion now and then, and once more when it is frozen.
+    if (complete_ || model_ == nullptr || volume_->integratedFrames() % 30 == 0) rebuildModel();
+  }
+  estimate.fusion_ms = millisecondsSince(step);
+
+  step = std::chrono::steady_clock::now();
+  HandIcpInput input;
+  input.points.reserve(segmentation.hand_points.size());
+  for (int i : segmentation.hand_points) input.points.push_back(cloud.points[i]);
+  input.hand_mask = classes_ == static_cast<int>(PixelClass::kHand);
+  input.depth_m = depth_m;
+  input.intrinsics = cameras_.depth;
+  input.object = volume_.get();
+  input.camera_from_object = object_pose;
+  const HandIcpResult hand = trackHand(hand_, theta_, theta_, input, options_.hand_icp);
+  estimate.hand_ms = millisecondsSince(step);
+  estimate.hand_rms_mm = hand.data_rms_mm;
+
+  theta_previous_ = theta_;
+  theta_ = hand.theta;
+  object_pose_previous_ = object_pose_;
+  object_pose_ = object_pose;
+  ++frames_tracked_;
+
+  estimate.theta = hand.theta;
+  estimate.object_pose = object_pose;
+  estimate.object_complete = complete_;
+  estimate.model_changed = model_changed_;
+  estimate.total_ms = millisecondsSince(start);
+  return estimate;
+}
+
+}  // namespace hoi

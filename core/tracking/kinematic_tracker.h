@@ -1,0 +1,107 @@
+#pragma once
+// Stage I of the paper (Sec. 4.1; Zhang et al. 2021 without GPUs or a network), one frame at a time:
+//   preprocess depth -> predict hand and object -> segment hand / object / background ->
+//   object ICP against the fused TSDF -> fuse the frame into the TSDF (until the model is complete) ->
+//   articulated hand ICP (with the object for non-penetration).
+// The physics' refined pose of frame t is handed back with feedback() and initialises frame t+1.
+#include <memory>
+#include <optional>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "geometry/camera.h"
+#include "hand/hand_model.h"
+#include "io/frame.h"
+#include "object/object_shape.h"
+#include "object/tsdf_volume.h"
+#include "tracking/depth_preprocessing.h"
+#include "tracking/hand_icp.h"
+#include "tracking/hand_object_segmentation.h"
+#include "tracking/object_icp.h"
+
+namespace hoi {
+
+// When the fused object counts as complete and the physics may start (DESIGN.md section 1): the
+// number of voxels observed inside the object grew by less than growth_ratio over window_frames
+// (after at least min_frames fused frames), or frame complete_at_frame was reached (forced; -1 off,
+// 0 = at once). After completion the model is frozen (the paper's static model S).
+struct ObjectCompletionOptions {
+  int window_frames = 20;
+  double growth_ratio = 0.02;
+  int min_frames = 20;
+  int complete_at_frame = -1;
+  void validate() const;  // throws InputError naming "tracker.<field>"
+};
+
+struct TrackerOptions {
+  SegmentationOptions segment;
+  ObjectIcpOptions object_icp;
+  HandIcpOptions hand_icp;
+  TsdfOptions tsdf;
+  ObjectCompletionOptions completion;
+  void validate() const;
+};
+
+struct KinematicEstimate {
+  HandPose theta = HandPose::Zero();
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // W^t
+  bool object_complete = false;
+  bool model_changed = false;      // objectModel() is new since the last frame
+  int hand_points = 0;
+  int object_points = 0;
+  double hand_rms_mm = 0.0;
+  double object_rms_mm = 0.0;
+  double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0, total_ms = 0.0;
+};
+
+class KinematicTracker {
+ public:
+  KinematicTracker(const HandModel& hand, RgbdCameraRig cameras, DepthPreprocessOptions preprocess, TrackerOptions options);
+
+  // The first frame's hand pose and object pose W^0 (canonical -> camera). The volume is centred on
+  // the first frame's object points (or on W^0's origin when there are none).
+  void initialise(const HandPose& theta, const Eigen::Isometry3d& camera_from_object);
+  bool initialised() const { return initialised_; }
+
+  // Tracks one frame (depth in raw units, scale in metres per unit). Throws InputError for a frame
+  // of the wrong size or before initialise().
+  KinematicEstimate track(const Frame& frame, double depth_scale_m);
+  // The refined pose of the last frame (the paper's feedback); the next frame starts from it.
+  void feedback(const HandPose& refined_theta);
+  // Declares the object model complete now (the GUI's and CLI's "force").
+  void forceObjectComplete();
+
+  bool objectComplete() const { return complete_; }
+  // The fused surface as an ObjectShape for the physics (rebuilt while fusing, see track()); null
+  // before the first frame.
+  const ObjectShape* objectModel() const { return model_.get(); }
+  const TsdfVolume* volume() const { return volume_.get(); }
+  const cv::Mat& filteredDepthMetres() const { return preprocessor_.filteredDepthMetres(); }
+  const cv::Mat& pixelClasses() const { return classes_; }
+
+ private:
+  void rebuildModel();
+  void updateCompletion(int frame_index);
+
+  const HandModel& hand_;
+  RgbdCameraRig cameras_;
+  DepthPreprocessor preprocessor_;
+  TrackerOptions options_;
+  bool initialised_ = false;
+  bool complete_ = false;
+  HandPose theta_ = HandPose::Zero();            // the pose the next frame starts from
+  HandPose theta_previous_ = HandPose::Zero();   // the frame before (temporal prior)
+  Eigen::Isometry3d object_pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d object_pose_previous_ = Eigen::Isometry3d::Identity();
+  std::unique_ptr<TsdfVolume> volume_;
+  std::unique_ptr<ObjectShape> model_;
+  bool model_changed_ = false;
+  std::optional<SupportPlane> plane_;
+  bool plane_fitted_ = false;
+  std::vector<int> inside_history_;  // observedInsideVoxelCount per fused frame
+  int frames_tracked_ = 0;
+  cv::Mat classes_;
+};
+
+}  // namespace hoi

@@ -1,0 +1,81 @@
+#include "tracking/object_icp.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "geometry/rigid_transform.h"
+#include "io/error.h"
+
+namespace hoi {
+
+void ObjectIcpOptions::validate() const {
+  requireInRange(max_iterations, 0, 200, "object_icp.max_iterations");
+  requireInRange(max_points, 10, 1000000, "object_icp.max_points");
+  requireInRange(huber_m, 1e-5, 0.1, "object_icp.huber_m");
+  requireInRange(max_residual_fraction, 0.1, 1.0, "object_icp.max_residual_fraction");
+  requireInRange(min_update_m, 0.0, 0.01, "object_icp.min_update_m");
+  requireInRange(motion_prior_weight, 0.0, 100.0, "object_icp.motion_prior_weight");
+}
+
+namespace {
+
+// The small motion xi = (v, omega) as a rigid transform (first-order exponential map).
+Eigen::Isometry3d smallMotion(const Eigen::Matrix<double, 6, 1>& xi) {
+  return rigidFromAxisAngle(xi.tail<3>(), xi.head<3>());
+}
+
+}  // namespace
+
+ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const TsdfVolume& model,
+                            const Eigen::Isometry3d& initial, const ObjectIcpOptions& options) {
+  ObjectIcpResult result;
+  result.camera_from_object = initial;
+  if (points.empty() || model.integratedFrames() == 0) return result;
+  const size_t stride = std::max<size_t>(1, points.size() / options.max_points);
+  const float limit = static_cast<float>(options.max_residual_fraction * model.options().truncation_m);
+  const double scale = 1.0 / model.options().truncation_m;  // residuals in truncation units
+  Eigen::Isometry3d W = initial;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    // W' = W exp(xi) (xi in the object frame): q' = q - v + q x omega to first order, so
+    // d(q') = d(q) + g.(-v) + omega.(g x q).
+    Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
+    double squared = 0.0;
+    int inliers = 0;
+    const Eigen::Isometry3f to_object = W.inverse().cast<float>();
+    for (size_t i = 0; i < points.size(); i += stride) {
+      const Eigen::Vector3f q = to_object * points[i];
+      float d;
+      Eigen::Vector3f g;
+      if (!model.distanceAndGradient(q, &d, &g) || std::abs(d) > limit || g.squaredNorm() < 0.25f) continue;
+      Eigen::Matrix<double, 6, 1> J;
+      J.head<3>() = -g.cast<double>() * scale;
+      J.tail<3>() = g.cast<double>().cross(q.cast<double>()) * scale;
+      const double r = d * scale;
+      const double huber = options.huber_m * scale;
+      const double w = std::abs(r) <= huber ? 1.0 : huber / std::abs(r);
+      JtJ += w * J * J.transpose();
+      Jtr += w * J * r;
+      squared += double(d) * d;
+      ++inliers;
+    }
+    result.inliers = inliers;
+    if (inliers < 12) break;
+    result.rms_m = std::sqrt(squared / inliers);
+    // Damping towards the prediction: W stays put along directions the points do not constrain.
+    const double prior = options.motion_prior_weight * inliers / 100.0;
+    JtJ.diagonal().array() += prior + 1e-9;
+    const Eigen::Matrix<double, 6, 1> xi = JtJ.ldlt().solve(-Jtr);
+    if (!xi.allFinite()) break;
+    W = W * smallMotion(xi);
+    result.iterations = iteration + 1;
+    if (xi.head<3>().norm() + xi.tail<3>().norm() * 0.05 < options.min_update_m) {
+      result.converged = true;
+      break;
+    }
+  }
+  result.camera_from_object = orthonormalized(W);
+  return result;
+}
+
+}  // namespace hoi

@@ -1,0 +1,36 @@
+#pragma once
+// Rigid object tracking of Stage I: point-to-plane ICP of the frame's object points against the
+// fused model (paper Sec. 4.1, after KinectFusion). The model is an implicit surface, so the
+// correspondence of a point is its projection along the TSDF gradient and the point-to-plane
+// residual is the fused distance itself, d(W^-1 p) (Bylow et al. 2013). Hand points never enter.
+#include <vector>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "object/tsdf_volume.h"
+
+namespace hoi {
+
+struct ObjectIcpOptions {
+  int max_iterations = 12;
+  int max_points = 1500;             // object points used, spread evenly over those given
+  double huber_m = 0.003;            // robust loss scale
+  double max_residual_fraction = 0.9;  // points whose |d| exceeds this fraction of the truncation are outliers
+  double min_update_m = 1e-5;        // stop when the step moves the object less than this
+  double motion_prior_weight = 0.02;  // pull towards the prediction (regularises ill-posed views)
+  void validate() const;  // throws InputError naming "object_icp.<field>"
+};
+
+struct ObjectIcpResult {
+  Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
+  int iterations = 0;
+  int inliers = 0;
+  double rms_m = 0.0;
+  bool converged = false;
+};
+
+// points: camera-frame object points; initial: the predicted W^t.
+ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const TsdfVolume& model,
+                            const Eigen::Isometry3d& initial, const ObjectIcpOptions& options);
+
+}  // namespace hoi
