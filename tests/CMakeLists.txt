@@ -20,6 +20,12 @@ add_executable(hoi_core_tests
   core/object/object_shape_test.cpp
   core/tracking/depth_preprocessing_test.cpp
   core/tracking/model_segmentation_test.cpp
+  core/tracking/tracking_scene.cpp
+  core/tracking/hand_object_segmentation_test.cpp
+  core/tracking/object_icp_test.cpp
+  core/tracking/hand_icp_test.cpp
+  core/tracking/kinematic_tracker_test.cpp
+  core/object/tsdf_volume_test.cpp
   core/synth/primitive_scene_test.cpp
   core/synth/scenario_writer_test.cpp
   core/synth/scenario_test.cpp

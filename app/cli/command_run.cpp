@@ -27,7 +27,7 @@ std::atomic<bool> g_interrupted{false};  // set by SIGINT: stop after the curren
 void onInterrupt(int) { g_interrupted = true; }
 
 struct RunArguments {
-  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose;
+  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model;
   std::vector<std::string> assignments;
   int frames = 0;
 };
@@ -47,6 +47,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--hand", args->hand, "sphere-mesh hand (JSON) for the tracker; default: the sequence's");
   app.add_option("--init-pose", args->init_pose, "hoi-pose/1 file with the first frame's theta and object pose (tracker); "
                                                  "default: the ground truth's first frame");
+  app.add_option("--save-model", args->save_model, "write the tracker's fused object surface (PLY, canonical frame, m)");
   app.add_option("--out", args->out, "results.json to write")->required();
   app.add_option("--set", args->assignments, "stage.field=value (repeatable); see hoi params");
   app.add_option("--config", args->config, "JSON parameter file ({\"stage\": {\"field\": value}})");
@@ -77,7 +78,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
         TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
-        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted);
+        TriangleMesh surface;
+        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &surface);
+        if (!args->save_model.empty() && !surface.empty()) saveTriangleMeshPly(surface, args->save_model);
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
         name = inputs.source->info().name;

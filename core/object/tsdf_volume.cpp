@@ -14,6 +14,7 @@ void TsdfOptions::validate() const {
   requireInRange(volume_size_m, 0.02, 2.0, "tsdf.volume_size_m");
   requireInRange(truncation_m, 0.001, 0.1, "tsdf.truncation_m");
   requireInRange(max_weight, 1.0, 10000.0, "tsdf.max_weight");
+  requireInRange(hidden_depth_m, 0.0, 2.0, "tsdf.hidden_depth_m");
   if (truncation_m < 1.5 * volume_size_m / resolution)
     throw InputError("tsdf.truncation_m", "is below 1.5 voxels (" + std::to_string(1.5 * volume_size_m / resolution) + " m)",
                      "raise it or the resolution");
@@ -26,6 +27,7 @@ TsdfVolume::TsdfVolume(TsdfOptions options, const Eigen::Vector3d& centre_canoni
   origin_ = centre_canonical - Eigen::Vector3d::Constant(0.5 * voxel_size_ * (options_.resolution - 1));
   tsdf_.assign(n_ * n_ * n_, static_cast<float>(options_.truncation_m));
   weight_.assign(n_ * n_ * n_, 0.0f);
+  hidden_.assign(n_ * n_ * n_, 0);
 }
 
 void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
@@ -38,9 +40,10 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
   const Eigen::Vector3f translation = camera_from_object.translation().cast<float>();
   const float truncation = static_cast<float>(options_.truncation_m);
   const float max_weight = static_cast<float>(options_.max_weight);
+  const float hidden_depth = static_cast<float>(options_.hidden_depth_m);
+  const float width_limit = static_cast<float>(intrinsics.width) - 0.5f, height_limit = static_cast<float>(intrinsics.height) - 0.5f;
   const float fx = static_cast<float>(intrinsics.fx), fy = static_cast<float>(intrinsics.fy);
   const float cx = static_cast<float>(intrinsics.cx), cy = static_cast<float>(intrinsics.cy);
-  const int width = intrinsics.width, height = intrinsics.height;
   const float voxel = static_cast<float>(voxel_size_);
   const Eigen::Vector3f origin = origin_.cast<float>();
   const Eigen::Vector3f step_x = rotation.col(0) * voxel;
@@ -54,9 +57,9 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
       for (int x = 0; x < n; ++x, ++i, camera += step_x) {
         if (camera.z() <= 1e-3f) continue;
         const float inverse_z = 1.0f / camera.z();
-        const int u = static_cast<int>(std::lround(fx * camera.x() * inverse_z + cx));
-        const int v = static_cast<int>(std::lround(fy * camera.y() * inverse_z + cy));
-        if (u < 0 || v < 0 || u >= width || v >= height) continue;
+        const float pu = fx * camera.x() * inverse_z + cx, pv = fy * camera.y() * inverse_z + cy;
+        if (!(pu >= -0.5f && pv >= -0.5f && pu < width_limit && pv < height_limit)) continue;
+        const int u = static_cast<int>(pu + 0.5f), v = static_cast<int>(pv + 0.5f);
         const float depth = depth_m.ptr<float>(v)[u];
         const auto pixel_class = static_cast<PixelClass>(pixel_classes.ptr<std::uint8_t>(v)[u]);
         if (depth <= 0.0f || pixel_class == PixelClass::kInvalid) continue;
@@ -64,7 +67,10 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
         float value;
         switch (pixel_class) {
           case PixelClass::kObject:
-            if (sdf < -truncation) continue;  // behind the seen surface: unknown
+            if (sdf < -truncation) {  // behind the seen surface: unknown, perhaps the object's hidden part
+              if (sdf >= -hidden_depth) hidden_[i] = 1;
+              continue;
+            }
             value = std::min(sdf, truncation);
             break;
           case PixelClass::kBackground:
@@ -133,7 +139,8 @@ bool TsdfVolume::distanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::
 }
 
 float TsdfVolume::extractionValue(size_t i) const {
-  return weight_[i] > 0.0f ? tsdf_[i] : -static_cast<float>(options_.truncation_m);
+  if (weight_[i] > 0.0f) return tsdf_[i];
+  return hidden_[i] ? -static_cast<float>(options_.truncation_m) : static_cast<float>(options_.truncation_m);
 }
 
 TriangleMesh TsdfVolume::extractSurface() const {

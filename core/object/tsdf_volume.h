@@ -20,6 +20,10 @@ struct TsdfOptions {
   double volume_size_m = 0.30;   // side of the cube
   double truncation_m = 0.01;    // |d| is clipped to this (the band the tracker's ICP uses)
   double max_weight = 64.0;      // weights saturate, so that the model keeps adapting a little
+  // Space no view has reached counts as object where it lies at most this far behind a seen object
+  // surface (a thickness prior: a single view cannot see the back); elsewhere (depth dropouts,
+  // outside the frustum) it counts as empty.
+  double hidden_depth_m = 0.06;
   // Throws InputError naming "tsdf.<field>" and its range.
   void validate() const;
 };
@@ -50,8 +54,9 @@ class TsdfVolume {
   bool distanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const;
 
   // The zero level set (Eq. 1) as a closed triangle mesh in the canonical frame, wound outwards.
-  // Voxels no view has reached count as inside: the unseen part of the object is the hull that the
-  // carving leaves (it shrinks onto the object as the object turns in front of the camera).
+  // Voxels no view has reached count as inside where they were hidden behind the object (within
+  // hidden_depth_m): the unseen part of the object is the hull that the carving leaves (it shrinks
+  // onto the object as the object turns in front of the camera).
   // Extraction by marching tetrahedra (six per cube, along the main diagonal): the marching-cubes
   // family without a case table and without its ambiguous faces, so the mesh is watertight.
   TriangleMesh extractSurface() const;
@@ -80,6 +85,7 @@ class TsdfVolume {
   Eigen::Vector3d origin_;
   std::vector<float> tsdf_;    // metres, in [-truncation, truncation]
   std::vector<float> weight_;  // 0 = never observed
+  std::vector<std::uint8_t> hidden_;  // 1 = was within hidden_depth_m behind a seen object surface
   int integrated_frames_ = 0;
 };
 

@@ -120,7 +120,7 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress,
-                                    const std::atomic<bool>* cancel) {
+                                    const std::atomic<bool>* cancel, TriangleMesh* fused_surface) {
   options.validate();
   SequenceFolderSource& source = *inputs.source;
   const SequenceInfo& info = source.info();
@@ -148,6 +148,7 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
     results.push_back(std::move(result));
     if (progress) progress(k + 1, total);
   }
+  if (fused_surface && tracker.objectModel()) *fused_surface = tracker.objectModel()->mesh();
   return results;
 }
 

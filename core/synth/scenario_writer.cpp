@@ -97,8 +97,10 @@ int synthesizeScenario(const SynthesisOptions& options, const std::filesystem::p
   truth.object_mass_kg = scenario.object_mass_kg;
   truth.friction_mu = scenario.friction_mu;
   truth.gravity = scenario.gravity;
-  const int total = static_cast<int>(scenario.frames.size());
+  const int total = options.first_frames > 0 ? std::min<int>(options.first_frames, scenario.frames.size())
+                                             : static_cast<int>(scenario.frames.size());
   for (const ScenarioFrame& sf : scenario.frames) {
+    if (sf.index >= total) break;
     const PosedHand posed = hand.pose(sf.theta);
     const HandSurfaceMesh hand_mesh = tessellateHand(hand, posed);
     std::vector<MeshInstance> instances;

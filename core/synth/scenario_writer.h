@@ -12,6 +12,7 @@ namespace hoi {
 struct SynthesisOptions {
   std::string scenario = "demo";
   int frame_count = 0;     // 0: the scenario's own length
+  int first_frames = 0;    // write only the first N frames of that timeline (0: all), for short tests
   unsigned seed = 1;       // sensor noise
   std::string noise = "sr300";  // "sr300" or "none"
   bool overwrite = false;

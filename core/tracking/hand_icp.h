@@ -28,7 +28,7 @@ struct HandIcpOptions {
   int max_points = 400;              // hand points used, spread evenly over those given
   double data_weight = 1.0;
   double data_huber_mm = 4.0;
-  double silhouette_weight = 0.3;    // per pixel
+  double silhouette_weight = 0.01;   // per pixel; stronger pulls fingers into their neighbours' silhouettes (tests/core/tracking/hand_icp_test.cpp)
   double limit_weight = 100.0;
   double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
   double collision_weight = 1.0;

@@ -84,6 +84,11 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
   const Eigen::Isometry3f to_object = predicted_object_pose.inverse().cast<float>();
   const bool have_colour = options.use_colour && !colour.empty() && cameras.color;
   const float hand_band = static_cast<float>(options.hand_band_m), object_band = static_cast<float>(options.object_band_m);
+  // Before the first fusion the model says nothing: the object is whatever else lies within half
+  // the volume's side of the initial object pose.
+  const bool empty_model = volume.integratedFrames() == 0;
+  const float first_radius = static_cast<float>(0.5 * volume.options().volume_size_m);
+  const Eigen::Vector3f object_origin = predicted_object_pose.translation().cast<float>();
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     const Eigen::Vector2i& pixel = cloud.pixels[i];
@@ -96,9 +101,12 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
     float hand_distance = std::numeric_limits<float>::infinity();
     if (in_hand_roi) hand_distance = static_cast<float>(hand.querySurface(predicted_hand, p.cast<double>()).signed_distance);
     float object_distance = std::numeric_limits<float>::infinity();
-    if (in_object_roi && !volume.hullDistance(to_object * p, &object_distance)) object_distance = std::numeric_limits<float>::infinity();
+    if (empty_model)
+      object_distance = 0.0f;
+    else if (in_object_roi && !volume.hullDistance(to_object * p, &object_distance))
+      object_distance = std::numeric_limits<float>::infinity();
     const bool hand_like = hand_distance < hand_band;
-    const bool object_like = object_distance < object_band;
+    const bool object_like = empty_model ? (p - object_origin).norm() < first_radius : object_distance < object_band;
     PixelClass decided = PixelClass::kBackground;
     if (hand_like && object_like) {
       if (have_colour) {

@@ -27,7 +27,7 @@ struct SegmentationOptions {
   double roi_margin_m = 0.05;
   double hand_band_m = 0.02;          // a point this near the predicted hand surface may be hand
   double object_band_m = 0.008;       // a point whose fused distance is below this may be object
-  double support_band_m = 0.008;      // the table's points within this of its plane
+  double support_band_m = 0.004;      // the table's points within this of its plane (wider eats the object's bottom)
   bool use_colour = true;
   // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).
   double skin_cr_min = 133, skin_cr_max = 180, skin_cb_min = 77, skin_cb_max = 135;

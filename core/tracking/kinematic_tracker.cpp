@@ -140,8 +140,9 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   if (!complete_) {
     volume_->integrate(depth_m, classes_, cameras_.depth, object_pose);
     updateCompletion(frame.index);
-    // The physics' model follows the fusion now and then, and once more when it is frozen.
-    if (complete_ || model_ == nullptr || volume_->integratedFrames() % 30 == 0) rebuildModel();
+    // The physics' model: the first frame's surface (for the contact distances while the physics
+    // waits), then the complete one (extraction and its search tree take tens of milliseconds).
+    if (complete_ || model_ == nullptr) rebuildModel();
   }
   estimate.fusion_ms = millisecondsSince(step);
 

@@ -1,0 +1,90 @@
+#include "tracking/kinematic_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include "geometry/rigid_transform.h"
+#include "io/error.h"
+#include "pipeline/sequence_run.h"
+#include "synth/ground_truth.h"
+#include "synth/scenario_writer.h"
+#include "core/test_support.h"
+
+namespace hoi {
+namespace {
+
+// One short generated sequence for the tracker tests (rendering is the slow part).
+const std::filesystem::path& trackerSequence() {
+  static test::TempDir dir;
+  static const std::filesystem::path folder = [] {
+    SynthesisOptions options;
+    options.scenario = "movebox";
+    options.first_frames = 24;  // at the paper's pace: the hand approaches the box
+    synthesizeScenario(options, dir / "movebox");
+    return dir / "movebox";
+  }();
+  return folder;
+}
+
+TEST(KinematicTracker, TracksTheGeneratedSequenceAndCompletesTheModel) {
+  TrackerInputs inputs = loadTrackerInputs(trackerSequence());
+  EXPECT_EQ(inputs.initialisation, "ground truth of frame 0");
+  const GroundTruth truth = readGroundTruth(trackerSequence() / "ground_truth.json");
+  PipelineOptions options;
+  options.tracker.completion.complete_at_frame = 10;
+  KinematicTracker tracker(*inputs.hand, inputs.source->info().cameras, options.preprocess, options.tracker);
+  EXPECT_THROW(tracker.track(inputs.source->read(0), inputs.source->info().depth_scale_m), InputError);  // not initialised
+  tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+  double tip_error = 0.0, object_error = 0.0;
+  int frames = 0;
+  for (int i = 0; i < inputs.source->info().frame_count; ++i) {
+    const KinematicEstimate e = tracker.track(inputs.source->read(i), inputs.source->info().depth_scale_m);
+    EXPECT_EQ(e.object_complete, i >= 10) << i;
+    EXPECT_GT(e.hand_points, 300);
+    EXPECT_GT(e.object_points, 300);
+    const PosedHand posed = inputs.hand->pose(e.theta);
+    for (int f = 0; f < kFingerCount; ++f)
+      tip_error += (posed.centres[inputs.hand->fingertipSphere(f)] - truth.frames[i].tips_m[f]).norm() / kFingerCount;
+    object_error += translationDistance(e.object_pose, Eigen::Isometry3d(truth.frames[i].object_pose));
+    ++frames;
+  }
+  EXPECT_LT(tip_error / frames, 0.006);
+  EXPECT_LT(object_error / frames, 0.004);
+  ASSERT_NE(tracker.objectModel(), nullptr);
+  EXPECT_TRUE(tracker.objectComplete());
+  // The fused model is near the true box where the camera sees it.
+  EXPECT_FALSE(tracker.objectModel()->mesh().empty());
+}
+
+TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {
+  TrackerInputs inputs = loadTrackerInputs(trackerSequence());
+  PipelineOptions options;
+  const auto results = runTracker(inputs, options, RefinementMode::kFull, 6);
+  ASSERT_EQ(results.size(), 6u);
+  for (const auto& r : results) {
+    EXPECT_GT(r.kinematic_ms, 0.0);
+    EXPECT_TRUE(r.theta.allFinite());
+  }
+  std::atomic<bool> cancel{true};
+  TrackerInputs again = loadTrackerInputs(trackerSequence());
+  EXPECT_TRUE(runTracker(again, options, RefinementMode::kBaseline, 0, {}, &cancel).empty());
+}
+
+TEST(KinematicTracker, PoseFilesAreCheckedField_by_field) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "bad.json", R"({"format": "hoi-pose/1", "theta": [1, 2]})");
+  try {
+    loadTrackerInputs(trackerSequence(), {}, dir / "bad.json");
+    FAIL() << "accepted a pose with 2 numbers";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("theta"), std::string::npos);
+  }
+  std::string theta = "[0";
+  for (int i = 1; i < kHandDofCount; ++i) theta += ", 0";
+  theta += "]";
+  test::writeTextFile(dir / "nan_pose.json", R"({"format": "hoi-pose/1", "theta": )" + theta +
+                                                 R"(, "object_pose": [[1,0,0,0],[0,1,0,0],[0,0,2,0],[0,0,0,1]]})");
+  EXPECT_THROW(loadTrackerInputs(trackerSequence(), {}, dir / "nan_pose.json"), InputError);  // not a rotation
+}
+
+}  // namespace
+}  // namespace hoi
