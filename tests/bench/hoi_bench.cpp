@@ -13,6 +13,13 @@
 #include "synth/sr300_cameras.h"
 #include "tracking/depth_preprocessing.h"
 #include "tracking/model_segmentation.h"
+#include "tracking/kinematic_tracker.h"
+#include "pipeline/sequence_run.h"
+#include "synth/scenario_writer.h"
+#include "io/sequence_folder.h"
+
+#include <filesystem>
+#include <opencv2/rgbd/volume.hpp>
 
 namespace hoi {
 namespace {
@@ -155,6 +162,106 @@ void BM_PhysicsFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PhysicsFrame)->Unit(benchmark::kMillisecond);
+
+// The first 60 frames of movebox as `hoi synth` writes them (SR300 noise), once per run.
+const std::filesystem::path& benchSequence() {
+  static const std::filesystem::path folder = [] {
+    const std::filesystem::path out = std::filesystem::temp_directory_path() / "hoi-bench-movebox60";
+    SynthesisOptions options;
+    options.scenario = "movebox";
+    options.first_frames = 60;
+    options.overwrite = true;
+    synthesizeScenario(options, out);
+    return out;
+  }();
+  return folder;
+}
+
+// Stage I for one 320x240 frame: preprocessing, segmentation, object ICP, articulated hand ICP,
+// and (range(0) = 1) TSDF fusion while the model is incomplete; range(0) = 0: the model is complete
+// (frozen), as for most of a sequence. Frames 0..59 in order, then the tracker starts again.
+void BM_TrackerFrame(benchmark::State& state) {
+  TrackerInputs inputs = loadTrackerInputs(benchSequence());
+  std::vector<Frame> frames;
+  for (int i = 0; i < inputs.source->info().frame_count; ++i) frames.push_back(inputs.source->read(i));
+  PipelineOptions options;
+  const bool fusing = state.range(0) == 1;
+  options.tracker.completion.complete_at_frame = fusing ? -1 : 0;
+  options.tracker.completion.min_frames = 100000;  // keep fusing while measuring the fusing case
+  KinematicTracker tracker(*inputs.hand, inputs.source->info().cameras, options.preprocess, options.tracker);
+  tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+  const double scale = inputs.source->info().depth_scale_m;
+  tracker.track(frames[0], scale);  // the first frame fits the table and builds the volume
+  size_t i = 1;
+  for (auto _ : state) {
+    const KinematicEstimate e = tracker.track(frames[i], scale);
+    benchmark::DoNotOptimize(e.theta.data());
+    if (++i >= frames.size()) {
+      state.PauseTiming();
+      tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+      tracker.track(frames[0], scale);
+      i = 1;
+      state.ResumeTiming();
+    }
+  }
+}
+BENCHMARK(BM_TrackerFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// TSDF integration of one 320x240 frame into a 128^3 volume of 0.3 m: ours (with the per-pixel
+// classes and the carving) against OpenCV's TSDF volume (rgbd module, kinfu), same frame, same run.
+struct TsdfBenchFrame {
+  cv::Mat raw, depth_m, classes;
+  PinholeIntrinsics intrinsics;
+  Eigen::Isometry3d object_pose;
+};
+const TsdfBenchFrame& tsdfBenchFrame() {
+  static const TsdfBenchFrame frame = [] {
+    TrackerInputs inputs = loadTrackerInputs(benchSequence());
+    PipelineOptions options;
+    KinematicTracker tracker(*inputs.hand, inputs.source->info().cameras, options.preprocess, options.tracker);
+    tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+    const Frame first = inputs.source->read(0);
+    tracker.track(first, inputs.source->info().depth_scale_m);
+    TsdfBenchFrame f;
+    f.raw = first.depth;
+    f.depth_m = tracker.filteredDepthMetres().clone();
+    f.classes = tracker.pixelClasses().clone();
+    f.intrinsics = inputs.source->info().cameras.depth;
+    f.object_pose = inputs.initial_object_pose;
+    return f;
+  }();
+  return frame;
+}
+
+void BM_TsdfIntegrate128(benchmark::State& state) {
+  const TsdfBenchFrame& f = tsdfBenchFrame();
+  TsdfVolume volume(TsdfOptions{}, Eigen::Vector3d::Zero());
+  for (auto _ : state) volume.integrate(f.depth_m, f.classes, f.intrinsics, f.object_pose);
+  state.counters["voxels"] = 128.0 * 128 * 128;
+}
+BENCHMARK(BM_TsdfIntegrate128)->Unit(benchmark::kMillisecond);
+
+void BM_OpenCvTsdfIntegrate128(benchmark::State& state) {
+  const TsdfBenchFrame& f = tsdfBenchFrame();
+  const float size = 0.3f, voxel = size / 128;
+  // The volume's corner in the camera frame (the same cube about the object's origin as ours).
+  const Eigen::Vector3d corner = f.object_pose * Eigen::Vector3d::Constant(-0.5 * voxel * 127);
+  cv::Matx44f volume_pose = cv::Matx44f::eye();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) volume_pose(r, c) = static_cast<float>(f.object_pose.linear()(r, c));
+    volume_pose(r, 3) = static_cast<float>(corner[r]);
+  }
+  cv::Ptr<cv::kinfu::Volume> volume = cv::kinfu::makeVolume(cv::kinfu::VolumeType::TSDF, voxel, volume_pose, 0.75f, 0.01f, 64,
+                                                             0.0f, cv::Vec3i(128, 128, 128));
+  const cv::kinfu::Intr intrinsics(static_cast<float>(f.intrinsics.fx), static_cast<float>(f.intrinsics.fy),
+                                   static_cast<float>(f.intrinsics.cx), static_cast<float>(f.intrinsics.cy));
+  const float units_per_metre = static_cast<float>(1.0 / kSr300DepthScaleM);
+  cv::Mat raw_float;  // OpenCV's volume takes float depth in sensor units
+  f.raw.convertTo(raw_float, CV_32F);
+  for (auto _ : state) volume->integrate(raw_float, units_per_metre, cv::Matx44f::eye(), intrinsics);
+  state.counters["voxels"] = 128.0 * 128 * 128;
+}
+BENCHMARK(BM_OpenCvTsdfIntegrate128)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace hoi
