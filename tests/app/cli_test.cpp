@@ -176,6 +176,24 @@ TEST_F(CliTest, SynthRefusesToOverwriteWithoutFlag) {
   EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 6 --out " + seq).exit_code, 0);
+  const std::string out = (dir_ / "tracked.json").string(), model = (dir_ / "fused.ply").string();
+  const CliResult r = run("run " + seq + " --mode full --out " + out + " --save-model " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tracker: initialised from the ground truth of frame 0"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(out).find("\"kinematics\": \"tracker\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(model));
+  // A pose file that is not one: exit 2, naming the file.
+  const std::string bad = (dir_ / "pose.json").string();
+  { std::ofstream(bad) << R"({"format": "hoi-pose/1", "theta": [0]})"; }
+  const CliResult refused = run("run " + seq + " --init-pose " + bad + " --out " + (dir_ / "x.json").string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("pose.json"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.json"));
+}
+
 TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {
   const std::string seq = (dir_ / "mb").string();
   ASSERT_EQ(run("synth --scenario movebox --frames 12 --out " + seq).exit_code, 0);
