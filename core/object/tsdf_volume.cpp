@@ -90,7 +90,7 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
   ++integrated_frames_;
 }
 
-bool TsdfVolume::distance(const Eigen::Vector3f& p, float* d) const {
+bool TsdfVolume::interpolate(const Eigen::Vector3f& p, bool observed_only, float* d) const {
   const Eigen::Vector3f g = (p - origin_.cast<float>()) / static_cast<float>(voxel_size_);
   const int x0 = static_cast<int>(std::floor(g.x())), y0 = static_cast<int>(std::floor(g.y())),
             z0 = static_cast<int>(std::floor(g.z()));
@@ -101,29 +101,17 @@ bool TsdfVolume::distance(const Eigen::Vector3f& p, float* d) const {
   for (int k = 0; k < 8; ++k) {
     const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
     const size_t i = index(x0 + dx, y0 + dy, z0 + dz);
-    if (weight_[i] <= 0.0f) return false;
-    value += (dx ? fx : 1.0f - fx) * (dy ? fy : 1.0f - fy) * (dz ? fz : 1.0f - fz) * tsdf_[i];
+    if (observed_only && weight_[i] <= 0.0f) return false;
+    value += (dx ? fx : 1.0f - fx) * (dy ? fy : 1.0f - fy) * (dz ? fz : 1.0f - fz) *
+             (observed_only ? tsdf_[i] : extractionValue(i));
   }
   *d = value;
   return true;
 }
 
-bool TsdfVolume::hullDistance(const Eigen::Vector3f& p, float* d) const {
-  const Eigen::Vector3f g = (p - origin_.cast<float>()) / static_cast<float>(voxel_size_);
-  const int x0 = static_cast<int>(std::floor(g.x())), y0 = static_cast<int>(std::floor(g.y())),
-            z0 = static_cast<int>(std::floor(g.z()));
-  const int n = static_cast<int>(n_);
-  if (x0 < 0 || y0 < 0 || z0 < 0 || x0 >= n - 1 || y0 >= n - 1 || z0 >= n - 1) return false;
-  const float fx = g.x() - x0, fy = g.y() - y0, fz = g.z() - z0;
-  float value = 0.0f;
-  for (int k = 0; k < 8; ++k) {
-    const int dx = k & 1, dy = (k >> 1) & 1, dz = (k >> 2) & 1;
-    value += (dx ? fx : 1.0f - fx) * (dy ? fy : 1.0f - fy) * (dz ? fz : 1.0f - fz) *
-             extractionValue(index(x0 + dx, y0 + dy, z0 + dz));
-  }
-  *d = value;
-  return true;
-}
+bool TsdfVolume::distance(const Eigen::Vector3f& p, float* d) const { return interpolate(p, true, d); }
+
+bool TsdfVolume::hullDistance(const Eigen::Vector3f& p, float* d) const { return interpolate(p, false, d); }
 
 bool TsdfVolume::distanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const {
   if (!distance(p, d)) return false;

@@ -76,6 +76,9 @@ class TsdfVolume {
 
  private:
   size_t index(int x, int y, int z) const { return static_cast<size_t>(x) + n_ * (static_cast<size_t>(y) + n_ * z); }
+  // Trilinear interpolation of the fused distances (observed_only: false next to unobserved voxels)
+  // or of the extraction values.
+  bool interpolate(const Eigen::Vector3f& p, bool observed_only, float* d) const;
   // Value used for extraction: the fused distance, or -truncation where unobserved.
   float extractionValue(size_t i) const;
 
