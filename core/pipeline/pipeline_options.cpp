@@ -104,10 +104,13 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("hand_icp.temporal_weight", &t.hand_icp.temporal_weight, 0.0, 1e6, "Stage I: weight of the temporal smoothness");
   r.addDouble("hand_icp.collision_weight", &t.hand_icp.collision_weight, 0.0, 1e6, "Stage I: weight of the finger-finger collision term");
   r.addDouble("hand_icp.penetration_weight", &t.hand_icp.penetration_weight, 0.0, 1e6, "Stage I: weight of the hand-object non-penetration term");
+  r.addDouble("hand_icp.penetration_tolerance_mm", &t.hand_icp.penetration_tolerance_mm, 0.0, 100.0, "Stage I: overlap with the fused object that costs nothing (mm)");
   r.addInt("tsdf.resolution", &t.tsdf.resolution, 8, 512, "Stage I: TSDF voxels along a side");
   r.addDouble("tsdf.volume_size_m", &t.tsdf.volume_size_m, 0.02, 2.0, "Stage I: TSDF cube side (m)");
   r.addDouble("tsdf.truncation_m", &t.tsdf.truncation_m, 0.001, 0.1, "Stage I: TSDF truncation (m)");
+  r.addDouble("tsdf.hidden_depth_m", &t.tsdf.hidden_depth_m, 0.0, 2.0, "Stage I: unseen space this far behind a seen object surface counts as object (m)");
   r.addDouble("tsdf.max_weight", &t.tsdf.max_weight, 1.0, 10000.0, "Stage I: TSDF weight cap");
+  r.addBool("tracker.feedback_fingers_only", &t.feedback_fingers_only, "feed only the refined finger joints back to the tracker (false: the whole pose, as the paper)");
   r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
   r.addDouble("tracker.completion_growth_ratio", &t.completion.growth_ratio, 0.0, 10.0, "... by less than this fraction");
   r.addInt("tracker.completion_min_frames", &t.completion.min_frames, 1, 100000, "... after at least this many fused frames");

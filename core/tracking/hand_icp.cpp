@@ -18,6 +18,7 @@ void HandIcpOptions::validate() const {
   requireInRange(temporal_weight, 0.0, 1e6, "hand_icp.temporal_weight");
   requireInRange(collision_weight, 0.0, 1e6, "hand_icp.collision_weight");
   requireInRange(penetration_weight, 0.0, 1e6, "hand_icp.penetration_weight");
+  requireInRange(penetration_tolerance_mm, 0.0, 100.0, "hand_icp.penetration_tolerance_mm");
   requireInRange(initial_damping, 1e-9, 1e6, "hand_icp.initial_damping");
 }
 
@@ -191,7 +192,7 @@ class HandEnergy {
       float d;
       Eigen::Vector3f gradient;
       if (!input_.object->distanceAndGradient((to_object * posed.centres[s]).cast<float>(), &d, &gradient) || d > band) continue;
-      const double depth = hand_.spheres()[s].radius - d;
+      const double depth = hand_.spheres()[s].radius - d - 0.001 * options_.penetration_tolerance_mm;
       if (depth <= 0.0 || gradient.squaredNorm() < 0.25f) continue;
       const Eigen::Vector3d n = rotation * gradient.cast<double>().normalized();
       const auto J = hand_.pointJacobian(posed, hand_.spheres()[s].joint, posed.centres[s]);

@@ -10,7 +10,10 @@
 //  E_limit       joint limits (radians beyond a bound; the step is also clamped into the limits);
 //  E_temporal    stay near the previous frame's pose (radians, mm for the wrist translation);
 //  E_collision   spheres of different fingers may not overlap (mm);
-//  E_penetration hand spheres may not enter the fused object (mm, the TSDF at the sphere centre).
+//  E_penetration hand spheres may not enter the fused object deeper than a tolerance (mm, the TSDF at
+//                the sphere centre; the fused model is a few mm off, and a hard term pushed fingers
+//                resting on the box 10-15 mm off it on movebox, where the generated hand itself
+//                sinks up to 11 mm into the box).
 // Each term is normalised by its count, so that the weights are comparable.
 #include <vector>
 #include <Eigen/Core>
@@ -32,7 +35,8 @@ struct HandIcpOptions {
   double limit_weight = 100.0;
   double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
   double collision_weight = 1.0;
-  double penetration_weight = 1.0;
+  double penetration_weight = 0.05;
+  double penetration_tolerance_mm = 3.0;  // the fused model's own error: shallower overlaps are free
   double initial_damping = 1e-3;     // LM lambda, relative to the diagonal
   void validate() const;  // throws InputError naming "hand_icp.<field>"
 };

@@ -53,7 +53,12 @@ void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d
 }
 
 void KinematicTracker::feedback(const HandPose& refined_theta) {
-  if (refined_theta.allFinite()) theta_ = hand_.limits().clamp(refined_theta);
+  if (!refined_theta.allFinite()) return;
+  const HandPose refined = hand_.limits().clamp(refined_theta);
+  if (options_.feedback_fingers_only)
+    theta_.tail<kHandDofCount - fingerDofBase(0)>() = refined.tail<kHandDofCount - fingerDofBase(0)>();
+  else
+    theta_ = refined;
 }
 
 void KinematicTracker::forceObjectComplete() {

@@ -40,6 +40,11 @@ struct TrackerOptions {
   HandIcpOptions hand_icp;
   TsdfOptions tsdf;
   ObjectCompletionOptions completion;
+  // The paper feeds the whole refined pose back. The wrist, though, is seen by a thousand points
+  // while the tip IK moves it by millimetres a frame to reach its targets; fed back, those steps
+  // accumulate (movebox: the wrist 47 mm off after 150 frames of cso). true: only the finger joints
+  // are fed back.
+  bool feedback_fingers_only = true;
   void validate() const;
 };
 
