@@ -6,6 +6,7 @@
 #include "io/open_frame_source.h"
 #include "io/json_io.h"
 #include "io/sequence_folder.h"
+#include "object/fused_object_shape.h"
 #include "pipeline/sequence_run.h"
 #include "tracking/depth_preprocessing.h"
 #include <QTimer>
@@ -99,7 +100,7 @@ void Session::saveParameters(const QString& path) const { writeJsonFileAtomicall
 QString Session::resolveUnavailableReason() const {
   if (!hasSequence()) return tr("open a sequence");
   if (!hand_model_) return tr("the sequence has no hand model (hand.json)");
-  if (!physics_object_) return tr("the sequence has no object model the physics can use");
+  if (!physicsObject()) return tr("the sequence has no object model the physics can use");
   if (inspected_mode_ < 0) return tr("load results (File > Load results) to re-solve their frames");
   return QString();
 }
@@ -112,7 +113,7 @@ void Session::resolveCurrentFrame() {
   if (!fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_)) return;
   try {
     const cv::Mat depth_m = depthToMetres(current_frame_.depth, info().depth_scale_m, options_.preprocess);
-    FrameResult solved = resolveFrame(run, current_index_, *hand_model_, *physics_object_, options_, info().fps,
+    FrameResult solved = resolveFrame(run, current_index_, *hand_model_, *physicsObject(), options_, info().fps,
                                       info().cameras, depth_m);
     // The ghost is what was shown before: the previous re-solve of this frame, else the run's frame.
     if (tuned_ && tuned_->index == current_index_)
@@ -137,22 +138,30 @@ const FrameResult* Session::tunedGhost() const {
 
 bool Session::startApplyToSequence() {
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
-  if (apply_thread_ || !folder || inspected_mode_ < 0 || !ground_truth_) return false;
+  if (apply_thread_ || !folder || inspected_mode_ < 0) return false;
   apply_mode_ = results_[static_cast<size_t>(inspected_mode_)].mode;
+  apply_kinematics_ = loaded_[static_cast<size_t>(inspected_mode_)].kinematics == "tracker" ? "tracker" : "perturbed-gt";
+  if (apply_kinematics_ == "perturbed-gt" && !ground_truth_) return false;
   apply_cancel_ = false;
   apply_done_ = 0;
-  apply_total_ = static_cast<int>(ground_truth_->frames.size());
+  apply_total_ = apply_kinematics_ == "tracker" ? frameCount() : static_cast<int>(ground_truth_->frames.size());
   apply_output_.clear();
+  apply_surface_ = TriangleMesh();
   apply_error_.clear();
   const std::filesystem::path path = folder->folder();
   const PipelineOptions options = options_;
   const RefinementMode mode = parseRefinementMode(apply_mode_);
-  apply_thread_ = std::make_unique<std::thread>([this, path, options, mode] {
+  const bool tracker = apply_kinematics_ == "tracker";
+  apply_thread_ = std::make_unique<std::thread>([this, path, options, mode, tracker] {
     try {
-      PerturbedGtInputs inputs = loadPerturbedGtInputs(path);  // its own reader: nothing shared
-      apply_output_ = runPerturbedGroundTruth(
-          inputs, options, mode, 0, [this](int done, int total) { apply_done_ = done, apply_total_ = total; },
-          &apply_cancel_);
+      const auto progress = [this](int done, int total) { apply_done_ = done, apply_total_ = total; };
+      if (tracker) {
+        TrackerInputs inputs = loadTrackerInputs(path);  // its own reader: nothing shared
+        apply_output_ = runTracker(inputs, options, mode, 0, progress, &apply_cancel_, &apply_surface_);
+      } else {
+        PerturbedGtInputs inputs = loadPerturbedGtInputs(path);
+        apply_output_ = runPerturbedGroundTruth(inputs, options, mode, 0, progress, &apply_cancel_);
+      }
     } catch (const std::exception& e) {
       apply_error_ = e.what();
     }
@@ -186,12 +195,16 @@ void Session::finishApply() {
     LoadedResults results;
     results.sequence = info().name;
     results.mode = apply_mode_;
-    results.kinematics = "perturbed-gt";
+    results.kinematics = apply_kinematics_;
     results.parameters_json = registry_.toJson().dump();
     results.friction_mu = options_.optimizer.friction_mu;
     results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
     results.frames = std::move(apply_output_);
-    setResults(std::move(results));
+    std::shared_ptr<const ObjectShape> object;
+    if (!apply_surface_.empty())
+      object = makeFusedObjectShape(std::move(apply_surface_), options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution);
+    results.object_model_spacing_m = options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution;
+    setResults(std::move(results), std::move(object));
   }
   apply_output_.clear();
   emit applyFinished(completed);
@@ -217,6 +230,7 @@ void Session::openSequence(const QString& spec) {
   loadGroundTruth();
   results_.clear();
   loaded_.clear();
+  mode_objects_.clear();
   inspected_mode_ = -1;
   result_frame_of_index_.clear();
   loadDefaultLabels();
@@ -327,15 +341,25 @@ const FrameResult* Session::fullResultFrame(size_t mode_index, int index) const 
   return it == lookup.end() ? nullptr : &loaded_[mode_index].frames[it->second];
 }
 
+const ObjectShape* Session::physicsObject() const {
+  if (inspected_mode_ >= 0 && static_cast<size_t>(inspected_mode_) < mode_objects_.size() && mode_objects_[inspected_mode_])
+    return mode_objects_[inspected_mode_].get();
+  return physics_object_.get();
+}
+
 void Session::loadResults(const QString& path) {
   LoadedResults loaded = readLoadedResults(path.toStdString());
   if (hasSequence() && !loaded.sequence.empty() && !info().name.empty() && loaded.sequence != info().name)
     throw InputError(path.toStdString(), "holds results of sequence \"" + loaded.sequence + "\", not \"" + info().name + "\"",
                      "load the results of this sequence");
-  setResults(std::move(loaded));
+  std::shared_ptr<const ObjectShape> object;
+  if (!loaded.object_model_path.empty())  // throws InputError naming the PLY
+    object = makeFusedObjectShape(loadTriangleMesh(loaded.object_model_path), loaded.object_model_spacing_m,
+                                  loaded.object_model_path.filename().string());
+  setResults(std::move(loaded), std::move(object));
 }
 
-void Session::setResults(LoadedResults loaded) {
+void Session::setResults(LoadedResults loaded, std::shared_ptr<const ObjectShape> object_model) {
   ResultSummary results = summarizeResults(loaded);
   tuned_.reset();
   tuned_ghost_.reset();
@@ -345,12 +369,14 @@ void Session::setResults(LoadedResults loaded) {
     if (results_[k].mode == results.mode) {
       results_[k] = std::move(results);
       loaded_[k] = std::move(loaded);
+      mode_objects_[k] = std::move(object_model);
       result_frame_of_index_[k] = std::move(by_index);
       emit resultsChanged();
       return;
     }
   results_.push_back(std::move(results));
   loaded_.push_back(std::move(loaded));
+  mode_objects_.push_back(std::move(object_model));
   result_frame_of_index_.push_back(std::move(by_index));
   // The most refined mode loaded is the one inspected in 3D.
   inspected_mode_ = static_cast<int>(results_.size()) - 1;

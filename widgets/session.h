@@ -74,8 +74,9 @@ class Session : public QObject {
   void setInspectedMode(int mode_index);
   // Centre of mass of the object mesh in its own frame (Eq. 4, hollow), when a mesh is loaded.
   const Eigen::Vector3d& objectCentreOfMass() const { return object_centre_of_mass_; }
-  // The object model the physics uses (null without one).
-  const ObjectShape* physicsObject() const { return physics_object_.get(); }
+  // The object model the physics of the inspected mode uses: the run's own (the tracker's fused
+  // surface, saved beside its results), else the sequence's (null without one).
+  const ObjectShape* physicsObject() const;
 
   // The parameters (one registry, the paper's defaults): the tuning panel edits them; each change
   // re-solves the current frame of the inspected mode (tunedFrame), keeping the result shown before
@@ -92,13 +93,15 @@ class Session : public QObject {
   void resolveCurrentFrame();
   const FrameResult* tunedFrame() const;
   const FrameResult* tunedGhost() const;
-  // Runs the inspected mode over the whole sequence with the current parameters in the background
-  // (perturbed-gt kinematics); the result replaces that mode's results. Progress and cancel.
+  // Runs the inspected mode over the whole sequence with the current parameters in the background,
+  // with the kinematics of its results (the depth tracker or perturbed-gt); the result replaces that
+  // mode's results. Progress and cancel.
   bool startApplyToSequence();
   void cancelApplyToSequence();
   bool isApplying() const { return apply_thread_ != nullptr; }
-  // Adds results computed in memory (replacing those of the same mode).
-  void setResults(LoadedResults results);
+  // Adds results computed in memory (replacing those of the same mode), with the object model the
+  // run used when it is not the sequence's.
+  void setResults(LoadedResults results, std::shared_ptr<const ObjectShape> object_model = nullptr);
 
   // Capture: the stream of a live device or an .oni file, frame after frame. nextStreamFrame() reads,
   // preprocesses and shows the next frame, writing it to the recording when one is on; it returns
@@ -166,6 +169,7 @@ class Session : public QObject {
   QString ground_truth_warning_;
   std::vector<ResultSummary> results_;
   std::vector<LoadedResults> loaded_;
+  std::vector<std::shared_ptr<const ObjectShape>> mode_objects_;  // per loaded_: the run's own object model
   int inspected_mode_ = -1;
   Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::vector<std::map<int, size_t>> result_frame_of_index_;  // per results_, frame index -> position
@@ -183,7 +187,8 @@ class Session : public QObject {
   std::atomic<bool> apply_cancel_{false};
   std::atomic<int> apply_done_{0}, apply_total_{0};
   std::vector<FrameResult> apply_output_;
-  std::string apply_mode_, apply_error_;
+  std::string apply_mode_, apply_kinematics_, apply_error_;
+  TriangleMesh apply_surface_;
   QTimer* apply_timer_ = nullptr;
   void finishApply();
   QString labels_warning_;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -47,7 +48,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--hand", args->hand, "sphere-mesh hand (JSON) for the tracker; default: the sequence's");
   app.add_option("--init-pose", args->init_pose, "hoi-pose/1 file with the first frame's theta and object pose (tracker); "
                                                  "default: the ground truth's first frame");
-  app.add_option("--save-model", args->save_model, "write the tracker's fused object surface (PLY, canonical frame, m)");
+  app.add_option("--save-model", args->save_model,
+                 "where the tracker's fused object surface goes (PLY, canonical frame, m); default: OUT.object.ply");
   app.add_option("--out", args->out, "results.json to write")->required();
   app.add_option("--set", args->assignments, "stage.field=value (repeatable); see hoi params");
   app.add_option("--config", args->config, "JSON parameter file ({\"stage\": {\"field\": value}})");
@@ -72,7 +74,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     g_interrupted = false;
     auto previous = std::signal(SIGINT, onInterrupt);
     std::vector<FrameResult> results;
-    std::string name;
+    std::string name, object_model;
     try {
       if (args->kinematics == "tracker") {
         TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
@@ -80,7 +82,16 @@ CommandRunner registerRunCommand(CLI::App& app) {
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
         TriangleMesh surface;
         results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &surface);
-        if (!args->save_model.empty() && !surface.empty()) saveTriangleMeshPly(surface, args->save_model);
+        // The fused model goes beside the results (the workbench re-solves frames against it).
+        if (!surface.empty()) {
+          const std::filesystem::path out(args->out);
+          const std::filesystem::path model = args->save_model.empty()
+                                                  ? out.parent_path() / (out.stem().string() + ".object.ply")
+                                                  : std::filesystem::path(args->save_model);
+          saveTriangleMeshPly(surface, model);
+          object_model = model.parent_path() == out.parent_path() ? model.filename().string()
+                                                                    : std::filesystem::absolute(model).string();
+        }
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
         name = inputs.source->info().name;
@@ -92,7 +103,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
-    writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results);
+    writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model);
     auto median = [&](auto field) {
       std::vector<double> values;
       for (const auto& r : results) values.push_back(field(r));

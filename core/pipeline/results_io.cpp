@@ -58,7 +58,8 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
 }
 
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
-                  const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames) {
+                  const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
+                  const std::string& object_model) {
   nlohmann::json j;
   j["format"] = kResultsFormatTag;
   j["sequence"] = sequence;
@@ -66,6 +67,7 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
   j["kinematics"] = kinematics;
   j["fingertips"] = fingerNames();
   j["parameters"] = parameters;
+  if (!object_model.empty()) j["object_model"] = object_model;
   j["frames"] = nlohmann::json::array();
   for (const auto& f : frames) j["frames"].push_back(frameResultToJson(f));
   writeJsonFileAtomically(path, j);
@@ -161,6 +163,15 @@ LoadedResults readLoadedResults(const std::filesystem::path& path) {
     if (parameters.contains("optimizer") && parameters["optimizer"].is_object()) {
       loaded.friction_mu = parameters["optimizer"].value("friction_mu", loaded.friction_mu);
       loaded.max_candidate_distance_m = parameters["optimizer"].value("max_candidate_distance_m", loaded.max_candidate_distance_m);
+    }
+    if (parameters.contains("tsdf") && parameters["tsdf"].is_object()) {
+      const double size = parameters["tsdf"].value("volume_size_m", 0.3), resolution = parameters["tsdf"].value("resolution", 128.0);
+      if (size > 0 && resolution > 0) loaded.object_model_spacing_m = size / resolution;
+    }
+    if (j.contains("object_model")) {
+      const std::string model = requireString(j, "object_model", source);
+      const std::filesystem::path model_path(model);
+      loaded.object_model_path = model_path.is_absolute() ? model_path : path.parent_path() / model_path;
     }
     const auto& frames = requireField(j, "frames", source);
     if (!frames.is_array()) throw InputError(source + ": frames", "must be a list");

@@ -21,9 +21,12 @@ struct RunResults {
 };
 
 nlohmann::json frameResultToJson(const FrameResult& frame);
-// Writes atomically. `parameters` is the registry's JSON.
+// Writes atomically. `parameters` is the registry's JSON. object_model: the object surface the
+// physics used when it is not the sequence's own (the tracker's fused model, a PLY), as a path
+// relative to the results file's folder (or absolute); empty: none.
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
-                  const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames);
+                  const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
+                  const std::string& object_model = {});
 
 // What evaluation needs from a results file.
 struct ResultFrameSummary {
@@ -49,6 +52,8 @@ struct LoadedResults {
   double friction_mu = 0.7;     // optimizer.friction_mu of the run
   double max_candidate_distance_m = 0.05;  // optimizer.max_candidate_distance_m of the run
   bool object_carried_known = true;  // files of older versions lack object_carried
+  std::filesystem::path object_model_path;  // the run's own object surface (resolved), empty: the sequence's
+  double object_model_spacing_m = 0.3 / 128;  // its mesh spacing (the run's TSDF voxel)
   std::vector<FrameResult> frames;
 };
 // Throws InputError naming the file, the frame and the field.

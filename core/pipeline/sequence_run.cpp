@@ -140,8 +140,9 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
       refiner = std::make_unique<PhysicsRefiner>(*inputs.hand, *tracker.objectModel(), options, mode, info.fps, info.cameras);
     else if (estimate.model_changed)
       refiner->setObjectModel(*tracker.objectModel());
-    FrameResult result = refiner->process(frame.index, estimate.theta, estimate.object_pose, tracker.filteredDepthMetres(),
-                                          estimate.object_complete);
+    // The confidence (Eq. 12) counts raw depth points, as resolveFrame and perturbed-gt runs do.
+    const cv::Mat depth_m = depthToMetres(frame.depth, info.depth_scale_m, options.preprocess);
+    FrameResult result = refiner->process(frame.index, estimate.theta, estimate.object_pose, depth_m, estimate.object_complete);
     result.kinematic_ms = estimate.total_ms;
     // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
     if (mode != RefinementMode::kBaseline && result.physics_active) tracker.feedback(result.theta);

@@ -185,6 +185,10 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   EXPECT_NE(r.out.find("tracker: initialised from the ground truth of frame 0"), std::string::npos) << r.out;
   EXPECT_NE(slurp(out).find("\"kinematics\": \"tracker\""), std::string::npos);
   EXPECT_TRUE(fs::exists(model));
+  EXPECT_NE(slurp(out).find("\"object_model\": \"fused.ply\""), std::string::npos);
+  // Without --save-model the fused model goes beside the results.
+  ASSERT_EQ(run("run " + seq + " --mode bl --frames 3 --out " + (dir_ / "b.json").string()).exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "b.object.ply"));
   // A pose file that is not one: exit 2, naming the file.
   const std::string bad = (dir_ / "pose.json").string();
   { std::ofstream(bad) << R"({"format": "hoi-pose/1", "theta": [0]})"; }

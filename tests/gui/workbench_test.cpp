@@ -562,6 +562,42 @@ class WorkbenchTest : public QObject {
     QCOMPARE(static_cast<int>(session.loadedResults(0).frames.size()), 200);
   }
 
+  // Results of the depth tracker carry their fused object model: re-solving a frame uses it (same
+  // parameters, same frame), and "apply to the sequence" runs the tracker again.
+  void trackerResultsUseTheirFusedModel() {
+    PhysicsFixture& f = physics();
+    TrackerInputs inputs = loadTrackerInputs(f.seq.toStdString());
+    PipelineOptions options;
+    TriangleMesh surface;
+    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, nullptr, &surface);
+    QVERIFY(!surface.empty());
+    saveTriangleMeshPly(surface, f.dir.filePath("tracked.object.ply").toStdString());
+    ParameterRegistry registry = makeParameterRegistry(options);
+    const QString results = f.dir.filePath("tracked.json");
+    writeResults(results.toStdString(), "movebox", "full", "tracker", registry.toJson(), run, "tracked.object.ply");
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    QVERIFY(window.openSequence(f.seq));
+    const ObjectShape* sequence_model = session.physicsObject();
+    QVERIFY(window.loadResults(results));
+    QVERIFY(session.physicsObject() && session.physicsObject() != sequence_model);
+    QCOMPARE(QString::fromStdString(session.physicsObject()->name()), QString("tracked.object.ply"));
+    const int frame = firstActiveFrame(session);
+    QVERIFY2(frame >= 0, "the tracked run never held the box with two contacts");
+    QVERIFY(session.setCurrentFrame(frame));
+    session.resolveCurrentFrame();
+    QVERIFY(session.tunedFrame());
+    const FrameResult* original = session.fullResultFrame(0, frame);
+    QVERIFY((session.tunedFrame()->theta - original->theta).norm() < 1e-6);
+    QSignalSpy finished(&session, &Session::applyFinished);
+    QVERIFY(session.startApplyToSequence());
+    QVERIFY(finished.wait(180000));
+    QCOMPARE(finished.front().front().toBool(), true);
+    QCOMPARE(QString::fromStdString(session.loadedResults(0).kinematics), QString("tracker"));
+    QVERIFY(session.physicsObject() != sequence_model);
+  }
+
   // The capture path on a folder source (no device here): stream every frame, record them, and the
   // recording is a valid sequence; a frame that fails mid-stream ends the capture with a message
   // and keeps what was recorded.
