@@ -84,10 +84,11 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
   const Eigen::Isometry3f to_object = predicted_object_pose.inverse().cast<float>();
   const bool have_colour = options.use_colour && !colour.empty() && cameras.color;
   const float hand_band = static_cast<float>(options.hand_band_m), object_band = static_cast<float>(options.object_band_m);
-  // Before the first fusion the model says nothing: the object is whatever else lies within half
-  // the volume's side of the initial object pose.
+  // Before the first fusion the model says nothing: the object is whatever else lies within 0.75
+  // of the volume's side of the initial object pose (its origin need not be its middle: a bottle's
+  // is its base, and its neck is 0.18 m above it).
   const bool empty_model = volume.integratedFrames() == 0;
-  const float first_radius = static_cast<float>(0.5 * volume.options().volume_size_m);
+  const float first_radius = static_cast<float>(0.75 * volume.options().volume_size_m);
   const Eigen::Vector3f object_origin = predicted_object_pose.translation().cast<float>();
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];

@@ -7,7 +7,8 @@
 //  3. model-based assignment: a point near the predicted hand surface is hand, a point the object
 //     volume does not rule out (fused distance below object_band_m, or space no view has carved yet)
 //     is object; where both could explain it, skin colour decides (the hand is skin, the object is
-//     not), and without colour the nearer model wins.
+//     not), and without colour the nearer model wins. Before the first fusion the object is what
+//     else lies within 0.75 of the volume's side of the initial object pose.
 // Failure modes (docs/tracker.md): an object of skin colour without a better model; a hand that
 // jumps farther than hand_band_m in a frame (its points become object or background); objects
 // wider than the volume.
