@@ -33,6 +33,7 @@ bool Session::nextStreamFrame() {
     if (recorder_) recorder_->write(*frame);
     current_frame_ = std::move(*frame);
     current_index_ = streamed_frames_++;
+    current_frame_.index = current_index_;
   } catch (const InputError& e) {
     const int kept = recorder_ ? stopRecording() : -1;
     QString message = QString::fromStdString(e.what());
@@ -46,8 +47,111 @@ bool Session::nextStreamFrame() {
     if (dt > 0) stream_fps_ = stream_fps_ > 0 ? 0.9 * stream_fps_ + 0.1 / dt : 1.0 / dt;
   }
   last_stream_frame_ = now;
+  if (live_tracker_) trackStreamFrame(current_frame_);
   emit currentFrameChanged(current_index_);
   return true;
+}
+
+void Session::setTrackerStart(const HandPose& theta, const Eigen::Isometry3d& object_pose) {
+  if (!theta.allFinite() || !object_pose.matrix().allFinite())
+    throw InputError("tracker start pose", "holds NaN or infinity", "place the hand and the object again");
+  tracker_start_ = std::make_pair(theta, object_pose);
+}
+
+void Session::placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel) {
+  if (!hasSequence()) throw InputError("tracker placement", "nothing is open", "open a device, an .oni file or a sequence");
+  const SequenceInfo& sequence = info();
+  const cv::Mat depth_m = depthToMetres(current_frame_.depth, sequence.depth_scale_m, preprocessor_.options());
+  // The median depth of the valid pixels in a 7x7 window about the click.
+  auto pointAt = [&](const Eigen::Vector2d& pixel, const char* what) {
+    std::vector<float> values;
+    for (int dv = -3; dv <= 3; ++dv)
+      for (int du = -3; du <= 3; ++du) {
+        const int u = static_cast<int>(std::lround(pixel.x())) + du, v = static_cast<int>(std::lround(pixel.y())) + dv;
+        if (u >= 0 && v >= 0 && u < depth_m.cols && v < depth_m.rows && depth_m.at<float>(v, u) > 0) values.push_back(depth_m.at<float>(v, u));
+      }
+    if (values.empty())
+      throw InputError(std::string("tracker placement: the ") + what, "was clicked where the depth has no data", "click on the " + std::string(what) + " itself");
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    return sequence.cameras.depth.backProject(pixel.x(), pixel.y(), values[values.size() / 2]);
+  };
+  const Eigen::Vector3d hand_point = pointAt(hand_pixel, "hand"), object_point = pointAt(object_pixel, "object");
+  if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
+  HandPose theta = hand_model_->restPose();
+  const PosedHand rest = hand_model_->pose(theta);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& c : rest.centres) centre += c / static_cast<double>(rest.centres.size());
+  theta.head<3>() += hand_point + Eigen::Vector3d(0, 0, 0.015) - centre;  // the palm's middle, behind its skin
+  Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
+  W.translation() = object_point + Eigen::Vector3d(0, 0, 0.02);
+  setTrackerStart(theta, W);
+}
+
+void Session::startLiveTracking(RefinementMode mode) {
+  if (!hasSequence()) throw InputError("live tracking", "nothing is open", "open a device, an .oni file or a sequence");
+  if (!tracker_start_)
+    throw InputError("live tracking", "has no start pose", "Capture > Place the tracker: click the hand, then the object");
+  if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
+  live_tracker_ = std::make_unique<KinematicTracker>(*hand_model_, info().cameras, options_.preprocess, options_.tracker);
+  live_tracker_->initialise(tracker_start_->first, tracker_start_->second);
+  live_refiner_.reset();
+  live_object_.reset();
+  live_estimate_.reset();
+  live_mode_ = mode;
+  LoadedResults live;
+  live.sequence = info().name;
+  live.mode = refinementModeName(mode);
+  live.kinematics = "tracker (live)";
+  live.parameters_json = registry_.toJson().dump();
+  live.friction_mu = options_.optimizer.friction_mu;
+  live.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
+  setResults(std::move(live));
+  for (size_t k = 0; k < results_.size(); ++k)
+    if (results_[k].mode == refinementModeName(mode)) live_results_index_ = k;
+}
+
+void Session::stopLiveTracking() {
+  live_refiner_.reset();  // before the model it refers to
+  live_tracker_.reset();
+}
+
+void Session::forceObjectComplete() {
+  if (live_tracker_) live_tracker_->forceObjectComplete();
+  registry_.set("tracker.complete_at_frame", std::max(0, current_index_));  // runs from here on complete it too
+  emit parametersChanged();
+}
+
+void Session::trackStreamFrame(const Frame& frame) {
+  try {
+    const KinematicEstimate estimate = live_tracker_->track(frame, info().depth_scale_m);
+    if (!live_tracker_->objectModel()) return;
+    const size_t k = live_results_index_;
+    if (estimate.model_changed || !live_object_) {
+      live_object_ = makeFusedObjectShape(live_tracker_->objectModel()->mesh(), live_tracker_->volume()->voxelSizeM());
+      if (live_refiner_) live_refiner_->setObjectModel(*live_object_);
+    }
+    mode_objects_[k] = live_object_;  // the refiner keeps its own reference in live_object_
+    if (!live_refiner_)
+      live_refiner_ = std::make_unique<PhysicsRefiner>(*hand_model_, *live_object_, options_, live_mode_, info().fps > 0 ? info().fps : 30.0,
+                                                       info().cameras);
+    const cv::Mat depth_m = depthToMetres(frame.depth, info().depth_scale_m, options_.preprocess);
+    FrameResult result = live_refiner_->process(frame.index, estimate.theta, estimate.object_pose, depth_m, estimate.object_complete);
+    result.kinematic_ms = estimate.total_ms;
+    if (live_mode_ != RefinementMode::kBaseline && result.physics_active) live_tracker_->feedback(result.theta);
+    live_estimate_ = estimate;
+    // Append to the live mode's results.
+    LoadedResults one;
+    one.mode = loaded_[k].mode;
+    one.frames.push_back(result);
+    ResultSummary summary = summarizeResults(one);
+    results_[k].frames.push_back(summary.frames.front());
+    loaded_[k].frames.push_back(std::move(result));
+    result_frame_of_index_[k][frame.index] = loaded_[k].frames.size() - 1;
+    emit resultsChanged();
+  } catch (const InputError& e) {
+    stopLiveTracking();
+    emit errorOccurred(tr("Live tracking stopped: %1").arg(QString::fromStdString(e.what())));
+  }
 }
 
 void Session::startRecording(const QString& folder) {
@@ -241,6 +345,8 @@ void Session::openSequence(const QString& spec) {
 }
 
 void Session::loadGroundTruth() {
+  tracker_start_.reset();
+  stopLiveTracking();
   ground_truth_.reset();
   hand_model_.reset();
   physics_object_.reset();
@@ -257,6 +363,8 @@ void Session::loadGroundTruth() {
     if (!ground_truth_->object_mesh_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->object_mesh_file))
       object_mesh_ = loadTriangleMesh(folder->folder() / ground_truth_->object_mesh_file);
     physics_object_ = loadObjectModel(folder->folder(), *ground_truth_);
+    if (!ground_truth_->frames.empty() && ground_truth_->frames.front().has_theta)
+      tracker_start_ = std::make_pair(ground_truth_->frames.front().theta, Eigen::Isometry3d(ground_truth_->frames.front().object_pose));
     if (!object_mesh_.empty())
       object_centre_of_mass_ = hollowMassProperties(object_mesh_.vertices, ground_truth_->object_mass_kg).centre_of_mass;
   } catch (const InputError& e) {

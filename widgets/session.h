@@ -17,7 +17,9 @@
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
 #include "pipeline/pipeline_options.h"
+#include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
+#include "tracking/kinematic_tracker.h"
 #include "io/error.h"
 #include "io/frame_source.h"
 #include "io/sequence_folder.h"
@@ -110,6 +112,24 @@ class Session : public QObject {
   bool nextStreamFrame();
   double streamFps() const { return stream_fps_; }
   int streamedFrames() const { return streamed_frames_; }
+  // Stage I and the physics on the stream (paper Sec. 4, frame after frame): the depth tracker starts
+  // from the tracker start pose (the ground truth's first frame where the source has one, else placed
+  // by the user with placeTrackerStart) and each streamed frame adds a FrameResult to the results of
+  // `mode` (kinematics "tracker (live)"), so every view, plot and the inspector show it; the fused
+  // model is that mode's object model. A tracker error stops the tracking with a message.
+  bool hasTrackerStart() const { return tracker_start_.has_value(); }
+  void setTrackerStart(const HandPose& theta, const Eigen::Isometry3d& object_pose);
+  // The user's placement on the current depth frame: the rest hand with its palm at hand_pixel and
+  // the object's frame at object_pixel (identity rotation), each a little behind the seen surface.
+  // Throws InputError when a pixel has no depth.
+  void placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel);
+  void startLiveTracking(RefinementMode mode);  // throws InputError without a start pose
+  void stopLiveTracking();
+  bool isLiveTracking() const { return live_tracker_ != nullptr; }
+  // The object model counts as complete from now on (the physics may start).
+  void forceObjectComplete();
+  const KinematicEstimate* lastLiveEstimate() const { return live_estimate_ ? &*live_estimate_ : nullptr; }
+
   // Records the incoming frames to a new sequence folder (InputError when it cannot be created).
   void startRecording(const QString& folder);
   // Finishes sequence.json; returns the number of frames written.
@@ -155,6 +175,7 @@ class Session : public QObject {
 
  private:
   void loadGroundTruth();
+  void trackStreamFrame(const Frame& frame);
   void loadDefaultLabels();
   void afterLabelEdit();
 
@@ -192,6 +213,14 @@ class Session : public QObject {
   QTimer* apply_timer_ = nullptr;
   void finishApply();
   QString labels_warning_;
+  // Live tracking.
+  std::optional<std::pair<HandPose, Eigen::Isometry3d>> tracker_start_;
+  std::unique_ptr<KinematicTracker> live_tracker_;
+  std::shared_ptr<const ObjectShape> live_object_;  // declared before the refiner that refers to it
+  std::unique_ptr<PhysicsRefiner> live_refiner_;
+  std::optional<KinematicEstimate> live_estimate_;
+  RefinementMode live_mode_ = RefinementMode::kFull;
+  size_t live_results_index_ = 0;
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };
 

@@ -51,6 +51,21 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   auto* splitter = new QSplitter(Qt::Horizontal, central);
   splitter->setObjectName("view_splitter");
   depth_view_ = new ImageView(tr("Depth"), splitter);
+  connect(depth_view_, &ImageView::pixelClicked, this, [this](const QPointF& pixel) {
+    if (placement_step_ == 1) {
+      placement_hand_pixel_ = pixel;
+      placement_step_ = 2;
+      statusBar()->showMessage(tr("Place the tracker: now click the object in the depth view"));
+    } else if (placement_step_ == 2) {
+      placement_step_ = 0;
+      try {
+        session_->placeTrackerStart(Eigen::Vector2d(placement_hand_pixel_.x(), placement_hand_pixel_.y()), Eigen::Vector2d(pixel.x(), pixel.y()));
+        statusBar()->showMessage(tr("tracker placed: Capture > Track the stream, then start the stream"), 8000);
+      } catch (const InputError& e) {
+        reportError(tr("Cannot place the tracker"), QString::fromStdString(e.what()));
+      }
+    }
+  });
   depth_view_->setObjectName("depth_view");
   color_view_ = new ImageView(tr("Colour"), splitter);
   color_view_->setObjectName("color_view");
@@ -188,6 +203,14 @@ void MainWindow::buildMenus() {
     if (!folder.isEmpty()) startCapture(folder);
   });
   capture->addAction(tr("S&top"), this, [this] { stopCapture(); });
+  capture->addSeparator();
+  track_stream_action_ = capture->addAction(tr("&Track the stream (Stage I + physics, mode full)"));
+  track_stream_action_->setCheckable(true);
+  capture->addAction(tr("&Place the tracker: click the hand, then the object"), this, [this] { beginTrackerPlacement(); });
+  capture->addAction(tr("Object model &complete now"), this, [this] {
+    session_->forceObjectComplete();
+    statusBar()->showMessage(tr("the object model counts as complete from frame %1").arg(session_->currentFrameIndex()), 5000);
+  });
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName("view_menu");
   QMenu* shots = view->addMenu(tr("&Screenshot"));
@@ -709,10 +732,30 @@ int MainWindow::exportFrameRange(const QString& view, int first, int last, const
   return written;
 }
 
+void MainWindow::setTrackStream(bool on) { track_stream_action_->setChecked(on); }
+bool MainWindow::tracksStream() const { return track_stream_action_->isChecked(); }
+
+void MainWindow::beginTrackerPlacement() {
+  if (!session_->hasSequence()) {
+    reportError(tr("Place the tracker"), tr("Open a live device, an .oni file or a sequence first."));
+    return;
+  }
+  placement_step_ = 1;
+  statusBar()->showMessage(tr("Place the tracker: click the middle of the hand in the depth view"));
+}
+
 void MainWindow::startCapture(const QString& record_folder) {
   if (!session_->hasSequence()) {
     reportError(tr("Capture"), tr("Open a live device or an .oni file first (File menu)."));
     return;
+  }
+  if (tracksStream()) {
+    try {
+      session_->startLiveTracking(RefinementMode::kFull);
+    } catch (const InputError& e) {
+      reportError(tr("Cannot track the stream"), QString::fromStdString(e.what()));
+      return;
+    }
   }
   if (!record_folder.isEmpty()) {
     try {
@@ -731,10 +774,14 @@ void MainWindow::startCapture(const QString& record_folder) {
         stopCapture();
         return;
       }
-      statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3")
+      QString tracking;
+      if (const KinematicEstimate* e = session_->lastLiveEstimate(); e && session_->isLiveTracking())
+        tracking = tr(", Stage I %1 ms, object model %2").arg(e->total_ms, 0, 'f', 1).arg(e->object_complete ? tr("complete") : tr("fusing"));
+      statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3%4")
                                    .arg(session_->streamedFrames())
                                    .arg(session_->streamFps(), 0, 'f', 1)
-                                   .arg(session_->isRecording() ? tr(", recording") : QString()));
+                                   .arg(session_->isRecording() ? tr(", recording") : QString())
+                                   .arg(tracking));
     });
   }
   capture_timer_->start();
@@ -742,6 +789,7 @@ void MainWindow::startCapture(const QString& record_folder) {
 
 void MainWindow::stopCapture() {
   if (capture_timer_) capture_timer_->stop();
+  session_->stopLiveTracking();
   if (session_->isRecording()) {
     const int kept = session_->stopRecording();
     statusBar()->showMessage(tr("recording finished: %1 frames").arg(kept), 8000);

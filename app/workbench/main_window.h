@@ -43,6 +43,11 @@ class MainWindow : public QMainWindow {
   void startCapture(const QString& record_folder = QString());
   void stopCapture();
   bool isCapturing() const;
+  // Whether captures run the depth tracker and the physics on the stream (Capture menu).
+  void setTrackStream(bool on);
+  bool tracksStream() const;
+  // The next two clicks on the depth view place the tracker: the hand's palm, then the object.
+  void beginTrackerPlacement();
   // Loads results.json of one mode / a label file; on failure reports the error and returns false.
   bool loadResults(const QString& path);
   bool openLabels(const QString& path);
@@ -103,6 +108,9 @@ class MainWindow : public QMainWindow {
   bool camera_restored_ = false;
   bool segment_cloud_ = true;
   class QTimer* capture_timer_ = nullptr;
+  class QAction* track_stream_action_ = nullptr;
+  int placement_step_ = 0;  // 1: waiting for the hand click, 2: for the object click
+  QPointF placement_hand_pixel_;
   QString last_error_;
 };
 

@@ -598,6 +598,44 @@ class WorkbenchTest : public QObject {
     QVERIFY(session.physicsObject() != sequence_model);
   }
 
+  // Capture with Stage I and the physics on the stream: every streamed frame becomes a result of
+  // mode full (so the views, plots and inspector show it), tracked from the ground truth's first
+  // frame; the placement by the user is checked for clicks without depth.
+  void liveCaptureTracksTheStream() {
+    PhysicsFixture& f = physics();
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    QVERIFY(window.openSequence(f.seq));
+    QVERIFY(session.hasTrackerStart());  // from the ground truth's first frame
+    QVERIFY_EXCEPTION_THROWN(session.placeTrackerStart(Eigen::Vector2d(-50, -50), Eigen::Vector2d(-60, -60)), InputError);
+    window.setTrackStream(true);
+    window.startCapture();
+    QTRY_VERIFY_WITH_TIMEOUT(session.streamedFrames() >= 40, 60000);
+    window.stopCapture();
+    QVERIFY(!session.isLiveTracking());
+    QCOMPARE(session.results().size(), size_t(1));
+    const LoadedResults& live = session.loadedResults(0);
+    QCOMPARE(QString::fromStdString(live.kinematics), QString("tracker (live)"));
+    QVERIFY(live.frames.size() >= 40);
+    QVERIFY(session.physicsObject() != nullptr);
+    // The stream gives what `hoi run` gives on the same frames.
+    TrackerInputs inputs = loadTrackerInputs(f.seq.toStdString());
+    const auto batch = runTracker(inputs, PipelineOptions(), RefinementMode::kFull, 40);
+    QCOMPARE(batch.size(), size_t(40));
+    for (int i = 0; i < 40; ++i) {
+      QCOMPARE(live.frames[i].index, batch[i].index);
+      QVERIFY2((live.frames[i].theta - batch[i].theta).norm() < 1e-9, qPrintable(QString("frame %1").arg(i)));
+    }
+    QVERIFY(window.inspectorText().contains("full"));
+    // A placement on the current frame: the hand's and the object's pixels have depth.
+    const GroundTruthFrame* gt = session.groundTruthFrame(0);
+    const Eigen::Vector2d hand_px = session.info().cameras.depth.project(gt->tips_m[2]);
+    const Eigen::Vector2d object_px = session.info().cameras.depth.project(Eigen::Isometry3d(gt->object_pose).translation());
+    session.placeTrackerStart(hand_px, object_px);
+    QVERIFY(session.hasTrackerStart());
+  }
+
   // The capture path on a folder source (no device here): stream every frame, record them, and the
   // recording is a valid sequence; a frame that fails mid-stream ends the capture with a message
   // and keeps what was recorded.
