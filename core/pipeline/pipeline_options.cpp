@@ -95,6 +95,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addInt("object_icp.max_points", &t.object_icp.max_points, 10, 1000000, "Stage I: object points used by the ICP");
   r.addDouble("object_icp.huber_m", &t.object_icp.huber_m, 1e-5, 0.1, "Stage I: robust scale of the object ICP (m)");
   r.addDouble("object_icp.motion_prior_weight", &t.object_icp.motion_prior_weight, 0.0, 100.0, "Stage I: damping towards the predicted object pose");
+  r.addDouble("object_icp.max_motion_m", &t.object_icp.max_motion_m, 0.001, 10.0, "Stage I: an object ICP result farther than this from the prediction is refused (m)");
   r.addInt("hand_icp.max_iterations", &t.hand_icp.max_iterations, 0, 200, "Stage I: hand LM iterations");
   r.addInt("hand_icp.max_points", &t.hand_icp.max_points, 10, 100000, "Stage I: hand points used by the articulated ICP");
   r.addDouble("hand_icp.data_weight", &t.hand_icp.data_weight, 0.0, 1e6, "Stage I: weight of the point-to-surface term");

@@ -98,7 +98,12 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
     const bool in_hand_roi = hand_box.contains(p);
     const bool in_object_roi = (p - volume_centre).norm() <= object_radius;
     if (!in_hand_roi && !in_object_roi) continue;
-    if (plane && plane->signedDistance(p) < options.support_band_m) continue;  // on or below the table
+    if (plane && plane->signedDistance(p) < options.support_band_m) {
+      // On the table: not hand, not object. Within the band it may still be the object's bottom,
+      // so the fusion must not carve there: the class says nothing (kInvalid).
+      if (plane->signedDistance(p) > -options.support_band_m) label = static_cast<std::uint8_t>(PixelClass::kInvalid);
+      continue;
+    }
     float hand_distance = std::numeric_limits<float>::infinity();
     if (in_hand_roi) hand_distance = static_cast<float>(hand.querySurface(predicted_hand, p.cast<double>()).signed_distance);
     float object_distance = std::numeric_limits<float>::infinity();

@@ -3,7 +3,9 @@
 // al. 2021 use a network and a wristband, we use geometry and colour):
 //  1. range gate (DepthPreprocessOptions) and region of interest: the predicted hand's bounding box
 //     and the object volume's bounding sphere, grown by roi_margin_m; everything else is background;
-//  2. the support plane (table), fitted once by RANSAC, is background within support_band_m;
+//  2. the support plane (table), fitted once by RANSAC: its points are neither hand nor object; within
+//     support_band_m of it they are kInvalid (they may be the object's bottom, which fusion must not
+//     carve), below it background;
 //  3. model-based assignment: a point near the predicted hand surface is hand, a point the object
 //     volume does not rule out (fused distance below object_band_m, or space no view has carved yet)
 //     is object; where both could explain it, skin colour decides (the hand is skin, the object is

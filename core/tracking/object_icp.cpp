@@ -15,6 +15,7 @@ void ObjectIcpOptions::validate() const {
   requireInRange(max_residual_fraction, 0.1, 1.0, "object_icp.max_residual_fraction");
   requireInRange(min_update_m, 0.0, 0.01, "object_icp.min_update_m");
   requireInRange(motion_prior_weight, 0.0, 100.0, "object_icp.motion_prior_weight");
+  requireInRange(max_motion_m, 0.001, 10.0, "object_icp.max_motion_m");
 }
 
 namespace {
@@ -73,6 +74,11 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
       result.converged = true;
       break;
     }
+  }
+  if ((W.translation() - initial.translation()).norm() > options.max_motion_m) {
+    result.refused = true;  // a jump no hand makes in a frame: keep the prediction
+    result.converged = false;
+    return result;
   }
   result.camera_from_object = orthonormalized(W);
   return result;

@@ -17,7 +17,10 @@ struct ObjectIcpOptions {
   double huber_m = 0.003;            // robust loss scale
   double max_residual_fraction = 0.9;  // points whose |d| exceeds this fraction of the truncation are outliers
   double min_update_m = 1e-5;        // stop when the step moves the object less than this
-  double motion_prior_weight = 0.02;  // pull towards the prediction (regularises ill-posed views)
+  // Levenberg damping of each step (per 100 inliers, in truncation units): keeps steps finite in
+  // directions the points hardly constrain. It does not hold the pose at the prediction.
+  double motion_prior_weight = 0.02;
+  double max_motion_m = 0.05;        // a result farther than this from the prediction is refused (lost)
   void validate() const;  // throws InputError naming "object_icp.<field>"
 };
 
@@ -27,6 +30,7 @@ struct ObjectIcpResult {
   int inliers = 0;
   double rms_m = 0.0;
   bool converged = false;
+  bool refused = false;  // moved more than max_motion_m: the prediction was kept
 };
 
 // points: camera-frame object points; initial: the predicted W^t.
