@@ -7,6 +7,7 @@
 #include "io/json_io.h"
 #include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
+#include "physics/tip_ik.h"
 #include "tracking/depth_preprocessing.h"
 
 namespace hoi {
@@ -61,6 +62,27 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
   return results;
 }
 
+HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen::Vector3d, kFingerCount>& tips_m) {
+  for (const auto& t : tips_m)
+    if (!t.allFinite()) throw InputError("ground truth fingertips", "hold NaN or infinity", "pass --init-pose POSE.json (hoi-pose/1)");
+  HandPose theta = hand.restPose();
+  const PosedHand rest = hand.pose(theta);
+  Eigen::Vector3d rest_centre = Eigen::Vector3d::Zero(), tips_centre = Eigen::Vector3d::Zero();
+  for (int f = 0; f < kFingerCount; ++f) {
+    rest_centre += rest.centres[hand.fingertipSphere(f)] / kFingerCount;
+    tips_centre += tips_m[f] / kFingerCount;
+  }
+  theta.head<3>() += tips_centre - rest_centre;
+  std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+  for (int f = 0; f < kFingerCount; ++f) targets[f] = tips_m[f];
+  TipIkOptions free_wrist;
+  free_wrist.regularization_trans_weight = 1e-6;
+  free_wrist.regularization_wrist_rad_weight = 1e-6;
+  free_wrist.max_iterations = 100;
+  for (int round = 0; round < 3; ++round) theta = solveTipIk(hand, theta, theta, targets, free_wrist).theta;
+  return theta;
+}
+
 TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file,
                                 const std::filesystem::path& pose_file) {
   TrackerInputs inputs;
@@ -106,12 +128,18 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
   } else {
     if (!truth || truth->frames.empty())
       throw InputError(folder.string(), "has no ground truth to start the tracker from", "pass --init-pose POSE.json (hoi-pose/1)");
-    if (!truth->frames.front().has_theta)
-      throw InputError(gt_path.string(), "has no hand pose for the first frame", "pass --init-pose POSE.json (hoi-pose/1)");
-    inputs.initial_theta = truth->frames.front().theta;
-    inputs.initial_object_pose = Eigen::Isometry3d(truth->frames.front().object_pose);
-    inputs.first_frame = truth->frames.front().index;
-    inputs.initialisation = "ground truth of frame " + std::to_string(inputs.first_frame);
+    const GroundTruthFrame& first = truth->frames.front();
+    inputs.initial_object_pose = orthonormalized(Eigen::Isometry3d(first.object_pose));  // recorded poses drift from SO(3) by 1e-6
+    inputs.first_frame = first.index;
+    if (first.has_theta) {
+      inputs.initial_theta = first.theta;
+      inputs.initialisation = "ground truth of frame " + std::to_string(inputs.first_frame);
+    } else {
+      // Recorded fingertips only (the ijcv16 renderings): the rest hand moved onto them, then the
+      // tip IK with the wrist free.
+      inputs.initial_theta = initialPoseFromFingertips(*inputs.hand, first.tips_m);
+      inputs.initialisation = "fingertips of the ground truth's frame " + std::to_string(inputs.first_frame) + " (tip IK)";
+    }
   }
   if (inputs.first_frame < 0 || inputs.first_frame >= inputs.source->info().frame_count)
     throw InputError(pose_file.empty() ? gt_path.string() : pose_file.string(), "starts at a frame the sequence does not have");

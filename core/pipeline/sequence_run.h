@@ -38,6 +38,10 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
                                                  const std::function<void(int, int)>& progress = {},
                                                  const std::atomic<bool>* cancel = nullptr);
 
+// A hand pose whose fingertip sphere centres reach tips_m: the rest pose moved onto their centroid,
+// then the tip IK with the wrist free (sequences whose ground truth has fingertips but no theta).
+HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen::Vector3d, kFingerCount>& tips_m);
+
 // Everything a tracker run needs: frames, the hand model, the initial poses and where they came from.
 struct TrackerInputs {
   std::unique_ptr<SequenceFolderSource> source;
@@ -50,7 +54,8 @@ struct TrackerInputs {
 
 // The hand: hand_file, else the one the ground truth names, else SEQ/hand.json, else the default
 // right hand. The initial pose: pose_file (`hoi-pose/1`: "frame", "theta" (28 numbers),
-// "object_pose" (4x4)), else the ground truth's first frame. Throws InputError naming the file.
+// "object_pose" (4x4)), else the ground truth's first frame (its theta, or its fingertips through
+// initialPoseFromFingertips). Throws InputError naming the file.
 TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file = {},
                                 const std::filesystem::path& pose_file = {});
 

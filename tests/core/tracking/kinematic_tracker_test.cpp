@@ -88,3 +88,21 @@ TEST(KinematicTracker, PoseFilesAreCheckedField_by_field) {
 
 }  // namespace
 }  // namespace hoi
+
+namespace hoi {
+namespace {
+
+TEST(KinematicTracker, StartPoseFromFingertipsReachesThem) {
+  const GroundTruth truth = readGroundTruth(trackerSequence() / "ground_truth.json");
+  const HandModel hand = HandModel::load(trackerSequence() / "hand.json");
+  const HandPose theta = initialPoseFromFingertips(hand, truth.frames[0].tips_m);
+  const PosedHand posed = hand.pose(theta);
+  for (int f = 0; f < kFingerCount; ++f)
+    EXPECT_LT((posed.centres[hand.fingertipSphere(f)] - truth.frames[0].tips_m[f]).norm(), 0.005) << f;
+  std::array<Eigen::Vector3d, kFingerCount> bad = truth.frames[0].tips_m;
+  bad[2].x() = std::nan("");
+  EXPECT_THROW(initialPoseFromFingertips(hand, bad), InputError);
+}
+
+}  // namespace
+}  // namespace hoi
