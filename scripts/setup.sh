@@ -53,19 +53,20 @@ case "$ACTION" in
     ;;
   demo)
     configure_and_build "$BUILD_DIR"
-    # The main job on a generated sequence: movebox (a hand lifts and carries a box), the physics
-    # refinement in the baseline and full modes, then the workbench on it (or the report).
+    # The main job on a generated sequence: movebox at the paper's length (a hand lifts and carries a
+    # box), the depth tracker and the physics in the baseline and full modes, then the workbench on
+    # it (or the report).
     DEMO="$BUILD_DIR/demo-movebox"
     HOI="$BUILD_DIR/bin/hoi"
     if [ ! -f "$DEMO/sequence.json" ]; then
-      log "generating $DEMO (300 frames of movebox with ground truth)"
-      "$HOI" synth --scenario movebox --frames 300 --out "$DEMO" --overwrite
+      log "generating $DEMO (480 frames of movebox with ground truth)"
+      "$HOI" synth --scenario movebox --out "$DEMO" --overwrite
     fi
     for mode in bl full; do "$HOI" run "$DEMO" --mode "$mode" --out "$DEMO/results-$mode.json"; done
     if [ -n "${DISPLAY:-}" ]; then
       log "opening the workbench on $DEMO"
       exec "$BUILD_DIR/bin/hoi-workbench" "$DEMO" --results "$DEMO/results-bl.json" --results "$DEMO/results-full.json" \
-        --frame 200 --focus-hand --panels evaluation,inspector
+        --frame 260 --focus-hand --panels evaluation,inspector
     else
       log "no display: the CLI report of $DEMO (run with a display to open the workbench)"
       "$HOI" info "$DEMO"

@@ -455,6 +455,11 @@ const ObjectShape* Session::physicsObject() const {
   return physics_object_.get();
 }
 
+const TriangleMesh& Session::shownObjectMesh() const {
+  const ObjectShape* object = physicsObject();
+  return object && object != physics_object_.get() ? object->mesh() : object_mesh_;
+}
+
 void Session::loadResults(const QString& path) {
   LoadedResults loaded = readLoadedResults(path.toStdString());
   if (hasSequence() && !loaded.sequence.empty() && !info().name.empty() && loaded.sequence != info().name)

@@ -79,6 +79,9 @@ class Session : public QObject {
   // The object model the physics of the inspected mode uses: the run's own (the tracker's fused
   // surface, saved beside its results), else the sequence's (null without one).
   const ObjectShape* physicsObject() const;
+  // The object surface to draw with the inspected mode's results: its own model (the fused surface)
+  // when it has one, else the sequence's mesh.
+  const TriangleMesh& shownObjectMesh() const;
 
   // The parameters (one registry, the paper's defaults): the tuning panel edits them; each change
   // re-solves the current frame of the inspected mode (tunedFrame), keeping the result shown before

@@ -394,11 +394,15 @@ void MainWindow::showPhysics(int index) {
     c.slide_branch = slideBranchName(t.slide.branch);
     overlay.contacts.push_back(c);
   }
-  if (!session_->objectMesh().empty() && r->physics_active) {
+  if (!session_->shownObjectMesh().empty() && r->physics_active) {
     const GroundTruth* truth = session_->groundTruth();
     const double mass = truth ? truth->object_mass_kg : 0.2;
     overlay.has_dynamics = true;
-    overlay.centre_of_mass = r->object_pose * session_->objectCentreOfMass();
+    // Eq. 4 of the model the run used (the fused surface for tracker runs).
+    const Eigen::Vector3d centre = &session_->shownObjectMesh() == &session_->objectMesh()
+                                       ? session_->objectCentreOfMass()
+                                       : hollowMassProperties(session_->shownObjectMesh().vertices, mass).centre_of_mass;
+    overlay.centre_of_mass = r->object_pose * centre;
     overlay.gravity_force_n = Eigen::Vector3d(0, mass * 9.81, 0);
     overlay.residual_force_n = r->residual_force_n;
     overlay.residual_torque_nm = r->residual_torque_nm;
@@ -419,7 +423,7 @@ void MainWindow::showPhysics(int index) {
     cloud_view_->setHandSurface(surface.mesh, surface.normals);
     cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(r->tips_m.begin(), r->tips_m.end()));
   }
-  if (!session_->objectMesh().empty()) cloud_view_->setObjectSurface(session_->objectMesh(), r->object_pose);
+  if (!session_->shownObjectMesh().empty()) cloud_view_->setObjectSurface(session_->shownObjectMesh(), r->object_pose);
   showInspector();
 }
 

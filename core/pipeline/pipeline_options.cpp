@@ -112,6 +112,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("tsdf.hidden_depth_m", &t.tsdf.hidden_depth_m, 0.0, 2.0, "Stage I: unseen space this far behind a seen object surface counts as object (m)");
   r.addDouble("tsdf.max_weight", &t.tsdf.max_weight, 1.0, 10000.0, "Stage I: TSDF weight cap");
   r.addBool("tracker.feedback_fingers_only", &t.feedback_fingers_only, "feed only the refined finger joints back to the tracker (false: the whole pose, as the paper)");
+  r.addBool("tracker.temporal_prior_from_kinematics", &t.temporal_prior_from_kinematics, "the hand ICP's temporal term pulls towards the tracker's own last estimate (false: towards the fed-back pose)");
   r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
   r.addDouble("tracker.completion_growth_ratio", &t.completion.growth_ratio, 0.0, 10.0, "... by less than this fraction");
   r.addInt("tracker.completion_min_frames", &t.completion.min_frames, 1, 100000, "... after at least this many fused frames");

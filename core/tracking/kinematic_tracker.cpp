@@ -160,11 +160,14 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   input.intrinsics = cameras_.depth;
   input.object = volume_.get();
   input.camera_from_object = object_pose;
-  const HandIcpResult hand = trackHand(hand_, theta_, theta_, input, options_.hand_icp);
+  // Start from where the physics left the hand; the temporal prior is the tracker's own last
+  // estimate (or the start, see TrackerOptions::temporal_prior_from_kinematics).
+  const HandPose& prior = options_.temporal_prior_from_kinematics ? theta_previous_ : theta_;
+  const HandIcpResult hand = trackHand(hand_, theta_, prior, input, options_.hand_icp);
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;
 
-  theta_previous_ = theta_;
+  theta_previous_ = hand.theta;
   theta_ = hand.theta;
   object_pose_previous_ = object_pose_;
   object_pose_ = object_pose;

@@ -45,6 +45,10 @@ struct TrackerOptions {
   // accumulate (movebox: the wrist 47 mm off after 150 frames of cso). true: only the finger joints
   // are fed back.
   bool feedback_fingers_only = true;
+  // The hand ICP starts from the fed-back pose; its temporal term pulls towards the tracker's own
+  // previous estimate (true) or towards that start (false). With false the IK's corrections of
+  // hidden fingers, which no data contradicts, accumulate frame after frame.
+  bool temporal_prior_from_kinematics = true;
   void validate() const;
 };
 
@@ -96,7 +100,7 @@ class KinematicTracker {
   bool initialised_ = false;
   bool complete_ = false;
   HandPose theta_ = HandPose::Zero();            // the pose the next frame starts from
-  HandPose theta_previous_ = HandPose::Zero();   // the frame before (temporal prior)
+  HandPose theta_previous_ = HandPose::Zero();   // the tracker's own estimate of the frame before
   Eigen::Isometry3d object_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d object_pose_previous_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<TsdfVolume> volume_;
