@@ -1,4 +1,4 @@
-// hoi run SEQ --mode MODE --out results.json: Stages II-III on a sequence.
+// hoi run SEQ --mode MODE --out results.json: Stage I (the depth tracker, or perturbed-gt) and Stages II-III.
 #include <fmt/core.h>
 #include <unistd.h>
 

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   add("info", "Check every frame of a sequence and print its cameras, size and streams",
       hoi::cli::registerInfoCommand);
   add("synth", "Generate a sequence folder from a scripted scenario or recorded motion", hoi::cli::registerSynthCommand);
-  add("run", "Run the physics refinement on a sequence and write results.json", hoi::cli::registerRunCommand);
+  add("run", "Track hand and object from depth (Stage I), refine with physics, write results.json", hoi::cli::registerRunCommand);
   add("eval", "The paper's Tables 1-2 and PCK curve for results against ground truth or labels", hoi::cli::registerEvalCommand);
   add("labels", "Validate fingertip labels, convert them to and from COCO keypoints", hoi::cli::registerLabelsCommand);
   add("params", "List every parameter of the registry with its default and range", hoi::cli::registerParamsCommand);
