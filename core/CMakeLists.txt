@@ -27,6 +27,7 @@ add_library(hoi_core
   pipeline/perturbed_ground_truth.cpp
   pipeline/results_io.cpp
   pipeline/sequence_run.cpp
+  pipeline/tracking_pipeline.cpp
   eval/metrics.cpp
   eval/fingertip_labels.cpp
   eval/label_editor.cpp

@@ -47,7 +47,7 @@ bool Session::nextStreamFrame() {
     if (dt > 0) stream_fps_ = stream_fps_ > 0 ? 0.9 * stream_fps_ + 0.1 / dt : 1.0 / dt;
   }
   last_stream_frame_ = now;
-  if (live_tracker_) trackStreamFrame(current_frame_);
+  if (live_) trackStreamFrame(current_frame_);
   emit currentFrameChanged(current_index_);
   return true;
 }
@@ -92,12 +92,8 @@ void Session::startLiveTracking(RefinementMode mode) {
   if (!tracker_start_)
     throw InputError("live tracking", "has no start pose", "Capture > Place the tracker: click the hand, then the object");
   if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
-  live_tracker_ = std::make_unique<KinematicTracker>(*hand_model_, info().cameras, options_.preprocess, options_.tracker);
-  live_tracker_->initialise(tracker_start_->first, tracker_start_->second);
-  live_refiner_.reset();
-  live_object_.reset();
-  live_estimate_.reset();
-  live_mode_ = mode;
+  live_ = std::make_unique<TrackingPipeline>(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, options_, mode,
+                                             tracker_start_->first, tracker_start_->second);
   LoadedResults live;
   live.sequence = info().name;
   live.mode = refinementModeName(mode);
@@ -110,41 +106,21 @@ void Session::startLiveTracking(RefinementMode mode) {
     if (results_[k].mode == refinementModeName(mode)) live_results_index_ = k;
 }
 
-void Session::stopLiveTracking() {
-  live_refiner_.reset();  // before the model it refers to
-  live_tracker_.reset();
-}
+void Session::stopLiveTracking() { live_.reset(); }
 
 void Session::forceObjectComplete() {
-  if (live_tracker_) live_tracker_->forceObjectComplete();
+  if (live_) live_->forceObjectComplete();
   registry_.set("tracker.complete_at_frame", std::max(0, current_index_));  // runs from here on complete it too
   emit parametersChanged();
 }
 
 void Session::trackStreamFrame(const Frame& frame) {
   try {
-    const KinematicEstimate estimate = live_tracker_->track(frame, info().depth_scale_m);
-    if (!live_tracker_->objectModel()) return;
+    FrameResult result = live_->process(frame, info().depth_scale_m);
+    // Append to the live mode's results; its object model is the tracker's.
     const size_t k = live_results_index_;
-    if (estimate.model_changed || !live_object_) {
-      live_object_ = makeFusedObjectShape(live_tracker_->objectModel()->mesh(), live_tracker_->volume()->voxelSizeM());
-      if (live_refiner_) live_refiner_->setObjectModel(*live_object_);
-    }
-    mode_objects_[k] = live_object_;  // the refiner keeps its own reference in live_object_
-    if (!live_refiner_)
-      live_refiner_ = std::make_unique<PhysicsRefiner>(*hand_model_, *live_object_, options_, live_mode_, info().fps > 0 ? info().fps : 30.0,
-                                                       info().cameras);
-    const cv::Mat depth_m = depthToMetres(frame.depth, info().depth_scale_m, options_.preprocess);
-    FrameResult result = live_refiner_->process(frame.index, estimate.theta, estimate.object_pose, depth_m, estimate.object_complete);
-    result.kinematic_ms = estimate.total_ms;
-    if (live_mode_ != RefinementMode::kBaseline && result.physics_active) live_tracker_->feedback(result.theta);
-    live_estimate_ = estimate;
-    // Append to the live mode's results.
-    LoadedResults one;
-    one.mode = loaded_[k].mode;
-    one.frames.push_back(result);
-    ResultSummary summary = summarizeResults(one);
-    results_[k].frames.push_back(summary.frames.front());
+    mode_objects_[k] = live_->objectModel();
+    results_[k].frames.push_back(summarizeFrame(result));
     loaded_[k].frames.push_back(std::move(result));
     result_frame_of_index_[k][frame.index] = loaded_[k].frames.size() - 1;
     emit resultsChanged();
@@ -250,7 +226,7 @@ bool Session::startApplyToSequence() {
   apply_done_ = 0;
   apply_total_ = apply_kinematics_ == "tracker" ? frameCount() : static_cast<int>(ground_truth_->frames.size());
   apply_output_.clear();
-  apply_surface_ = TriangleMesh();
+  apply_model_.reset();
   apply_error_.clear();
   const std::filesystem::path path = folder->folder();
   const PipelineOptions options = options_;
@@ -261,7 +237,7 @@ bool Session::startApplyToSequence() {
       const auto progress = [this](int done, int total) { apply_done_ = done, apply_total_ = total; };
       if (tracker) {
         TrackerInputs inputs = loadTrackerInputs(path);  // its own reader: nothing shared
-        apply_output_ = runTracker(inputs, options, mode, 0, progress, &apply_cancel_, &apply_surface_);
+        apply_output_ = runTracker(inputs, options, mode, 0, progress, &apply_cancel_, &apply_model_);
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(path);
         apply_output_ = runPerturbedGroundTruth(inputs, options, mode, 0, progress, &apply_cancel_);
@@ -304,11 +280,8 @@ void Session::finishApply() {
     results.friction_mu = options_.optimizer.friction_mu;
     results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
     results.frames = std::move(apply_output_);
-    std::shared_ptr<const ObjectShape> object;
-    if (!apply_surface_.empty())
-      object = makeFusedObjectShape(std::move(apply_surface_), options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution);
     results.object_model_spacing_m = options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution;
-    setResults(std::move(results), std::move(object));
+    setResults(std::move(results), std::move(apply_model_));
   }
   apply_output_.clear();
   emit applyFinished(completed);

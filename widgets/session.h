@@ -17,9 +17,8 @@
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
 #include "pipeline/pipeline_options.h"
-#include "pipeline/physics_refiner.h"
+#include "pipeline/tracking_pipeline.h"
 #include "pipeline/results_io.h"
-#include "tracking/kinematic_tracker.h"
 #include "io/error.h"
 #include "io/frame_source.h"
 #include "io/sequence_folder.h"
@@ -128,10 +127,10 @@ class Session : public QObject {
   void placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel);
   void startLiveTracking(RefinementMode mode);  // throws InputError without a start pose
   void stopLiveTracking();
-  bool isLiveTracking() const { return live_tracker_ != nullptr; }
+  bool isLiveTracking() const { return live_ != nullptr; }
   // The object model counts as complete from now on (the physics may start).
   void forceObjectComplete();
-  const KinematicEstimate* lastLiveEstimate() const { return live_estimate_ ? &*live_estimate_ : nullptr; }
+  const KinematicEstimate* lastLiveEstimate() const { return live_ ? &live_->lastEstimate() : nullptr; }
 
   // Records the incoming frames to a new sequence folder (InputError when it cannot be created).
   void startRecording(const QString& folder);
@@ -212,17 +211,13 @@ class Session : public QObject {
   std::atomic<int> apply_done_{0}, apply_total_{0};
   std::vector<FrameResult> apply_output_;
   std::string apply_mode_, apply_kinematics_, apply_error_;
-  TriangleMesh apply_surface_;
+  std::shared_ptr<const ObjectShape> apply_model_;  // the tracker's fused model of the run
   QTimer* apply_timer_ = nullptr;
   void finishApply();
   QString labels_warning_;
   // Live tracking.
   std::optional<std::pair<HandPose, Eigen::Isometry3d>> tracker_start_;
-  std::unique_ptr<KinematicTracker> live_tracker_;
-  std::shared_ptr<const ObjectShape> live_object_;  // declared before the refiner that refers to it
-  std::unique_ptr<PhysicsRefiner> live_refiner_;
-  std::optional<KinematicEstimate> live_estimate_;
-  RefinementMode live_mode_ = RefinementMode::kFull;
+  std::unique_ptr<TrackingPipeline> live_;
   size_t live_results_index_ = 0;
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };

@@ -80,15 +80,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
         TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
-        TriangleMesh surface;
-        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &surface);
+        std::shared_ptr<const ObjectShape> fused;
+        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused);
         // The fused model goes beside the results (the workbench re-solves frames against it).
-        if (!surface.empty()) {
+        if (fused && !fused->mesh().empty()) {
           const std::filesystem::path out(args->out);
           const std::filesystem::path model = args->save_model.empty()
                                                   ? out.parent_path() / (out.stem().string() + ".object.ply")
                                                   : std::filesystem::path(args->save_model);
-          saveTriangleMeshPly(surface, model);
+          saveTriangleMeshPly(fused->mesh(), model);
           object_model = model.parent_path() == out.parent_path() ? model.filename().string()
                                                                     : std::filesystem::absolute(model).string();
         }

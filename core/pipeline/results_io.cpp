@@ -188,6 +188,16 @@ LoadedResults readLoadedResults(const std::filesystem::path& path) {
   }
 }
 
+ResultFrameSummary summarizeFrame(const FrameResult& r, bool object_carried_known) {
+  ResultFrameSummary f;
+  f.index = r.index;
+  f.tips_m = r.tips_m;
+  f.tips_px = r.tips_px;
+  for (int t = 0; t < kFingerCount; ++t) f.final_distance_m[t] = r.tips[t].final_distance_m;
+  if (object_carried_known) f.object_carried = r.object_carried;
+  return f;
+}
+
 ResultSummary summarizeResults(const LoadedResults& loaded) {
   ResultSummary s;
   s.sequence = loaded.sequence;
@@ -195,14 +205,8 @@ ResultSummary summarizeResults(const LoadedResults& loaded) {
   s.kinematics = loaded.kinematics;
   std::vector<double> timings;
   for (const FrameResult& r : loaded.frames) {
-    ResultFrameSummary f;
-    f.index = r.index;
-    f.tips_m = r.tips_m;
-    f.tips_px = r.tips_px;
-    for (int t = 0; t < kFingerCount; ++t) f.final_distance_m[t] = r.tips[t].final_distance_m;
-    if (loaded.object_carried_known) f.object_carried = r.object_carried;
     timings.push_back(r.physics_ms);
-    s.frames.push_back(f);
+    s.frames.push_back(summarizeFrame(r, loaded.object_carried_known));
   }
   if (!timings.empty()) {
     std::nth_element(timings.begin(), timings.begin() + timings.size() / 2, timings.end());

@@ -61,5 +61,6 @@ LoadedResults readLoadedResults(const std::filesystem::path& path);
 FrameResult frameResultFromJson(const nlohmann::json& json, double friction_mu, const std::string& where);
 // The part evaluation needs.
 ResultSummary summarizeResults(const LoadedResults& results);
+ResultFrameSummary summarizeFrame(const FrameResult& frame, bool object_carried_known = true);
 
 }  // namespace hoi

@@ -7,6 +7,7 @@
 #include "io/json_io.h"
 #include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
+#include "pipeline/tracking_pipeline.h"
 #include "physics/tip_ik.h"
 #include "tracking/depth_preprocessing.h"
 
@@ -110,17 +111,7 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
       inputs.initial_theta[i] = json["theta"][i].get<double>();
     }
     if (!inputs.initial_theta.allFinite()) throw InputError(where + ": theta", "holds NaN or infinity");
-    if (!json.contains("object_pose") || !json["object_pose"].is_array() || json["object_pose"].size() != 4)
-      throw InputError(where + ": object_pose", "must be a 4x4 matrix");
-    Eigen::Matrix4d m;
-    for (int r = 0; r < 4; ++r) {
-      const auto& row = json["object_pose"][r];
-      if (!row.is_array() || row.size() != 4) throw InputError(where + ": object_pose", "must be a 4x4 matrix");
-      for (int c = 0; c < 4; ++c) {
-        if (!row[c].is_number()) throw InputError(where + ": object_pose", "holds a value that is not a number");
-        m(r, c) = row[c].get<double>();
-      }
-    }
+    const Eigen::Matrix4d m = matrixFromJson(requireField(json, "object_pose", where), where + ": object_pose");
     validateRigid(m, where + ": object_pose");
     inputs.initial_object_pose = Eigen::Isometry3d(m);
     inputs.first_frame = json.value("frame", 0);
@@ -148,36 +139,21 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress,
-                                    const std::atomic<bool>* cancel, TriangleMesh* fused_surface) {
-  options.validate();
+                                    const std::atomic<bool>* cancel, std::shared_ptr<const ObjectShape>* fused_model) {
   SequenceFolderSource& source = *inputs.source;
   const SequenceInfo& info = source.info();
-  KinematicTracker tracker(*inputs.hand, info.cameras, options.preprocess, options.tracker);
-  tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+  TrackingPipeline pipeline(*inputs.hand, info.cameras, info.fps, options, mode, inputs.initial_theta,
+                            inputs.initial_object_pose);
   const int available = info.frame_count - inputs.first_frame;
   const int total = frames > 0 ? std::min(frames, available) : available;
-  std::unique_ptr<PhysicsRefiner> refiner;
   std::vector<FrameResult> results;
   results.reserve(total);
   for (int k = 0; k < total; ++k) {
     if (cancel && cancel->load()) break;
-    const Frame frame = source.read(inputs.first_frame + k);
-    const KinematicEstimate estimate = tracker.track(frame, info.depth_scale_m);
-    if (!tracker.objectModel()) throw InputError(info.name + " frame " + std::to_string(frame.index), "shows no object to fuse", "check the initial object pose");
-    if (!refiner)
-      refiner = std::make_unique<PhysicsRefiner>(*inputs.hand, *tracker.objectModel(), options, mode, info.fps, info.cameras);
-    else if (estimate.model_changed)
-      refiner->setObjectModel(*tracker.objectModel());
-    // The confidence (Eq. 12) counts raw depth points, as resolveFrame and perturbed-gt runs do.
-    const cv::Mat depth_m = depthToMetres(frame.depth, info.depth_scale_m, options.preprocess);
-    FrameResult result = refiner->process(frame.index, estimate.theta, estimate.object_pose, depth_m, estimate.object_complete);
-    result.kinematic_ms = estimate.total_ms;
-    // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
-    if (mode != RefinementMode::kBaseline && result.physics_active) tracker.feedback(result.theta);
-    results.push_back(std::move(result));
+    results.push_back(pipeline.process(source.read(inputs.first_frame + k), info.depth_scale_m));
     if (progress) progress(k + 1, total);
   }
-  if (fused_surface && tracker.objectModel()) *fused_surface = tracker.objectModel()->mesh();
+  if (fused_model) *fused_model = pipeline.objectModel();
   return results;
 }
 

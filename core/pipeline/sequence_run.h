@@ -64,7 +64,8 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
 // feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth.
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress = {},
-                                    const std::atomic<bool>* cancel = nullptr, TriangleMesh* fused_surface = nullptr);
+                                    const std::atomic<bool>* cancel = nullptr,
+                                    std::shared_ptr<const ObjectShape>* fused_model = nullptr);
 
 // Frame `index` of `run` solved again with `options`: the refiner is primed with the run's object
 // poses before the frame and its final tips of the frame before, and fed the run's kinematic pose.

@@ -64,6 +64,7 @@ class DepthPreprocessor {
   const DepthPointCloud& process(const cv::Mat& raw_depth, double depth_scale_m,
                                  const PinholeIntrinsics& intrinsics);
   const DepthPreprocessOptions& options() const { return options_; }
+  const cv::Mat& depthMetres() const { return metres_; }  // range-gated, before the filter
   const cv::Mat& filteredDepthMetres() const { return filtered_; }
   const DepthPointCloud& cloud() const { return cloud_; }
 

@@ -85,7 +85,10 @@ class KinematicTracker {
   // The fused surface as an ObjectShape for the physics (rebuilt while fusing, see track()); null
   // before the first frame.
   const ObjectShape* objectModel() const { return model_.get(); }
+  // The same model, shared: whoever keeps it (the physics, the workbench) keeps it alive.
+  std::shared_ptr<const ObjectShape> sharedObjectModel() const { return model_; }
   const TsdfVolume* volume() const { return volume_.get(); }
+  const cv::Mat& depthMetres() const { return preprocessor_.depthMetres(); }  // the last frame, unfiltered
   const cv::Mat& filteredDepthMetres() const { return preprocessor_.filteredDepthMetres(); }
   const cv::Mat& pixelClasses() const { return classes_; }
 
@@ -104,7 +107,7 @@ class KinematicTracker {
   Eigen::Isometry3d object_pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d object_pose_previous_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<TsdfVolume> volume_;
-  std::unique_ptr<ObjectShape> model_;
+  std::shared_ptr<const ObjectShape> model_;
   bool model_changed_ = false;
   std::optional<SupportPlane> plane_;
   bool plane_fitted_ = false;

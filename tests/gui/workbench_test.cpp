@@ -568,10 +568,10 @@ class WorkbenchTest : public QObject {
     PhysicsFixture& f = physics();
     TrackerInputs inputs = loadTrackerInputs(f.seq.toStdString());
     PipelineOptions options;
-    TriangleMesh surface;
-    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, nullptr, &surface);
-    QVERIFY(!surface.empty());
-    saveTriangleMeshPly(surface, f.dir.filePath("tracked.object.ply").toStdString());
+    std::shared_ptr<const ObjectShape> fused;
+    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, nullptr, &fused);
+    QVERIFY(fused && !fused->mesh().empty());
+    saveTriangleMeshPly(fused->mesh(), f.dir.filePath("tracked.object.ply").toStdString());
     ParameterRegistry registry = makeParameterRegistry(options);
     const QString results = f.dir.filePath("tracked.json");
     writeResults(results.toStdString(), "movebox", "full", "tracker", registry.toJson(), run, "tracked.object.ply");

@@ -1,0 +1,37 @@
+#include "pipeline/tracking_pipeline.h"
+
+#include "io/error.h"
+
+namespace hoi {
+
+TrackingPipeline::TrackingPipeline(const HandModel& hand, const RgbdCameraRig& cameras, double fps,
+                                   const PipelineOptions& options, RefinementMode mode, const HandPose& initial_theta,
+                                   const Eigen::Isometry3d& initial_object_pose)
+    : hand_(hand), cameras_(cameras), fps_(fps), options_(options), mode_(mode),
+      tracker_(hand, cameras, options.preprocess, options.tracker) {
+  options_.validate();
+  tracker_.initialise(initial_theta, initial_object_pose);
+}
+
+FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) {
+  estimate_ = tracker_.track(frame, depth_scale_m);
+  const std::shared_ptr<const ObjectShape> model = tracker_.sharedObjectModel();
+  if (!model)
+    throw InputError("frame " + std::to_string(frame.index), "shows no object to fuse", "check the initial object pose");
+  if (model != refiner_object_) {
+    refiner_object_ = model;
+    if (refiner_)
+      refiner_->setObjectModel(*model);
+    else
+      refiner_ = std::make_unique<PhysicsRefiner>(hand_, *model, options_, mode_, fps_, cameras_);
+  }
+  // The confidence (Eq. 12) counts raw depth points, as resolveFrame and perturbed-gt runs do.
+  FrameResult result =
+      refiner_->process(frame.index, estimate_.theta, estimate_.object_pose, tracker_.depthMetres(), estimate_.object_complete);
+  result.kinematic_ms = estimate_.total_ms;
+  // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
+  if (mode_ != RefinementMode::kBaseline && result.physics_active) tracker_.feedback(result.theta);
+  return result;
+}
+
+}  // namespace hoi

@@ -1,0 +1,41 @@
+#pragma once
+// Stage I and Stages II-III for one frame after another: the one loop behind `hoi run` (runTracker)
+// and the workbench's live capture. The physics starts when the fused object is complete and
+// follows the tracker's model; its refined pose initialises the tracker's next frame (the paper's
+// feedback; bl runs without).
+#include <memory>
+
+#include "io/frame.h"
+#include "pipeline/physics_refiner.h"
+#include "tracking/kinematic_tracker.h"
+
+namespace hoi {
+
+class TrackingPipeline {
+ public:
+  // Validates the options; throws InputError for a bad start pose.
+  TrackingPipeline(const HandModel& hand, const RgbdCameraRig& cameras, double fps, const PipelineOptions& options,
+                   RefinementMode mode, const HandPose& initial_theta, const Eigen::Isometry3d& initial_object_pose);
+
+  // Throws InputError for a frame of the wrong size or one that shows no object to fuse.
+  FrameResult process(const Frame& frame, double depth_scale_m);
+
+  void forceObjectComplete() { tracker_.forceObjectComplete(); }
+  const KinematicTracker& tracker() const { return tracker_; }
+  // The tracker's current object model (null before the first frame).
+  std::shared_ptr<const ObjectShape> objectModel() const { return tracker_.sharedObjectModel(); }
+  const KinematicEstimate& lastEstimate() const { return estimate_; }
+
+ private:
+  const HandModel& hand_;
+  RgbdCameraRig cameras_;
+  double fps_;
+  PipelineOptions options_;
+  RefinementMode mode_;
+  KinematicTracker tracker_;
+  std::shared_ptr<const ObjectShape> refiner_object_;  // declared before the refiner that refers to it
+  std::unique_ptr<PhysicsRefiner> refiner_;
+  KinematicEstimate estimate_;
+};
+
+}  // namespace hoi
