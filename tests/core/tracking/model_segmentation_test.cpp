@@ -28,5 +28,30 @@ TEST(ModelSegmentation, PointsOnEachSurfaceGetItsLabel) {
   EXPECT_EQ(none[0], PointLabel::kBackground);
 }
 
+TEST(ModelSegmentation, BlockCullingKeepsEveryHandPoint) {
+  // Points scattered through the hand's bounding region: the culled test labels exactly the points
+  // whose distance to the whole hand surface is within the band.
+  const Scenario s = buildScenario("movebox", 2);
+  const PosedHand posed = s.hand.pose(s.frames[0].theta);
+  Eigen::Vector3d low = posed.centres[0], high = low;
+  for (const Eigen::Vector3d& c : posed.centres) low = low.cwiseMin(c), high = high.cwiseMax(c);
+  DepthPointCloud cloud;
+  std::srand(7);
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d u = (Eigen::Vector3d::Random() + Eigen::Vector3d::Ones()) / 2;
+    const Eigen::Vector3d p = low.array() - 0.02 + u.array() * (high - low).array() + 0.04 * u.array();
+    cloud.points.push_back(p.cast<float>());
+  }
+  const double band = 0.01;
+  const auto labels = segmentByModels(cloud, &s.hand, &posed, nullptr, Eigen::Isometry3d::Identity(), band);
+  int hand_points = 0;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const bool near = s.hand.querySurface(posed, cloud.points[i].cast<double>()).signed_distance <= band;
+    ASSERT_EQ(labels[i] == PointLabel::kHand, near) << "point " << i;
+    hand_points += near;
+  }
+  EXPECT_GT(hand_points, 1000);  // the test covers both answers
+}
+
 }  // namespace
 }  // namespace hoi
