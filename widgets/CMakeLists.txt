@@ -9,6 +9,7 @@ find_package(VTK REQUIRED COMPONENTS
 set(CMAKE_AUTOMOC ON)
 add_library(hoi_widgets
   session.cpp
+  frame_prefetcher.cpp
   image_conversion.cpp
   image_view.cpp
   labeling_controller.cpp

@@ -1,14 +1,22 @@
 #include "widgets/image_conversion.h"
 
+#include <QtGlobal>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
+
+static_assert(Q_BYTE_ORDER == Q_LITTLE_ENDIAN, "qimageFromBgr writes RGB32 as B, G, R, A bytes");
 
 namespace hoi {
 
 QImage qimageFromBgr(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) return {};
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  return QImage(rgb.data, rgb.cols, rgb.rows, static_cast<int>(rgb.step), QImage::Format_RGB888).copy();
+  // B, G, R, 255 in memory is QImage's RGB32 (0xffRRGGBB) on a little-endian machine, the format the
+  // raster engine draws without converting.
+  cv::Mat bgra;
+  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+  QImage image(bgra.cols, bgra.rows, QImage::Format_RGB32);
+  for (int v = 0; v < bgra.rows; ++v) std::memcpy(image.scanLine(v), bgra.ptr(v), 4 * static_cast<size_t>(bgra.cols));
+  return image;
 }
 
 QImage qimageFromDepth(const cv::Mat& raw_depth, double depth_scale_m, double near_m, double far_m) {

@@ -26,7 +26,12 @@ PlotsPanel::PlotsPanel(Session* session, QWidget* parent) : QWidget(parent), ses
   plot_->legend->setVisible(true);
   plot_->legend->setFont(QFont(font().family(), 7));
   plot_->xAxis->setLabel(tr("frame"));
+  // The cursor on a layer of its own with its own paint buffer: moving it to the next frame redraws
+  // that layer, not the graphs.
+  plot_->addLayer("cursor", plot_->layer("main"), QCustomPlot::limAbove);
+  plot_->layer("cursor")->setMode(QCPLayer::lmBuffered);
   cursor_ = new QCPItemStraightLine(plot_);
+  cursor_->setLayer("cursor");
   cursor_->setPen(QPen(QColor(200, 40, 40), 1.5));
   layout->addWidget(plot_, 1);
   connect(quantity_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { refresh(); });
@@ -50,7 +55,7 @@ int PlotsPanel::frameAt(int widget_x) const {
 void PlotsPanel::setCursorFrame(int frame) {
   cursor_->point1->setCoords(frame, 0);
   cursor_->point2->setCoords(frame, 1);
-  plot_->replot(QCustomPlot::rpQueuedReplot);
+  cursor_->layer()->replot();
 }
 
 void PlotsPanel::refresh() {

@@ -1,7 +1,9 @@
 #include "widgets/point_cloud_view.h"
 
 #include <QVBoxLayout>
-#include <QVTKOpenGLNativeWidget.h>
+#include <QTimer>
+#include <QVTKOpenGLStereoWidget.h>
+#include <QVTKOpenGLWindow.h>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -18,7 +20,11 @@
 #include <vtkFloatArray.h>
 #include <vtkGlyph3D.h>
 #include <vtkSphereSource.h>
+#include <vtkMatrix4x4.h>
+#include <vtkSmartPointer.h>
+#include <vtkImageData.h>
 #include <vtkTransform.h>
+#include <vtkWindowToImageFilter.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCellData.h>
@@ -27,12 +33,18 @@
 #include <QMouseEvent>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstring>
 
 namespace hoi {
 
+namespace {
+constexpr std::chrono::milliseconds kScrubGap{250};
+}  // namespace
+
 struct PointCloudView::Impl {
-  QVTKOpenGLNativeWidget* widget = nullptr;
+  QVTKOpenGLStereoWidget* widget = nullptr;  // a native window: the rest of the main window stays raster-painted
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkPolyData> cloud;
@@ -45,6 +57,7 @@ struct PointCloudView::Impl {
   vtkNew<vtkActor> hand_actor;
   vtkNew<vtkPolyData> object;
   vtkNew<vtkActor> object_actor;
+  std::array<double, 8> object_fingerprint{};  // sizes, first and last vertex of the mesh `object` holds
   vtkNew<vtkPolyData> tips;
   vtkNew<vtkGlyph3D> tip_glyphs;
   vtkNew<vtkActor> tip_actor;
@@ -58,28 +71,60 @@ struct PointCloudView::Impl {
   PhysicsOverlay overlay;
   PhysicsLayers layers;
   double force_scale_m_per_n = 0.02;
-  int point_budget = 40000;  // a 320x240 frame shows every second point: half the llvmpipe draw time
+  // Level of detail: a still frame shows up to point_budget points, multisampled (anti-aliased);
+  // while frames follow each other within kScrubGap (scrubbing, playing) the cloud is drawn with
+  // interactive_point_budget and without multisampling, and in full detail once the frames stop.
+  // In software OpenGL (llvmpipe) 4x multisampling more than doubles the draw time of the view, and
+  // 8000 points cost about 2 ms.
+  int point_budget = 40000;
+  int interactive_point_budget = 10000;
+  bool reduced = false;
+  int still_multisamples = 0;
+  QTimer* still_timer = nullptr;
+  std::chrono::steady_clock::time_point last_cloud_time{};
+  DepthPointCloud cloud_source;  // the last cloud and its labels, for the redraw at full detail
+  std::vector<PointLabel> labels_source;
+  double near_m = 0.0, far_m = 1.0;
   QPoint press_position;
   void rebuildPhysics();
+  void fillCloud(int budget);
 };
 
 namespace {
-// Triangle mesh -> vtkPolyData (optionally with point normals).
+// Triangle mesh -> vtkPolyData (optionally with point normals). A mesh with the faces already held
+// (the hand from frame to frame) only moves its points: the triangles, and with them VTK's index
+// buffer, stay.
 void fillPolyData(vtkPolyData* out, const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>* normals,
                   const Eigen::Isometry3d& pose) {
-  vtkNew<vtkPoints> points;
-  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.vertices.size()));
+  vtkPoints* points = out->GetPoints();
+  const bool same_faces = points && points->GetNumberOfPoints() == static_cast<vtkIdType>(mesh.vertices.size()) &&
+                          out->GetPolys() && out->GetPolys()->GetNumberOfCells() == static_cast<vtkIdType>(mesh.faces.size()) &&
+                          !mesh.faces.empty() && out->GetPolys()->GetNumberOfConnectivityIds() == 3 * static_cast<vtkIdType>(mesh.faces.size()) &&
+                          [&] {
+                            vtkIdType n = 0;
+                            const vtkIdType* ids = nullptr;
+                            out->GetPolys()->GetCellAtId(0, n, ids);
+                            return n == 3 && ids[0] == mesh.faces[0][0] && ids[1] == mesh.faces[0][1] && ids[2] == mesh.faces[0][2];
+                          }();
+  if (!same_faces) {
+    vtkNew<vtkPoints> fresh;
+    fresh->SetDataTypeToFloat();
+    fresh->SetNumberOfPoints(static_cast<vtkIdType>(mesh.vertices.size()));
+    out->SetPoints(fresh);
+    points = fresh;
+    vtkNew<vtkCellArray> triangles;
+    triangles->AllocateExact(static_cast<vtkIdType>(mesh.faces.size()), 3 * static_cast<vtkIdType>(mesh.faces.size()));
+    for (const auto& f : mesh.faces) {
+      const vtkIdType ids[3] = {f[0], f[1], f[2]};
+      triangles->InsertNextCell(3, ids);
+    }
+    out->SetPolys(triangles);
+  }
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3d p = pose * mesh.vertices[i];
     points->SetPoint(static_cast<vtkIdType>(i), p.x(), p.y(), p.z());
   }
-  vtkNew<vtkCellArray> triangles;
-  for (const auto& f : mesh.faces) {
-    const vtkIdType ids[3] = {f[0], f[1], f[2]};
-    triangles->InsertNextCell(3, ids);
-  }
-  out->SetPoints(points);
-  out->SetPolys(triangles);
+  points->Modified();
   if (normals && normals->size() == mesh.vertices.size()) {
     vtkNew<vtkFloatArray> n;
     n->SetNumberOfComponents(3);
@@ -93,6 +138,13 @@ void fillPolyData(vtkPolyData* out, const TriangleMesh& mesh, const std::vector<
     out->GetPointData()->SetNormals(nullptr);
   }
   out->Modified();
+}
+
+vtkSmartPointer<vtkMatrix4x4> vtkMatrixOf(const Eigen::Isometry3d& pose) {
+  auto matrix = vtkSmartPointer<vtkMatrix4x4>::New();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) matrix->SetElement(r, c, pose.matrix()(r, c));
+  return matrix;
 }
 
 const double kFingerColours[5][3] = {{0.95, 0.30, 0.30}, {0.95, 0.75, 0.20}, {0.35, 0.85, 0.35},
@@ -208,7 +260,7 @@ void PointCloudView::Impl::rebuildPhysics() {
 PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  impl_->widget = new QVTKOpenGLNativeWidget(this);
+  impl_->widget = new QVTKOpenGLStereoWidget(this);
   impl_->widget->setRenderWindow(impl_->window);
   layout->addWidget(impl_->widget);
 
@@ -269,7 +321,12 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
     label->GetTextProperty()->SetBackgroundOpacity(0.6);
     impl_->renderer->AddActor(label);
   }
-  impl_->widget->installEventFilter(this);
+  impl_->widget->embeddedOpenGLWindow()->installEventFilter(this);  // mouse events go to the native window
+  impl_->still_timer = new QTimer(this);
+  impl_->still_timer->setSingleShot(true);
+  impl_->still_timer->setInterval(kScrubGap);
+  connect(impl_->still_timer, &QTimer::timeout, this, [this] { showFullDetail(); });
+  impl_->still_multisamples = impl_->window->GetMultiSamples();
   clearOverlays();
 
   impl_->caption->SetInput("3D: depth point cloud");
@@ -280,52 +337,102 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
 
 PointCloudView::~PointCloudView() = default;
 
-void PointCloudView::setPointBudget(int max_points) { impl_->point_budget = std::max(0, max_points); }
+void PointCloudView::setPointBudget(int max_points, int while_scrubbing) {
+  impl_->point_budget = std::max(0, max_points);
+  impl_->interactive_point_budget = std::max(0, while_scrubbing);
+}
+
+bool PointCloudView::showsReducedDetail() const { return impl_->reduced; }
+
+void PointCloudView::showFullDetail() {
+  Impl& d = *impl_;
+  d.still_timer->stop();
+  if (!d.reduced) return;
+  d.reduced = false;
+  d.fillCloud(d.point_budget);
+  d.window->SetMultiSamples(d.still_multisamples);
+  d.widget->update();
+}
 
 void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m,
                               const std::vector<PointLabel>* segmentation) {
-  if (segmentation && segmentation->size() != cloud.size()) segmentation = nullptr;
-  // Above the budget every stride-th point is shown (display only; the core keeps them all).
-  const size_t budget = impl_->point_budget > 0 ? static_cast<size_t>(impl_->point_budget) : cloud.size();
-  const size_t stride = std::max<size_t>(1, (cloud.size() + budget - 1) / std::max<size_t>(1, budget));
-  const size_t shown = (cloud.size() + stride - 1) / stride;
+  Impl& d = *impl_;
+  d.cloud_source = cloud;
+  if (segmentation && segmentation->size() == cloud.size()) d.labels_source = *segmentation;
+  else d.labels_source.clear();
+  d.near_m = near_m;
+  d.far_m = far_m;
+  const auto now = std::chrono::steady_clock::now();
+  const bool scrubbing = now - d.last_cloud_time < kScrubGap;
+  d.last_cloud_time = now;
+  if (scrubbing && d.interactive_point_budget > 0) {
+    if (!d.reduced) d.window->SetMultiSamples(0);
+    d.reduced = true;
+    d.fillCloud(d.interactive_point_budget);
+    d.still_timer->start();  // the full detail when the frames stop
+  } else {
+    d.still_timer->stop();
+    if (d.reduced) d.window->SetMultiSamples(d.still_multisamples);
+    d.reduced = false;
+    d.fillCloud(d.point_budget);
+  }
+  if (!d.camera_placed && cloud.size() > 0) resetCamera();
+  d.widget->update();
+}
+
+void PointCloudView::Impl::fillCloud(int budget_points) {
+  const DepthPointCloud& source = cloud_source;
+  const bool labelled = labels_source.size() == source.size() && !source.points.empty();
+  // Above the budget the cloud is thinned evenly over the pixel grid (display only; the core keeps
+  // every point): up to half of it on a checkerboard, below that every k-th pixel of every k-th row.
+  const size_t budget = budget_points > 0 ? static_cast<size_t>(budget_points) : source.size();
+  const double thinning = double(source.size()) / std::max<size_t>(1, budget);
+  const int grid = thinning <= 2.0 ? 1 : static_cast<int>(std::ceil(std::sqrt(thinning)));
+  const bool checkerboard = thinning > 1.0 && grid == 1;
+  std::vector<size_t> shown_points;
+  shown_points.reserve(std::min(source.size(), budget + budget / 2));
+  for (size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector2i& px = source.pixels[i];
+    if (checkerboard ? (px.x() + px.y()) % 2 == 0 : px.x() % grid == 0 && px.y() % grid == 0) shown_points.push_back(i);
+  }
   vtkNew<vtkPoints> points;
-  points->SetNumberOfPoints(static_cast<vtkIdType>(shown));
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(shown_points.size()));
   vtkNew<vtkUnsignedCharArray> colours;
   colours->SetNumberOfComponents(3);
   colours->SetName("colour");
-  colours->SetNumberOfTuples(static_cast<vtkIdType>(shown));
-  vtkNew<vtkCellArray> vertices;
+  colours->SetNumberOfTuples(static_cast<vtkIdType>(shown_points.size()));
   const double span = std::max(1e-6, far_m - near_m);
-  for (size_t k = 0; k < shown; ++k) {
-    const size_t i = k * stride;
-    const Eigen::Vector3f& p = cloud.points[i];
+  for (size_t k = 0; k < shown_points.size(); ++k) {
+    const size_t i = shown_points[k];
+    const Eigen::Vector3f& p = source.points[i];
     points->SetPoint(static_cast<vtkIdType>(k), p.x(), p.y(), p.z());
     // Shade by depth (near bright) and by normal facing for a sense of shape.
     const double nearness = std::clamp((far_m - p.z()) / span, 0.0, 1.0);
-    const Eigen::Vector3f& n = cloud.normals[i];
+    const Eigen::Vector3f& n = source.normals[i];
     const double facing = n.squaredNorm() > 0 ? std::abs(n.z()) : 0.6;
     const double light = 0.35 + 0.65 * facing;
-    const PointLabel label = segmentation ? (*segmentation)[i] : PointLabel::kBackground;
+    const PointLabel label = labelled ? labels_source[i] : PointLabel::kBackground;
     if (label == PointLabel::kHand)
       colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * 0.95, 255 * light * 0.62, 255 * light * 0.45);
     else if (label == PointLabel::kObject)
       colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * 0.25, 255 * light * 0.55, 255 * light * 0.98);
     else {
-      const double dim = segmentation ? 0.55 : 1.0;
+      const double dim = labelled ? 0.55 : 1.0;
       colours->SetTuple3(static_cast<vtkIdType>(k), 255 * dim * light * (0.3 + 0.7 * nearness),
                          255 * dim * light * (0.45 + 0.3 * nearness), 255 * dim * light * (1.0 - 0.6 * nearness));
     }
   }
-  vertices->AllocateExact(1, static_cast<vtkIdType>(shown));
-  vertices->InsertNextCell(static_cast<vtkIdType>(shown));
-  for (size_t k = 0; k < shown; ++k) vertices->InsertCellPoint(static_cast<vtkIdType>(k));
-  impl_->cloud->SetPoints(points);
-  impl_->cloud->SetVerts(vertices);
-  impl_->cloud->GetPointData()->SetScalars(colours);
-  impl_->cloud->Modified();
-  if (!impl_->camera_placed && cloud.size() > 0) resetCamera();
-  impl_->widget->update();
+  vtkNew<vtkCellArray> vertices;
+  vertices->AllocateExact(1, static_cast<vtkIdType>(shown_points.size()));
+  vertices->InsertNextCell(static_cast<vtkIdType>(shown_points.size()));
+  for (size_t k = 0; k < shown_points.size(); ++k) vertices->InsertCellPoint(static_cast<vtkIdType>(k));
+  cloud->SetPoints(points);
+  cloud->SetVerts(vertices);
+  cloud->GetPointData()->SetScalars(colours);
+  cloud->Modified();
+  // Thinned clouds draw bigger points, so that the surfaces stay closed.
+  actor->GetProperty()->SetPointSize(grid >= 3 ? 3.0 : 2.0);
 }
 
 void PointCloudView::setHandSurface(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals) {
@@ -334,7 +441,17 @@ void PointCloudView::setHandSurface(const TriangleMesh& mesh, const std::vector<
 }
 
 void PointCloudView::setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose) {
-  fillPolyData(impl_->object, mesh, nullptr, pose);
+  // The mesh is filled in the object's own frame when it is another mesh; the pose moves the actor.
+  const std::array<double, 8> fingerprint =
+      mesh.empty() ? std::array<double, 8>{}
+                   : std::array<double, 8>{double(mesh.vertices.size()), double(mesh.faces.size()), mesh.vertices.front().x(),
+                                           mesh.vertices.front().y(), mesh.vertices.front().z(), mesh.vertices.back().x(),
+                                           mesh.vertices.back().y(), mesh.vertices.back().z()};
+  if (fingerprint != impl_->object_fingerprint) {
+    fillPolyData(impl_->object, mesh, nullptr, Eigen::Isometry3d::Identity());
+    impl_->object_fingerprint = fingerprint;
+  }
+  impl_->object_actor->SetUserMatrix(vtkMatrixOf(pose));
   impl_->object_actor->SetVisibility(!mesh.empty());
 }
 
@@ -405,9 +522,10 @@ int PointCloudView::pickContact(const QPoint& at) const {
 }
 
 bool PointCloudView::eventFilter(QObject* watched, QEvent* event) {
-  if (watched == impl_->widget && event->type() == QEvent::MouseButtonPress)
+  const QObject* view_window = impl_->widget->embeddedOpenGLWindow();
+  if (watched == view_window && event->type() == QEvent::MouseButtonPress)
     impl_->press_position = static_cast<QMouseEvent*>(event)->pos();
-  if (watched == impl_->widget && event->type() == QEvent::MouseButtonRelease) {
+  if (watched == view_window && event->type() == QEvent::MouseButtonRelease) {
     const auto* mouse = static_cast<QMouseEvent*>(event);
     // A click (not an orbit drag) picks a contact.
     if (mouse->button() == Qt::LeftButton && (mouse->pos() - impl_->press_position).manhattanLength() < 4) {
@@ -486,8 +604,24 @@ void PointCloudView::setCameraState(const std::vector<double>& s) {
 }
 
 QImage PointCloudView::renderToImage() {
-  impl_->window->Render();
-  return impl_->widget->grabFramebuffer();
+  showFullDetail();
+  // Read from VTK's own framebuffer right after its render (the window's buffer after a swap holds
+  // nothing reliable).
+  vtkNew<vtkWindowToImageFilter> reader;
+  reader->SetInput(impl_->window);
+  reader->SetInputBufferTypeToRGB();
+  reader->ReadFrontBufferOff();
+  reader->ShouldRerenderOn();
+  reader->Update();
+  vtkImageData* pixels = reader->GetOutput();
+  int dims[3] = {0, 0, 0};
+  pixels->GetDimensions(dims);
+  if (dims[0] <= 0 || dims[1] <= 0 || pixels->GetNumberOfScalarComponents() != 3) return {};
+  QImage image(dims[0], dims[1], QImage::Format_RGB888);
+  const auto* data = static_cast<const unsigned char*>(pixels->GetScalarPointer());
+  for (int y = 0; y < dims[1]; ++y)  // VTK's rows go up
+    std::memcpy(image.scanLine(dims[1] - 1 - y), data + static_cast<size_t>(y) * dims[0] * 3, static_cast<size_t>(dims[0]) * 3);
+  return image;
 }
 
 void PointCloudView::resetCameraOnNextCloud() { impl_->camera_placed = false; }

@@ -57,8 +57,14 @@ class PointCloudView : public QWidget {
   // shaded by depth, dimmed.
   void setCloud(const DepthPointCloud& cloud, double near_m, double far_m,
                 const std::vector<PointLabel>* segmentation = nullptr);
-  // At most this many points are drawn (every n-th above it; default 40000); 0: all.
-  void setPointBudget(int max_points);
+  // At most this many points are drawn (the points of every n-th pixel row and column above it;
+  // default 40000), and while scrubbing or playing (clouds less than 250 ms apart) at most
+  // `while_scrubbing` (default 10000; 0: no reduction) until the frames stop; 0: all.
+  void setPointBudget(int max_points, int while_scrubbing = 10000);
+  // True while the view is drawn with the scrubbing budget and without anti-aliasing (the full detail
+  // follows 250 ms after the last frame); showFullDetail() draws it now (screenshots and exports do).
+  bool showsReducedDetail() const;
+  void showFullDetail();
   // Overlays (world = depth-camera frame). An empty mesh hides the layer.
   void setHandSurface(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals);
   void setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose);

@@ -13,6 +13,10 @@
 
 namespace hoi {
 
+namespace {
+constexpr int kPrefetchedFrames = 8;  // prepared ahead of the current frame (the cache keeps 16)
+}  // namespace
+
 Session::Session(QObject* parent) : QObject(parent), labels_(std::make_unique<LabelEditor>(FingertipLabels{})) {}
 Session::~Session() {
   if (apply_thread_) {
@@ -29,11 +33,10 @@ bool Session::nextStreamFrame() {
       if (recorder_) stopRecording();
       return false;
     }
-    preprocessor_.process(frame->depth, source_->info().depth_scale_m, source_->info().cameras.depth);
     if (recorder_) recorder_->write(*frame);
-    current_frame_ = std::move(*frame);
-    current_index_ = streamed_frames_++;
-    current_frame_.index = current_index_;
+    frame->index = streamed_frames_++;
+    current_ = std::make_shared<const PreparedFrame>(prepareFrame(std::move(*frame), source_->info(), preprocessor_));
+    current_index_ = current_->index;
   } catch (const InputError& e) {
     const int kept = recorder_ ? stopRecording() : -1;
     QString message = QString::fromStdString(e.what());
@@ -47,7 +50,7 @@ bool Session::nextStreamFrame() {
     if (dt > 0) stream_fps_ = stream_fps_ > 0 ? 0.9 * stream_fps_ + 0.1 / dt : 1.0 / dt;
   }
   last_stream_frame_ = now;
-  if (live_) trackStreamFrame(current_frame_);
+  if (live_) trackStreamFrame(current_->frame);
   emit currentFrameChanged(current_index_);
   return true;
 }
@@ -61,7 +64,7 @@ void Session::setTrackerStart(const HandPose& theta, const Eigen::Isometry3d& ob
 void Session::placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel) {
   if (!hasSequence()) throw InputError("tracker placement", "nothing is open", "open a device, an .oni file or a sequence");
   const SequenceInfo& sequence = info();
-  const cv::Mat depth_m = depthToMetres(current_frame_.depth, sequence.depth_scale_m, preprocessor_.options());
+  const cv::Mat depth_m = depthToMetres(currentFrame().depth, sequence.depth_scale_m, preprocessor_.options());
   // The median depth of the valid pixels in a 7x7 window about the click.
   auto pointAt = [&](const Eigen::Vector2d& pixel, const char* what) {
     std::vector<float> values;
@@ -192,7 +195,7 @@ void Session::resolveCurrentFrame() {
   const LoadedResults& run = loaded_[static_cast<size_t>(inspected_mode_)];
   if (!fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_)) return;
   try {
-    const cv::Mat depth_m = depthToMetres(current_frame_.depth, info().depth_scale_m, options_.preprocess);
+    const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, options_.preprocess);
     FrameResult solved = resolveFrame(run, current_index_, *hand_model_, *physicsObject(), options_, info().fps,
                                       info().cameras, depth_m);
     // The ghost is what was shown before: the previous re-solve of this frame, else the run's frame.
@@ -302,8 +305,16 @@ void Session::openSequence(const QString& spec) {
   if (recorder_) stopRecording();
   streamed_frames_ = 0;
   stream_fps_ = 0.0;
+  prefetcher_.reset();
   source_ = std::move(source);
   spec_ = spec;
+  if (const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get())) {
+    try {  // the worker's own reader; without one every frame is prepared here
+      prefetcher_ = std::make_unique<FramePrefetcher>(std::make_unique<SequenceFolderSource>(folder->folder()),
+                                                      preprocessor_.options());
+    } catch (const InputError&) {
+    }
+  }
   loadGroundTruth();
   results_.clear();
   loaded_.clear();
@@ -312,7 +323,7 @@ void Session::openSequence(const QString& spec) {
   result_frame_of_index_.clear();
   loadDefaultLabels();
   current_index_ = -1;
-  current_frame_ = Frame();
+  current_.reset();
   emit sequenceOpened();
   setCurrentFrame(0);
 }
@@ -497,15 +508,29 @@ bool Session::setCurrentFrame(int index) {
   const int count = frameCount();
   if (count > 0) index = std::clamp(index, 0, count - 1);
   if (index == current_index_) return true;
-  try {
-    Frame frame = source_->isSeekable() ? source_->read(index) : source_->next().value_or(Frame());
-    preprocessor_.process(frame.depth, source_->info().depth_scale_m, source_->info().cameras.depth);
-    current_frame_ = std::move(frame);
-    current_index_ = index;
-  } catch (const InputError& e) {
-    emit errorOccurred(QString::fromStdString(e.what()));
+  std::shared_ptr<const PreparedFrame> prepared = prefetcher_ ? prefetcher_->take(index) : nullptr;
+  if (!prepared) {
+    if (source_->isSeekable()) {
+      prepared = std::make_shared<const PreparedFrame>(prepareFrame(*source_, index, preprocessor_));
+    } else {
+      try {
+        prepared = std::make_shared<const PreparedFrame>(
+            prepareFrame(source_->next().value_or(Frame()), source_->info(), preprocessor_));
+      } catch (const InputError& e) {
+        emit errorOccurred(QString::fromStdString(e.what()));
+        return false;
+      }
+    }
+  }
+  if (!prepared->error.empty()) {
+    emit errorOccurred(QString::fromStdString(prepared->error));
     return false;
   }
+  // The next frames in the direction of the step (a jump reads on forwards) while this one is shown.
+  const int step = index < current_index_ && current_index_ - index <= 10 ? -1 : 1;
+  current_ = std::move(prepared);
+  current_index_ = index;
+  if (prefetcher_) prefetcher_->prefetch(index + step, step, kPrefetchedFrames);
   emit currentFrameChanged(current_index_);
   return true;
 }

@@ -25,6 +25,7 @@
 #include "object/triangle_mesh.h"
 #include "synth/ground_truth.h"
 #include "tracking/depth_preprocessing.h"
+#include "widgets/frame_prefetcher.h"
 
 namespace hoi {
 
@@ -46,9 +47,14 @@ class Session : public QObject {
   // cannot be read; the previous frame stays current.
   bool setCurrentFrame(int index);
   int currentFrameIndex() const { return current_index_; }
-  const Frame& currentFrame() const { return current_frame_; }
+  const Frame& currentFrame() const { return current_ ? current_->frame : no_frame_.frame; }
   // Back-projected, filtered depth of the current frame (computed by core preprocessing).
-  const DepthPointCloud& currentCloud() const { return preprocessor_.cloud(); }
+  const DepthPointCloud& currentCloud() const { return current_ ? current_->cloud : no_frame_.cloud; }
+  // The current frame's images as the 2D views draw them (colour-mapped depth; colour, null without).
+  const QImage& currentDepthImage() const { return current_ ? current_->depth_image : no_frame_.depth_image; }
+  const QImage& currentColorImage() const { return current_ ? current_->color_image : no_frame_.color_image; }
+  // Frames of a sequence folder are prepared ahead on a worker thread (null for streams).
+  const FramePrefetcher* prefetcher() const { return prefetcher_.get(); }
   const DepthPreprocessOptions& preprocessOptions() const { return preprocessor_.options(); }
 
   // Ground truth of a generated sequence (ground_truth.json, hand.json, object.ply beside the
@@ -184,8 +190,10 @@ class Session : public QObject {
   std::unique_ptr<FrameSource> source_;
   QString spec_;
   int current_index_ = -1;
-  Frame current_frame_;
-  DepthPreprocessor preprocessor_;  // holds the current frame's cloud
+  std::shared_ptr<const PreparedFrame> current_;
+  const PreparedFrame no_frame_;
+  DepthPreprocessor preprocessor_;  // frames prepared on this thread (streams, prefetch misses)
+  std::unique_ptr<FramePrefetcher> prefetcher_;
   std::optional<GroundTruth> ground_truth_;
   std::optional<HandModel> hand_model_;
   TriangleMesh object_mesh_;

@@ -105,11 +105,18 @@ int main(int argc, char** argv) {
   }
   if (profile_frames > 0) {
     QTimer::singleShot(200, &app, [&] {
-      std::vector<double> times = window.profileScrub(profile_frames);
+      hoi::ScrubProfile profile = window.profileScrub(profile_frames);
+      const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      std::vector<double>& times = profile.total_ms;
       std::sort(times.begin(), times.end());
       std::printf("scrubbed %d frames of %s with every overlay: min %.2f ms, p90 %.2f ms, max %.2f ms\n",
                   profile_frames, positional.first().toLocal8Bit().constData(), times.front(),
                   times[times.size() * 9 / 10], times.back());
+      std::printf("median per step: frame and overlays %.2f ms, 3D render %.2f ms, 2D views and events %.2f ms\n",
+                  median(profile.frame_ms), median(profile.view3d_ms), median(profile.views2d_ms));
       std::printf("median redraw ms: %.2f\n", times[times.size() / 2]);
       std::fflush(stdout);
       app.exit(0);

@@ -9,6 +9,7 @@
 #include <QTextBrowser>
 #include <QToolBar>
 #include <QApplication>
+#include <QPainter>
 #include <QFileDialog>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -427,24 +428,35 @@ void MainWindow::showPhysics(int index) {
   showInspector();
 }
 
-std::vector<double> MainWindow::profileScrub(int frames) {
+ScrubProfile MainWindow::profileScrub(int frames) {
   PhysicsLayers all;
   all.ghost = true;
   cloud_view_->setPhysicsLayers(all);
   QApplication::processEvents();
-  std::vector<double> times;
+  ScrubProfile profile;
   const int count = std::max(1, session_->frameCount());
   const int start = session_->currentFrameIndex();
+  const auto ms = [](auto from, auto to) { return std::chrono::duration<double, std::milli>(to - from).count(); };
   for (int k = 1; k <= frames; ++k) {
+    // One step as the timeline makes it, done to the end: the frame (from the prefetch cache when the
+    // worker has it), the 3D view rendered, the 2D views and the timeline painted, then whatever the step
+    // queued (the plots' cursor) before the next.
     const auto begin = std::chrono::steady_clock::now();
     session_->setCurrentFrame((start + k) % count);
+    const auto shown = std::chrono::steady_clock::now();
     cloud_view_->renderNow();
+    const auto rendered = std::chrono::steady_clock::now();
     depth_view_->repaint();
     color_view_->repaint();
     timeline_->repaint();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count());
+    QApplication::processEvents();
+    const auto end = std::chrono::steady_clock::now();
+    profile.frame_ms.push_back(ms(begin, shown));
+    profile.view3d_ms.push_back(ms(shown, rendered));
+    profile.views2d_ms.push_back(ms(rendered, end));
+    profile.total_ms.push_back(ms(begin, end));
   }
-  return times;
+  return profile;
 }
 
 QString MainWindow::inspectorText() const { return inspector_->toPlainText(); }
@@ -597,11 +609,9 @@ void MainWindow::showSequence() {
 
 void MainWindow::showFrame(int index) {
   const Frame& frame = session_->currentFrame();
-  const SequenceInfo& info = session_->info();
   const auto& options = session_->preprocessOptions();
-  depth_view_->setImage(qimageFromDepth(frame.depth, info.depth_scale_m, options.min_depth_m,
-                                        options.max_depth_m));
-  color_view_->setImage(qimageFromBgr(frame.color));
+  depth_view_->setImage(session_->currentDepthImage());
+  color_view_->setImage(session_->currentColorImage());
   // Colour the cloud by the models at the shown pose: the inspected results, else the ground truth.
   std::vector<PointLabel> segmentation;
   if (segment_cloud_) {
@@ -831,8 +841,14 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 bool MainWindow::saveScreenshot(const QString& path) {
   QApplication::processEvents();
-  cloud_view_->renderNow();
-  const QImage image = grab().toImage();
+  // The 3D view is a native OpenGL window that grab() does not see: its own image goes where it is.
+  // (Rendered before grab(), which leaves the view's OpenGL state unfit for a render of its own.)
+  const QImage view3d = cloud_view_->isVisible() ? cloud_view_->renderToImage() : QImage();  // full detail
+  QImage image = grab().toImage();
+  if (!view3d.isNull()) {
+    QPainter painter(&image);
+    painter.drawImage(QRect(cloud_view_->mapTo(this, QPoint(0, 0)), cloud_view_->size()), view3d);
+  }
   if (image.isNull() || !image.save(path)) {
     reportError(tr("Screenshot"), tr("%1: cannot be written").arg(path));
     return false;

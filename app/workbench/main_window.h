@@ -21,6 +21,12 @@ class EvaluationPanel;
 class TuningPanel;
 class PlotsPanel;
 
+// Per scrub step, in ms: the whole step and its parts (the frame made current with its overlays'
+// geometry, the 3D render, the 2D views with the events the step queued).
+struct ScrubProfile {
+  std::vector<double> total_ms, frame_ms, view3d_ms, views2d_ms;
+};
+
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
@@ -55,8 +61,8 @@ class MainWindow : public QMainWindow {
   // Shows a dock: "evaluation", "tuning", "plots" or "inspector"; false (and a message) otherwise.
   bool showPanel(const QString& name);
   // Steps through `frames` frames (wrapping) with every overlay on, rendering every view each step,
-  // and returns the redraw time of each step in ms (frame read and preprocessing included).
-  std::vector<double> profileScrub(int frames);
+  // and returns the time of each step in ms (the frame's reading and preprocessing included).
+  ScrubProfile profileScrub(int frames);
   // Zooms the colour view on the fingertip markers of the current frame (after layout).
   void focusColourViewOnHand();
   // Points the 3D camera at the fingertips of the current frame (results, else ground truth).

@@ -9,6 +9,7 @@
 #include <QComboBox>
 #include <QTableWidget>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "eval/fingertip_labels.h"
 #include "eval/metrics.h"
@@ -25,6 +26,7 @@
 #include <QDoubleSpinBox>
 #include "synth/scenario_writer.h"
 #include "widgets/evaluation_panel.h"
+#include "widgets/frame_prefetcher.h"
 #include "widgets/image_view.h"
 #include "widgets/labeling_controller.h"
 #include "widgets/session.h"
@@ -671,6 +673,85 @@ class WorkbenchTest : public QObject {
     window.startCapture(recorded);
     QVERIFY(!window.isCapturing());
     QVERIFY(window.lastError().contains("recorded"));
+  }
+
+  // The prefetch worker hands out what reading the frame here gives (the same depth, cloud and
+  // images), keeps frames it prepared, and a frame it cannot read comes back once with the error
+  // naming the file, which the session reports while the previous frame stays current.
+  void prefetchedFramesEqualFramesReadHere() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 6);
+    FramePrefetcher prefetcher(std::make_unique<SequenceFolderSource>(seq.toStdString()), DepthPreprocessOptions{}, 4);
+    prefetcher.prefetch(1, 1, 3);
+    QTRY_COMPARE_WITH_TIMEOUT(prefetcher.cachedCount(), size_t(3), 10000);
+    const auto prepared = prefetcher.take(2);
+    QVERIFY(prepared);
+    QVERIFY(prepared->error.empty());
+    QCOMPARE(prepared->index, 2);
+    SequenceFolderSource here(seq.toStdString());
+    DepthPreprocessor preprocessor;
+    const PreparedFrame direct = prepareFrame(here, 2, preprocessor);
+    QCOMPARE(cv::norm(prepared->frame.depth, direct.frame.depth, cv::NORM_INF), 0.0);
+    QCOMPARE(prepared->cloud.size(), direct.cloud.size());
+    QVERIFY(prepared->cloud.points[direct.cloud.size() / 2] == direct.cloud.points[direct.cloud.size() / 2]);
+    QVERIFY(prepared->depth_image == direct.depth_image);
+    QVERIFY(prepared->color_image == direct.color_image);
+    QCOMPARE(prepared->color_image.format(), QImage::Format_RGB32);
+    QVERIFY(!prefetcher.take(5));  // never asked for
+    // The cache keeps the most recently used `capacity` frames.
+    prefetcher.prefetch(3, 1, 3);
+    QTRY_VERIFY_WITH_TIMEOUT(prefetcher.take(5) != nullptr, 10000);
+    QVERIFY(prefetcher.cachedCount() <= 4);
+
+    QFile corrupt(seq + "/color/000004.png");
+    QVERIFY(corrupt.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    corrupt.write("not a png");
+    corrupt.close();
+    Session session;
+    session.openSequence(seq);
+    QVERIFY(session.prefetcher());
+    QVERIFY(session.setCurrentFrame(3));  // asks for 4, 5, ... in the background
+    QTRY_VERIFY_WITH_TIMEOUT(session.prefetcher()->cachedCount() >= 2, 10000);
+    QSignalSpy errors(&session, &Session::errorOccurred);
+    QVERIFY(!session.setCurrentFrame(4));
+    QCOMPARE(errors.count(), 1);
+    QVERIFY2(errors.front().front().toString().contains("000004.png"), qPrintable(errors.front().front().toString()));
+    QCOMPARE(session.currentFrameIndex(), 3);
+    QVERIFY(session.setCurrentFrame(5));
+    QVERIFY(!session.setCurrentFrame(4));  // not kept: read again, failing again
+    QCOMPARE(errors.count(), 2);
+  }
+
+  // While frames follow each other the 3D view draws a thinned cloud without anti-aliasing and the
+  // full detail once they stop; screenshots always get the full detail.
+  void scrubbingDrawsLessUntilTheFramesStop() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 6);
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1280, 640);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(seq));
+    PointCloudView* view = window.cloudView();
+    QTest::qWait(400);
+    QVERIFY(!view->showsReducedDetail());
+    const int still = view->displayedPointCount();
+    QVERIFY(session.setCurrentFrame(1));
+    QVERIFY(session.setCurrentFrame(2));
+    QVERIFY(view->showsReducedDetail());
+    const int scrubbing = view->displayedPointCount();
+    QVERIFY2(scrubbing <= 10000 && scrubbing * 3 < still, qPrintable(QString("%1 vs %2").arg(scrubbing).arg(still)));
+    QTRY_VERIFY_WITH_TIMEOUT(!view->showsReducedDetail(), 2000);
+    QVERIFY(view->displayedPointCount() > 3 * scrubbing);
+    QVERIFY(session.setCurrentFrame(3));  // the first step after a pause is drawn in full
+    QVERIFY(!view->showsReducedDetail());
+    QVERIFY(session.setCurrentFrame(4));
+    QVERIFY(view->showsReducedDetail());
+    const QImage shot = view->renderToImage();
+    QVERIFY(!view->showsReducedDetail());
+    QVERIFY(view->displayedPointCount() > 3 * scrubbing);
+    QVERIFY(shot.width() > 100);
   }
 
   void layoutAndCameraPersistAndViewsCanBeSaved() {
