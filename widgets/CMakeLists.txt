@@ -4,7 +4,7 @@ find_package(Qt5 REQUIRED COMPONENTS Widgets PrintSupport)
 find_package(QCustomPlot REQUIRED)
 find_package(VTK REQUIRED COMPONENTS
   GUISupportQt RenderingOpenGL2 RenderingCore RenderingAnnotation InteractionStyle
-  CommonCore CommonDataModel FiltersSources)
+  CommonCore CommonDataModel FiltersCore FiltersSources)
 
 set(CMAKE_AUTOMOC ON)
 add_library(hoi_widgets

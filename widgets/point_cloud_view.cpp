@@ -22,7 +22,15 @@
 #include <vtkSphereSource.h>
 #include <vtkMatrix4x4.h>
 #include <vtkSmartPointer.h>
+#include <vtkCameraPass.h>
 #include <vtkImageData.h>
+#include <vtkLightsPass.h>
+#include <vtkOpaquePass.h>
+#include <vtkOverlayPass.h>
+#include <vtkRenderPassCollection.h>
+#include <vtkSequencePass.h>
+#include <vtkTranslucentPass.h>
+#include <vtkQuadricClustering.h>
 #include <vtkTransform.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkUnsignedCharArray.h>
@@ -41,6 +49,7 @@ namespace hoi {
 
 namespace {
 constexpr std::chrono::milliseconds kScrubGap{250};
+constexpr size_t kMaxDrawnObjectTriangles = 20000;
 }  // namespace
 
 struct PointCloudView::Impl {
@@ -74,16 +83,18 @@ struct PointCloudView::Impl {
   // Level of detail: a still frame shows up to point_budget points, multisampled (anti-aliased);
   // while frames follow each other within kScrubGap (scrubbing, playing) the cloud is drawn with
   // interactive_point_budget and without multisampling, and in full detail once the frames stop.
-  // In software OpenGL (llvmpipe) 4x multisampling more than doubles the draw time of the view, and
-  // 8000 points cost about 2 ms.
+  // In software OpenGL (llvmpipe) 4x multisampling more than doubles the draw time of the view,
+  // order-independent translucency costs about 3 ms and 8000 points about 2 ms.
   int point_budget = 40000;
   int interactive_point_budget = 10000;
   bool reduced = false;
   int still_multisamples = 0;
   QTimer* still_timer = nullptr;
+  vtkNew<vtkCameraPass> scrub_pass;  // lights, opaque, translucent (plain blending), overlay
+  void setReduced(bool on);
   std::chrono::steady_clock::time_point last_cloud_time{};
   DepthPointCloud cloud_source;  // the last cloud and its labels, for the redraw at full detail
-  std::vector<PointLabel> labels_source;
+  PointLabeller labeller;
   double near_m = 0.0, far_m = 1.0;
   QPoint press_position;
   void rebuildPhysics();
@@ -327,6 +338,19 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
   impl_->still_timer->setInterval(kScrubGap);
   connect(impl_->still_timer, &QTimer::timeout, this, [this] { showFullDetail(); });
   impl_->still_multisamples = impl_->window->GetMultiSamples();
+  {
+    vtkNew<vtkLightsPass> lights;
+    vtkNew<vtkOpaquePass> opaque;
+    vtkNew<vtkTranslucentPass> translucent;
+    vtkNew<vtkOverlayPass> overlay;
+    vtkNew<vtkRenderPassCollection> passes;
+    for (vtkRenderPass* pass : {static_cast<vtkRenderPass*>(lights), static_cast<vtkRenderPass*>(opaque),
+                                static_cast<vtkRenderPass*>(translucent), static_cast<vtkRenderPass*>(overlay)})
+      passes->AddItem(pass);
+    vtkNew<vtkSequencePass> sequence;
+    sequence->SetPasses(passes);
+    impl_->scrub_pass->SetDelegatePass(sequence);
+  }
   clearOverlays();
 
   impl_->caption->SetInput("3D: depth point cloud");
@@ -348,32 +372,36 @@ void PointCloudView::showFullDetail() {
   Impl& d = *impl_;
   d.still_timer->stop();
   if (!d.reduced) return;
-  d.reduced = false;
+  d.setReduced(false);
   d.fillCloud(d.point_budget);
-  d.window->SetMultiSamples(d.still_multisamples);
   d.widget->update();
 }
 
-void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m,
-                              const std::vector<PointLabel>* segmentation) {
+void PointCloudView::Impl::setReduced(bool on) {
+  if (on == reduced) return;
+  reduced = on;
+  window->SetMultiSamples(on ? 0 : still_multisamples);
+  // Translucent layers (hand, object) blended in drawing order while scrubbing; VTK's order-independent
+  // translucency (float buffers and a compositing pass) for still frames.
+  renderer->SetPass(on ? scrub_pass.Get() : nullptr);
+}
+
+void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m, PointLabeller labeller) {
   Impl& d = *impl_;
   d.cloud_source = cloud;
-  if (segmentation && segmentation->size() == cloud.size()) d.labels_source = *segmentation;
-  else d.labels_source.clear();
+  d.labeller = std::move(labeller);
   d.near_m = near_m;
   d.far_m = far_m;
   const auto now = std::chrono::steady_clock::now();
   const bool scrubbing = now - d.last_cloud_time < kScrubGap;
   d.last_cloud_time = now;
   if (scrubbing && d.interactive_point_budget > 0) {
-    if (!d.reduced) d.window->SetMultiSamples(0);
-    d.reduced = true;
+    d.setReduced(true);
     d.fillCloud(d.interactive_point_budget);
     d.still_timer->start();  // the full detail when the frames stop
   } else {
     d.still_timer->stop();
-    if (d.reduced) d.window->SetMultiSamples(d.still_multisamples);
-    d.reduced = false;
+    d.setReduced(false);
     d.fillCloud(d.point_budget);
   }
   if (!d.camera_placed && cloud.size() > 0) resetCamera();
@@ -382,7 +410,6 @@ void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, doubl
 
 void PointCloudView::Impl::fillCloud(int budget_points) {
   const DepthPointCloud& source = cloud_source;
-  const bool labelled = labels_source.size() == source.size() && !source.points.empty();
   // Above the budget the cloud is thinned evenly over the pixel grid (display only; the core keeps
   // every point): up to half of it on a checkerboard, below that every k-th pixel of every k-th row.
   const size_t budget = budget_points > 0 ? static_cast<size_t>(budget_points) : source.size();
@@ -395,6 +422,14 @@ void PointCloudView::Impl::fillCloud(int budget_points) {
     const Eigen::Vector2i& px = source.pixels[i];
     if (checkerboard ? (px.x() + px.y()) % 2 == 0 : px.x() % grid == 0 && px.y() % grid == 0) shown_points.push_back(i);
   }
+  std::vector<PointLabel> point_labels;
+  if (labeller) {
+    DepthPointCloud shown;
+    shown.points.reserve(shown_points.size());
+    for (size_t i : shown_points) shown.points.push_back(source.points[i]);
+    point_labels = labeller(shown);
+  }
+  const bool labelled = !point_labels.empty() && point_labels.size() == shown_points.size();
   vtkNew<vtkPoints> points;
   points->SetDataTypeToFloat();
   points->SetNumberOfPoints(static_cast<vtkIdType>(shown_points.size()));
@@ -412,7 +447,7 @@ void PointCloudView::Impl::fillCloud(int budget_points) {
     const Eigen::Vector3f& n = source.normals[i];
     const double facing = n.squaredNorm() > 0 ? std::abs(n.z()) : 0.6;
     const double light = 0.35 + 0.65 * facing;
-    const PointLabel label = labelled ? labels_source[i] : PointLabel::kBackground;
+    const PointLabel label = labelled ? point_labels[k] : PointLabel::kBackground;
     if (label == PointLabel::kHand)
       colours->SetTuple3(static_cast<vtkIdType>(k), 255 * light * 0.95, 255 * light * 0.62, 255 * light * 0.45);
     else if (label == PointLabel::kObject)
@@ -450,6 +485,21 @@ void PointCloudView::setObjectSurface(const TriangleMesh& mesh, const Eigen::Iso
   if (fingerprint != impl_->object_fingerprint) {
     fillPolyData(impl_->object, mesh, nullptr, Eigen::Isometry3d::Identity());
     impl_->object_fingerprint = fingerprint;
+    if (mesh.faces.size() > kMaxDrawnObjectTriangles) {
+      // A fused surface (~70 000 triangles of 2 mm) is drawn simplified by vertex clustering on a 3 mm
+      // grid: a tenth of the triangles, the same shape on screen (display only; the physics keeps its model).
+      vtkNew<vtkQuadricClustering> simplify;
+      simplify->SetInputData(impl_->object);
+      simplify->AutoAdjustNumberOfDivisionsOff();
+      double bounds[6];
+      impl_->object->GetBounds(bounds);
+      const double spacing = 0.003;
+      simplify->SetNumberOfDivisions(std::max(2, int(std::ceil((bounds[1] - bounds[0]) / spacing))),
+                                     std::max(2, int(std::ceil((bounds[3] - bounds[2]) / spacing))),
+                                     std::max(2, int(std::ceil((bounds[5] - bounds[4]) / spacing))));
+      simplify->Update();
+      impl_->object->DeepCopy(simplify->GetOutput());
+    }
   }
   impl_->object_actor->SetUserMatrix(vtkMatrixOf(pose));
   impl_->object_actor->SetVisibility(!mesh.empty());
@@ -618,9 +668,9 @@ QImage PointCloudView::renderToImage() {
   pixels->GetDimensions(dims);
   if (dims[0] <= 0 || dims[1] <= 0 || pixels->GetNumberOfScalarComponents() != 3) return {};
   QImage image(dims[0], dims[1], QImage::Format_RGB888);
-  const auto* data = static_cast<const unsigned char*>(pixels->GetScalarPointer());
+  const auto* rgb = static_cast<const unsigned char*>(pixels->GetScalarPointer());
   for (int y = 0; y < dims[1]; ++y)  // VTK's rows go up
-    std::memcpy(image.scanLine(dims[1] - 1 - y), data + static_cast<size_t>(y) * dims[0] * 3, static_cast<size_t>(dims[0]) * 3);
+    std::memcpy(image.scanLine(dims[1] - 1 - y), rgb + static_cast<size_t>(y) * dims[0] * 3, static_cast<size_t>(dims[0]) * 3);
   return image;
 }
 

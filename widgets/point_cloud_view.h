@@ -5,6 +5,7 @@
 #include <memory>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,11 +53,13 @@ class PointCloudView : public QWidget {
   explicit PointCloudView(QWidget* parent = nullptr);
   ~PointCloudView() override;
 
-  // Replaces the displayed cloud; colours by depth between near_m and far_m.
-  // With `segmentation` (one label a point), hand points are skin, object points blue and the rest
-  // shaded by depth, dimmed.
-  void setCloud(const DepthPointCloud& cloud, double near_m, double far_m,
-                const std::vector<PointLabel>* segmentation = nullptr);
+  // Labels of the points the view is about to draw (one a point, in order): hand points are drawn in
+  // skin colour, object points blue and the rest shaded by depth, dimmed. Called for the thinned cloud
+  // it draws, so that only shown points are segmented; it may be called again (for the full detail)
+  // until the next setCloud(), so it must not refer to anything that dies before.
+  using PointLabeller = std::function<std::vector<PointLabel>(const DepthPointCloud& shown)>;
+  // Replaces the displayed cloud; colours by depth between near_m and far_m, or by `labeller`.
+  void setCloud(const DepthPointCloud& cloud, double near_m, double far_m, PointLabeller labeller = {});
   // At most this many points are drawn (the points of every n-th pixel row and column above it;
   // default 40000), and while scrubbing or playing (clouds less than 250 ms apart) at most
   // `while_scrubbing` (default 10000; 0: no reduction) until the frames stop; 0: all.

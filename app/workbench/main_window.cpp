@@ -116,7 +116,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
     showInspector();
   });
   connect(session_, &Session::resultsChanged, this, [this] {
-    showPhysics(session_->currentFrameIndex());
+    if (session_->hasSequence()) showFrame(session_->currentFrameIndex());  // the cloud's labels too
     showTimelineMarkers();
   });
 
@@ -613,20 +613,21 @@ void MainWindow::showFrame(int index) {
   depth_view_->setImage(session_->currentDepthImage());
   color_view_->setImage(session_->currentColorImage());
   // Colour the cloud by the models at the shown pose: the inspected results, else the ground truth.
-  std::vector<PointLabel> segmentation;
+  // The view asks for the labels of the points it draws; the models it refers to live as long as this
+  // frame's display (results and sequences that replace them show the frame again).
+  PointCloudView::PointLabeller labeller;
   if (segment_cloud_) {
     const FrameResult* r = shownResult(index);
     const GroundTruthFrame* gt = session_->groundTruthFrame(index);
     const auto& hand = session_->handModel();
     if (hand && (r || (gt && gt->has_theta))) {
-      const PosedHand posed = hand->pose(r ? r->theta : gt->theta);
       Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
       if (r) W = r->object_pose; else W.matrix() = gt->object_pose;
-      segmentation = segmentByModels(session_->currentCloud(), &*hand, &posed, session_->physicsObject(), W);
+      labeller = [hand = &*hand, posed = hand->pose(r ? r->theta : gt->theta), object = session_->physicsObject(),
+                  W](const DepthPointCloud& shown) { return segmentByModels(shown, hand, &posed, object, W); };
     }
   }
-  cloud_view_->setCloud(session_->currentCloud(), options.min_depth_m, options.max_depth_m,
-                        segmentation.empty() ? nullptr : &segmentation);
+  cloud_view_->setCloud(session_->currentCloud(), options.min_depth_m, options.max_depth_m, std::move(labeller));
   showGroundTruth(index);
   timeline_->setCurrentFrame(index);
   statusBar()->showMessage(tr("frame %1 of %2   %3 points   t = %4 s")
