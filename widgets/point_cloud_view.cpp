@@ -486,14 +486,15 @@ void PointCloudView::setObjectSurface(const TriangleMesh& mesh, const Eigen::Iso
     fillPolyData(impl_->object, mesh, nullptr, Eigen::Isometry3d::Identity());
     impl_->object_fingerprint = fingerprint;
     if (mesh.faces.size() > kMaxDrawnObjectTriangles) {
-      // A fused surface (~70 000 triangles of 2 mm) is drawn simplified by vertex clustering on a 3 mm
-      // grid: a tenth of the triangles, the same shape on screen (display only; the physics keeps its model).
+      // A fused surface (~70 000 triangles of 2 mm) is drawn simplified by vertex clustering on a 5 mm
+      // grid: a box keeps ~4000 triangles and its shape on screen (display only; the physics keeps its
+      // model). Drawn in full it cost 2.4 ms of a 6 ms scrub render in llvmpipe.
       vtkNew<vtkQuadricClustering> simplify;
       simplify->SetInputData(impl_->object);
       simplify->AutoAdjustNumberOfDivisionsOff();
       double bounds[6];
       impl_->object->GetBounds(bounds);
-      const double spacing = 0.003;
+      const double spacing = 0.005;
       simplify->SetNumberOfDivisions(std::max(2, int(std::ceil((bounds[1] - bounds[0]) / spacing))),
                                      std::max(2, int(std::ceil((bounds[3] - bounds[2]) / spacing))),
                                      std::max(2, int(std::ceil((bounds[5] - bounds[4]) / spacing))));

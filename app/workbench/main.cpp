@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
                                     "scrub K frames with every overlay on, print the median redraw time (ms) on the "
                                     "last line and exit",
                                     "K");
+  QCommandLineOption pace_option("profile-pace",
+                                 "with --profile-scrub: start a step every 1/FPS s, as playback does (0: each step "
+                                 "right after the last, the default)",
+                                 "FPS", "0");
   parser.addOption(frame_option);
   parser.addOption(results_option);
   parser.addOption(labels_option);
@@ -52,6 +56,7 @@ int main(int argc, char** argv) {
   parser.addOption(export_option);
   parser.addOption(last_option);
   parser.addOption(profile_option);
+  parser.addOption(pace_option);
   parser.addOption(screenshot_option);
   parser.process(app);
 
@@ -65,6 +70,13 @@ int main(int argc, char** argv) {
                    parser.value(profile_option).toLocal8Bit().constData());
       return 2;
     }
+  }
+  bool pace_ok = false;
+  const double profile_pace_fps = parser.value(pace_option).toDouble(&pace_ok);
+  if (!pace_ok || !(profile_pace_fps >= 0.0) || profile_pace_fps > 1000.0) {
+    std::fprintf(stderr, "error: --profile-pace: must be a rate in frames a second from 0 to 1000, got '%s'\n",
+                 parser.value(pace_option).toLocal8Bit().constData());
+    return 2;
   }
   bool frame_ok = false;
   const int frame = parser.value(frame_option).toInt(&frame_ok);
@@ -105,15 +117,17 @@ int main(int argc, char** argv) {
   }
   if (profile_frames > 0) {
     QTimer::singleShot(200, &app, [&] {
-      hoi::ScrubProfile profile = window.profileScrub(profile_frames);
+      hoi::ScrubProfile profile = window.profileScrub(profile_frames, profile_pace_fps);
       const auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
       };
       std::vector<double>& times = profile.total_ms;
       std::sort(times.begin(), times.end());
-      std::printf("scrubbed %d frames of %s with every overlay: min %.2f ms, p90 %.2f ms, max %.2f ms\n",
-                  profile_frames, positional.first().toLocal8Bit().constData(), times.front(),
+      std::printf("scrubbed %d frames of %s with every overlay%s: min %.2f ms, p90 %.2f ms, max %.2f ms\n",
+                  profile_frames, positional.first().toLocal8Bit().constData(),
+                  profile_pace_fps > 0 ? qPrintable(QString(", a step every %1 ms").arg(1000.0 / profile_pace_fps, 0, 'f', 1)) : "",
+                  times.front(),
                   times[times.size() * 9 / 10], times.back());
       std::printf("median per step: frame and overlays %.2f ms, 3D render %.2f ms, 2D views and events %.2f ms\n",
                   median(profile.frame_ms), median(profile.view3d_ms), median(profile.views2d_ms));

@@ -428,7 +428,7 @@ void MainWindow::showPhysics(int index) {
   showInspector();
 }
 
-ScrubProfile MainWindow::profileScrub(int frames) {
+ScrubProfile MainWindow::profileScrub(int frames, double pace_fps) {
   PhysicsLayers all;
   all.ghost = true;
   cloud_view_->setPhysicsLayers(all);
@@ -437,7 +437,12 @@ ScrubProfile MainWindow::profileScrub(int frames) {
   const int count = std::max(1, session_->frameCount());
   const int start = session_->currentFrameIndex();
   const auto ms = [](auto from, auto to) { return std::chrono::duration<double, std::milli>(to - from).count(); };
+  auto next_step = std::chrono::steady_clock::now();
   for (int k = 1; k <= frames; ++k) {
+    if (pace_fps > 0) {  // as playback: the next step when its time comes (the events of the wait handled)
+      next_step += std::chrono::microseconds(static_cast<long long>(1e6 / pace_fps));
+      while (std::chrono::steady_clock::now() < next_step) QApplication::processEvents(QEventLoop::AllEvents, 1);
+    }
     // One step as the timeline makes it, done to the end: the frame (from the prefetch cache when the
     // worker has it), the 3D view rendered, the 2D views and the timeline painted, then whatever the step
     // queued (the plots' cursor) before the next.

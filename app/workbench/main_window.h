@@ -61,8 +61,9 @@ class MainWindow : public QMainWindow {
   // Shows a dock: "evaluation", "tuning", "plots" or "inspector"; false (and a message) otherwise.
   bool showPanel(const QString& name);
   // Steps through `frames` frames (wrapping) with every overlay on, rendering every view each step,
-  // and returns the time of each step in ms (the frame's reading and preprocessing included).
-  ScrubProfile profileScrub(int frames);
+  // and returns the time of each step in ms (the frame's reading and preprocessing included). With
+  // pace_fps > 0 a step starts every 1/pace_fps s (playback), else right after the last.
+  ScrubProfile profileScrub(int frames, double pace_fps = 0.0);
   // Zooms the colour view on the fingertip markers of the current frame (after layout).
   void focusColourViewOnHand();
   // Points the 3D camera at the fingertips of the current frame (results, else ground truth).
