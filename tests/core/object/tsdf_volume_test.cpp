@@ -83,7 +83,7 @@ TEST(TsdfVolume, FusedTurningObjectIsClosedAndMatchesTheShape) {
 
   // The physics' view of the fused model: distances beyond the truncation band, with the sign.
   const auto fused = makeFusedObjectShape(mesh, volume.voxelSizeM());
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(0, 0, -0.07), Eigen::Vector3d(0.09, 0, 0), Eigen::Vector3d(0, 0, 0)})
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, -0.07), Eigen::Vector3d(0.09, 0, 0), Eigen::Vector3d(0, 0, 0)})
     EXPECT_NEAR(fused->signedDistance(p), box->signedDistance(p), 0.004) << p.transpose();
 }
 
