@@ -550,19 +550,26 @@ void PointCloudView::setForceScale(double metres_per_newton) {
 
 int PointCloudView::physicsLineCount() const { return static_cast<int>(impl_->physics_lines->GetNumberOfLines()); }
 
-int PointCloudView::pickContact(const QPoint& at) const {
-  // Project each drawn contact point and take the nearest within 20 px (VTK display y is up).
+QWindow* PointCloudView::viewWindow() const { return impl_->widget->embeddedOpenGLWindow(); }
+
+QPointF PointCloudView::projectToWidget(const Eigen::Vector3d& world) const {
+  // VTK's display coordinates are device pixels with y up.
   const double ratio = impl_->widget->devicePixelRatioF();
+  impl_->renderer->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
+  impl_->renderer->WorldToDisplay();
+  const double* d = impl_->renderer->GetDisplayPoint();
+  return QPointF(d[0] / ratio, impl_->widget->height() - d[1] / ratio);
+}
+
+int PointCloudView::pickContact(const QPoint& at) const {
+  // The drawn contact point (or final tip) nearest to the click, within 20 px.
   int best = -1;
   double best_distance = 20.0;
   for (const ContactOverlay& c : impl_->overlay.contacts) {
     if (c.finger < 0 || c.finger >= 5 || !impl_->layers.fingers[c.finger]) continue;
     for (const Eigen::Vector3d& p : {c.surface_point, c.tip_after}) {
-      impl_->renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
-      impl_->renderer->WorldToDisplay();
-      const double* d = impl_->renderer->GetDisplayPoint();
-      const double x = d[0] / ratio, y = impl_->widget->height() - d[1] / ratio;
-      const double distance = std::hypot(x - at.x(), y - at.y());
+      const QPointF shown = projectToWidget(p);
+      const double distance = std::hypot(shown.x() - at.x(), shown.y() - at.y());
       if (distance < best_distance) {
         best_distance = distance;
         best = c.finger;

@@ -1,7 +1,10 @@
 #pragma once
 // VTK 3D view of the current frame's depth point cloud. VTK stays out of this header so that
 // including it is cheap.
+#include <QPointF>
 #include <QWidget>
+
+class QWindow;
 #include <memory>
 
 #include <array>
@@ -87,6 +90,10 @@ class PointCloudView : public QWidget {
   void setForceScale(double metres_per_newton);
   // The finger whose contact is drawn nearest to widget position `at` (within 20 px), or -1.
   int pickContact(const QPoint& at) const;
+  // Where a world point is drawn, in widget coordinates.
+  QPointF projectToWidget(const Eigen::Vector3d& world) const;
+  // The native window the view draws into (it receives the mouse events).
+  QWindow* viewWindow() const;
   // Number of line cells of the physics layer (for tests).
   int physicsLineCount() const;
 

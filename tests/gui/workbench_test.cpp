@@ -471,6 +471,20 @@ class WorkbenchTest : public QObject {
     // The inspector lists the five tips of the frame.
     QVERIFY(window.inspectorText().contains("thumb"));
     QVERIFY(window.inspectorText().contains("pinky"));
+    // A click on a drawn contact (in the view's native window) picks its finger for the inspector.
+    QTest::qWait(300);  // still: the full detail
+    view->renderNow();
+    const ContactOverlay* picked = nullptr;
+    for (const ContactOverlay& c : view->physicsOverlay().contacts)
+      if (c.candidate && (!picked || c.finger > picked->finger)) picked = &c;
+    QVERIFY(picked);
+    const QPoint click = view->projectToWidget(picked->surface_point).toPoint();
+    QVERIFY(view->rect().contains(click));
+    QSignalSpy picks(view, &PointCloudView::contactPicked);
+    QTest::mouseClick(view->viewWindow(), Qt::LeftButton, Qt::NoModifier, click);
+    QCOMPARE(picks.count(), 1);
+    QCOMPARE(picks.front().front().toInt(), view->pickContact(click));
+    QVERIFY(window.inspectorText().contains("picked in 3D"));
     // Timeline markers, and M jumps to the next one.
     auto* timeline = window.findChild<TimelineWidget*>();
     QVERIFY(timeline);
