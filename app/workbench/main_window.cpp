@@ -444,16 +444,13 @@ ScrubProfile MainWindow::profileScrub(int frames, double pace_fps) {
       while (std::chrono::steady_clock::now() < next_step) QApplication::processEvents(QEventLoop::AllEvents, 1);
     }
     // One step as the timeline makes it, done to the end: the frame (from the prefetch cache when the
-    // worker has it), the 3D view rendered, the 2D views and the timeline painted, then whatever the step
-    // queued (the plots' cursor) before the next.
+    // worker has it), the 3D view rendered, then the event loop's turn as in the application: the 2D
+    // views and the timeline painted in one pass (one flush to the screen), the plots' cursor.
     const auto begin = std::chrono::steady_clock::now();
     session_->setCurrentFrame((start + k) % count);
     const auto shown = std::chrono::steady_clock::now();
     cloud_view_->renderNow();
     const auto rendered = std::chrono::steady_clock::now();
-    depth_view_->repaint();
-    color_view_->repaint();
-    timeline_->repaint();
     QApplication::processEvents();
     const auto end = std::chrono::steady_clock::now();
     profile.frame_ms.push_back(ms(begin, shown));
