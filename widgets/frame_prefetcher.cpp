@@ -69,8 +69,6 @@ void FramePrefetcher::prefetch(int first, int step, int count) {
       const bool cached = std::any_of(cache_.begin(), cache_.end(), [&](const auto& p) { return p->index == index; });
       if (!cached && index != in_flight_) wanted_.push_back(index);
     }
-    // Room for what is asked without evicting a frame asked for in the same request.
-    while (cache_.size() > capacity_) cache_.pop_back();
   }
   changed_.notify_all();
 }

@@ -1,7 +1,6 @@
 #include "widgets/image_conversion.h"
 
 #include <QtGlobal>
-#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 static_assert(Q_BYTE_ORDER == Q_LITTLE_ENDIAN, "qimageFromBgr writes RGB32 as B, G, R, A bytes");
@@ -11,11 +10,10 @@ namespace hoi {
 QImage qimageFromBgr(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) return {};
   // B, G, R, 255 in memory is QImage's RGB32 (0xffRRGGBB) on a little-endian machine, the format the
-  // raster engine draws without converting.
-  cv::Mat bgra;
-  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
-  QImage image(bgra.cols, bgra.rows, QImage::Format_RGB32);
-  for (int v = 0; v < bgra.rows; ++v) std::memcpy(image.scanLine(v), bgra.ptr(v), 4 * static_cast<size_t>(bgra.cols));
+  // raster engine draws without converting: OpenCV writes it straight into the image's pixels.
+  QImage image(bgr.cols, bgr.rows, QImage::Format_RGB32);
+  cv::Mat pixels(image.height(), image.width(), CV_8UC4, image.bits(), static_cast<size_t>(image.bytesPerLine()));
+  cv::cvtColor(bgr, pixels, cv::COLOR_BGR2BGRA);
   return image;
 }
 

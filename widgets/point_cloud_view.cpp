@@ -93,8 +93,8 @@ struct PointCloudView::Impl {
   vtkNew<vtkCameraPass> scrub_pass;  // lights, opaque, translucent (plain blending), overlay
   void setReduced(bool on);
   std::chrono::steady_clock::time_point last_cloud_time{};
-  DepthPointCloud cloud_source;  // the last cloud and its labels, for the redraw at full detail
-  PointLabeller labeller;
+  std::shared_ptr<const DepthPointCloud> cloud_source;  // the last cloud and its labels, for the redraw
+  PointLabeller labeller;                               // at full detail
   double near_m = 0.0, far_m = 1.0;
   QPoint press_position;
   void rebuildPhysics();
@@ -102,22 +102,27 @@ struct PointCloudView::Impl {
 };
 
 namespace {
+// True when `data` holds the vertex count and the triangles of `mesh` (sizes and the first triangle:
+// the hand's tessellation keeps its topology from frame to frame).
+bool holdsTriangles(vtkPolyData* data, const TriangleMesh& mesh) {
+  vtkCellArray* polys = data->GetPolys();
+  const auto faces = static_cast<vtkIdType>(mesh.faces.size());
+  if (!data->GetPoints() || data->GetPoints()->GetNumberOfPoints() != static_cast<vtkIdType>(mesh.vertices.size()) ||
+      !polys || faces == 0 || polys->GetNumberOfCells() != faces || polys->GetNumberOfConnectivityIds() != 3 * faces)
+    return false;
+  vtkIdType n = 0;
+  const vtkIdType* ids = nullptr;
+  polys->GetCellAtId(0, n, ids);
+  return n == 3 && ids[0] == mesh.faces[0][0] && ids[1] == mesh.faces[0][1] && ids[2] == mesh.faces[0][2];
+}
+
 // Triangle mesh -> vtkPolyData (optionally with point normals). A mesh with the faces already held
 // (the hand from frame to frame) only moves its points: the triangles, and with them VTK's index
 // buffer, stay.
 void fillPolyData(vtkPolyData* out, const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>* normals,
                   const Eigen::Isometry3d& pose) {
   vtkPoints* points = out->GetPoints();
-  const bool same_faces = points && points->GetNumberOfPoints() == static_cast<vtkIdType>(mesh.vertices.size()) &&
-                          out->GetPolys() && out->GetPolys()->GetNumberOfCells() == static_cast<vtkIdType>(mesh.faces.size()) &&
-                          !mesh.faces.empty() && out->GetPolys()->GetNumberOfConnectivityIds() == 3 * static_cast<vtkIdType>(mesh.faces.size()) &&
-                          [&] {
-                            vtkIdType n = 0;
-                            const vtkIdType* ids = nullptr;
-                            out->GetPolys()->GetCellAtId(0, n, ids);
-                            return n == 3 && ids[0] == mesh.faces[0][0] && ids[1] == mesh.faces[0][1] && ids[2] == mesh.faces[0][2];
-                          }();
-  if (!same_faces) {
+  if (!holdsTriangles(out, mesh)) {
     vtkNew<vtkPoints> fresh;
     fresh->SetDataTypeToFloat();
     fresh->SetNumberOfPoints(static_cast<vtkIdType>(mesh.vertices.size()));
@@ -344,9 +349,10 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
     vtkNew<vtkTranslucentPass> translucent;
     vtkNew<vtkOverlayPass> overlay;
     vtkNew<vtkRenderPassCollection> passes;
-    for (vtkRenderPass* pass : {static_cast<vtkRenderPass*>(lights), static_cast<vtkRenderPass*>(opaque),
-                                static_cast<vtkRenderPass*>(translucent), static_cast<vtkRenderPass*>(overlay)})
-      passes->AddItem(pass);
+    passes->AddItem(lights);
+    passes->AddItem(opaque);
+    passes->AddItem(translucent);
+    passes->AddItem(overlay);
     vtkNew<vtkSequencePass> sequence;
     sequence->SetPasses(passes);
     impl_->scrub_pass->SetDelegatePass(sequence);
@@ -386,9 +392,11 @@ void PointCloudView::Impl::setReduced(bool on) {
   renderer->SetPass(on ? scrub_pass.Get() : nullptr);
 }
 
-void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, double far_m, PointLabeller labeller) {
+void PointCloudView::setCloud(std::shared_ptr<const DepthPointCloud> cloud, double near_m, double far_m,
+                              PointLabeller labeller) {
   Impl& d = *impl_;
-  d.cloud_source = cloud;
+  if (!cloud) cloud = std::make_shared<const DepthPointCloud>();
+  d.cloud_source = std::move(cloud);
   d.labeller = std::move(labeller);
   d.near_m = near_m;
   d.far_m = far_m;
@@ -404,12 +412,13 @@ void PointCloudView::setCloud(const DepthPointCloud& cloud, double near_m, doubl
     d.setReduced(false);
     d.fillCloud(d.point_budget);
   }
-  if (!d.camera_placed && cloud.size() > 0) resetCamera();
+  if (!d.camera_placed && d.cloud_source->size() > 0) resetCamera();
   d.widget->update();
 }
 
 void PointCloudView::Impl::fillCloud(int budget_points) {
-  const DepthPointCloud& source = cloud_source;
+  if (!cloud_source) return;
+  const DepthPointCloud& source = *cloud_source;
   // Above the budget the cloud is thinned evenly over the pixel grid (display only; the core keeps
   // every point): up to half of it on a checkerboard, below that every k-th pixel of every k-th row.
   const size_t budget = budget_points > 0 ? static_cast<size_t>(budget_points) : source.size();

@@ -3,8 +3,6 @@
 // including it is cheap.
 #include <QPointF>
 #include <QWidget>
-
-class QWindow;
 #include <memory>
 
 #include <array>
@@ -15,6 +13,8 @@ class QWindow;
 #include "object/triangle_mesh.h"
 #include "tracking/depth_preprocessing.h"
 #include "tracking/model_segmentation.h"
+
+class QWindow;
 
 namespace hoi {
 
@@ -61,11 +61,12 @@ class PointCloudView : public QWidget {
   // it draws, so that only shown points are segmented; it may be called again (for the full detail)
   // until the next setCloud(), so it must not refer to anything that dies before.
   using PointLabeller = std::function<std::vector<PointLabel>(const DepthPointCloud& shown)>;
-  // Replaces the displayed cloud; colours by depth between near_m and far_m, or by `labeller`.
-  void setCloud(const DepthPointCloud& cloud, double near_m, double far_m, PointLabeller labeller = {});
-  // At most this many points are drawn (the points of every n-th pixel row and column above it;
-  // default 40000), and while scrubbing or playing (clouds less than 250 ms apart) at most
-  // `while_scrubbing` (default 10000; 0: no reduction) until the frames stop; 0: all.
+  // Replaces the displayed cloud (kept, not copied, for the redraw in full detail); colours by depth
+  // between near_m and far_m, or by `labeller`. A null cloud shows nothing.
+  void setCloud(std::shared_ptr<const DepthPointCloud> cloud, double near_m, double far_m, PointLabeller labeller = {});
+  // At most this many points are drawn (a checkerboard of the pixel grid, or every k-th pixel of every
+  // k-th row, above it; default 40000), and while scrubbing or playing (clouds less than 250 ms apart)
+  // at most `while_scrubbing` (default 10000; 0: no reduction) until the frames stop; 0: all.
   void setPointBudget(int max_points, int while_scrubbing = 10000);
   // True while the view is drawn with the scrubbing budget and without anti-aliasing (the full detail
   // follows 250 ms after the last frame); showFullDetail() draws it now (screenshots and exports do).

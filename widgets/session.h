@@ -50,6 +50,10 @@ class Session : public QObject {
   const Frame& currentFrame() const { return current_ ? current_->frame : no_frame_.frame; }
   // Back-projected, filtered depth of the current frame (computed by core preprocessing).
   const DepthPointCloud& currentCloud() const { return current_ ? current_->cloud : no_frame_.cloud; }
+  // The same cloud, shared with the frame that holds it (null before a frame is shown).
+  std::shared_ptr<const DepthPointCloud> sharedCurrentCloud() const {
+    return current_ ? std::shared_ptr<const DepthPointCloud>(current_, &current_->cloud) : nullptr;
+  }
   // The current frame's images as the 2D views draw them (colour-mapped depth; colour, null without).
   const QImage& currentDepthImage() const { return current_ ? current_->depth_image : no_frame_.depth_image; }
   const QImage& currentColorImage() const { return current_ ? current_->color_image : no_frame_.color_image; }

@@ -629,7 +629,7 @@ void MainWindow::showFrame(int index) {
                   W](const DepthPointCloud& shown) { return segmentByModels(shown, hand, &posed, object, W); };
     }
   }
-  cloud_view_->setCloud(session_->currentCloud(), options.min_depth_m, options.max_depth_m, std::move(labeller));
+  cloud_view_->setCloud(session_->sharedCurrentCloud(), options.min_depth_m, options.max_depth_m, std::move(labeller));
   showGroundTruth(index);
   timeline_->setCurrentFrame(index);
   statusBar()->showMessage(tr("frame %1 of %2   %3 points   t = %4 s")
