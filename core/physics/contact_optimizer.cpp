@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "io/error.h"
@@ -116,6 +117,19 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   solver.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+
+  // Only E_tac and E_smo depend on d~, and for the final forces they are a quadratic in each d~_i:
+  // w_tac d~^2 |f|^2 + w_smo (d~ - d)^2, least at d~ = w_smo d / (w_smo + w_tac |f|^2), which lies in
+  // [0, d]. Take that exact minimum. The LM's last iterate can leave d~ where a tip that ends up
+  // pushing nothing no longer pulls it back (w_smo is small): handletoy, perturbed-gt, cso had 172 of
+  // 1342 tip-frames with d~ more than 5 mm beyond d, and the IK then pushed those fingers away.
+  for (int i = 0; i < kFingerCount; ++i) {
+    if (candidates[i].distance_m > options.max_candidate_distance_m) continue;
+    const double f2 = f[i].cwiseMax(0.0).squaredNorm();
+    const double kinematic = candidates[i].distance_m / unit;
+    const double denominator = options.weight_smooth + options.weight_tactile * f2;
+    d[i] = denominator > 0.0 ? options.weight_smooth * kinematic / denominator : std::clamp(d[i], 0.0, kinematic);
+  }
 
   ContactOptimizationResult result;
   result.iterations = static_cast<int>(summary.iterations.size());

@@ -9,8 +9,12 @@
 namespace hoi {
 namespace {
 
+constexpr int kWristDofs = 8;                            // wrist translation, rotation, abduction, flexion
+constexpr int kFingerDofs = kHandDofCount - kWristDofs;  // four a finger
+
 // Residuals: for each active finger, (centre_f(theta) - target_f); then the weighted departure
-// from the reference, sqrt(w) (theta - theta_ref), one per DOF.
+// from the reference, sqrt(w) (theta - theta_ref), one per DOF. Two parameter blocks, theta[0..7]
+// (the wrist) and theta[8..27] (the fingers), so the wrist can be held.
 class TipIkCost : public ceres::CostFunction {
  public:
   TipIkCost(const HandModel& hand, const HandPose& reference,
@@ -23,29 +27,37 @@ class TipIkCost : public ceres::CostFunction {
                                   : i < 8 ? options.regularization_wrist_rad_weight
                                           : options.regularization_rad_weight);
     set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount);
-    mutable_parameter_block_sizes()->push_back(kHandDofCount);
+    mutable_parameter_block_sizes()->push_back(kWristDofs);
+    mutable_parameter_block_sizes()->push_back(kFingerDofs);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const HandPose theta = Eigen::Map<const HandPose>(parameters[0]);
+    HandPose theta;
+    theta.head<kWristDofs>() = Eigen::Map<const Eigen::Matrix<double, kWristDofs, 1>>(parameters[0]);
+    theta.tail<kFingerDofs>() = Eigen::Map<const Eigen::Matrix<double, kFingerDofs, 1>>(parameters[1]);
     if (!theta.allFinite()) return false;
     const PosedHand posed = hand_.pose(theta);
     const int rows = num_residuals();
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, kHandDofCount, Eigen::RowMajor>> J(
-        jacobians && jacobians[0] ? jacobians[0] : nullptr, jacobians && jacobians[0] ? rows : 0, kHandDofCount);
-    if (jacobians && jacobians[0]) J.setZero();
+    const bool want_jacobians = jacobians && (jacobians[0] || jacobians[1]);
+    Eigen::Matrix<double, Eigen::Dynamic, kHandDofCount> J;
+    if (want_jacobians) J.setZero(rows, kHandDofCount);
     for (size_t k = 0; k < active_.size(); ++k) {
       const int f = active_[k];
       const Eigen::Vector3d centre = posed.centres[hand_.fingertipSphere(f)];
       Eigen::Map<Eigen::Vector3d>(residuals + 3 * k) = centre - *targets_[f];
-      if (jacobians && jacobians[0])
+      if (want_jacobians)
         J.block<3, kHandDofCount>(3 * k, 0) = hand_.pointJacobian(posed, hand_.fingertipJoint(f), centre);
     }
     const int base = static_cast<int>(3 * active_.size());
     for (int i = 0; i < kHandDofCount; ++i) {
       residuals[base + i] = sqrt_weight_[i] * (theta[i] - reference_[i]);
-      if (jacobians && jacobians[0]) J(base + i, i) = sqrt_weight_[i];
+      if (want_jacobians) J(base + i, i) = sqrt_weight_[i];
     }
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    if (jacobians && jacobians[0])
+      Eigen::Map<RowMajor>(jacobians[0], rows, kWristDofs) = J.leftCols<kWristDofs>();
+    if (jacobians && jacobians[1])
+      Eigen::Map<RowMajor>(jacobians[1], rows, kFingerDofs) = J.rightCols<kFingerDofs>();
     return true;
   }
 
@@ -82,11 +94,16 @@ TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const Han
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options), nullptr, result.theta.data());
+  double* wrist = result.theta.data();
+  double* fingers = result.theta.data() + kWristDofs;
+  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options), nullptr, wrist, fingers);
   for (int i = 0; i < kHandDofCount; ++i) {
-    if (hand.limits().lower[i] > -100.0) problem.SetParameterLowerBound(result.theta.data(), i, hand.limits().lower[i]);
-    if (hand.limits().upper[i] < 100.0) problem.SetParameterUpperBound(result.theta.data(), i, hand.limits().upper[i]);
+    double* block = i < kWristDofs ? wrist : fingers;
+    const int at = i < kWristDofs ? i : i - kWristDofs;
+    if (hand.limits().lower[i] > -100.0) problem.SetParameterLowerBound(block, at, hand.limits().lower[i]);
+    if (hand.limits().upper[i] < 100.0) problem.SetParameterUpperBound(block, at, hand.limits().upper[i]);
   }
+  if (options.hold_wrist) problem.SetParameterBlockConstant(wrist);
   ceres::Solver::Options solver;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;

@@ -16,6 +16,11 @@ struct TipIkOptions {
   // The wrist (DOFs 3-7) is well seen by the tracker: moving it to reach hidden tips would move
   // every visible tip too.
   double regularization_wrist_rad_weight = 1e-2;  // m^2 per rad^2
+  // Hold the wrist (DOFs 0-7) at the initial pose and move the fingers only. A wrist moved to reach
+  // tips is undone by a tracker that sees it, while the fingers' compensation for it stays: fed
+  // back frame after frame, the hidden fingers walked off the object (movebox, perturbed-gt, cso:
+  // the middle tip 4 -> 25 mm off the surface in 30 frames).
+  bool hold_wrist = true;
   int max_iterations = 15;
   double function_tolerance = 1e-10;
   void validate() const;

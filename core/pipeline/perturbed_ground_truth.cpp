@@ -1,5 +1,7 @@
 #include "pipeline/perturbed_ground_truth.h"
 
+#include <cmath>
+
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
 
@@ -10,10 +12,60 @@ PerturbedGroundTruth::PerturbedGroundTruth(const HandModel& hand, PerturbationOp
   options_.validate();
 }
 
-void PerturbedGroundTruth::next(const GroundTruthFrame& truth, HandPose* theta, Eigen::Isometry3d* object_pose) {
+namespace {
+
+void requireTheta(const GroundTruthFrame& truth) {
   if (!truth.has_theta)
     throw InputError("ground truth frame " + std::to_string(truth.index), "has no theta",
                      "perturbed-gt needs a generated sequence with hand poses (hoi synth --scenario ...)");
+}
+
+bool isFingerDof(int dof) { return dof >= fingerDofBase(0) && dof < fingerDofBase(kFingerCount); }
+
+}  // namespace
+
+std::array<bool, kHandDofCount> seenHandDofs(const HandModel& hand, const GroundTruthFrame& truth, const cv::Mat& depth_m,
+                                             const PinholeIntrinsics& depth_camera, double tolerance_m) {
+  requireTheta(truth);
+  std::array<bool, kHandDofCount> seen{};
+  for (int i = 0; i < fingerDofBase(0); ++i) seen[i] = true;  // the wrist and palm are well seen
+  for (int f = 0; f < kFingerCount; ++f)
+    if (truth.tips_visible[f])
+      for (int k = 0; k < 4; ++k) seen[fingerDofBase(f) + k] = true;
+  if (depth_m.empty()) return seen;
+  if (depth_m.type() != CV_32FC1 || depth_m.cols != depth_camera.width || depth_m.rows != depth_camera.height)
+    throw InputError("perturbed-gt depth", "is not a float depth image of the depth camera's size");
+  const PosedHand posed = hand.pose(truth.theta);
+  const auto& joints = hand.joints();
+  for (size_t s = 0; s < hand.spheres().size(); ++s) {
+    const Eigen::Vector3d& c = posed.centres[s];
+    const double r = hand.spheres()[s].radius;
+    if (c.z() <= r) continue;
+    const Eigen::Vector2d px = depth_camera.project(c);
+    const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
+    if (u < 0 || v < 0 || u >= depth_camera.width || v >= depth_camera.height) continue;
+    const float z = depth_m.at<float>(v, u);
+    if (!(z > 0.0f) || z < c.z() - r - tolerance_m) continue;  // a hole, or something nearer hides it
+    for (int j = hand.spheres()[s].joint; j >= 0; j = joints[j].parent)
+      if (isFingerDof(joints[j].dof)) seen[joints[j].dof] = true;
+  }
+  return seen;
+}
+
+void PerturbedGroundTruth::next(const GroundTruthFrame& truth, HandPose* theta, Eigen::Isometry3d* object_pose) {
+  step(truth, seenHandDofs(hand_, truth, cv::Mat(), PinholeIntrinsics(), 0.0), theta, object_pose);
+}
+
+void PerturbedGroundTruth::next(const GroundTruthFrame& truth, const cv::Mat& depth_m,
+                                const PinholeIntrinsics& depth_camera, HandPose* theta,
+                                Eigen::Isometry3d* object_pose) {
+  const cv::Mat& depth = options_.joints_seen_by_spheres ? depth_m : cv::Mat();
+  step(truth, seenHandDofs(hand_, truth, depth, depth_camera, options_.seen_tolerance_m), theta, object_pose);
+}
+
+void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<bool, kHandDofCount>& seen,
+                                HandPose* theta, Eigen::Isometry3d* object_pose) {
+  requireTheta(truth);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const PerturbationOptions& o = options_;
@@ -25,11 +77,10 @@ void PerturbedGroundTruth::next(const GroundTruthFrame& truth, HandPose* theta, 
   const HandPose start = previous_ ? *previous_ : truth.theta;
   for (int f = 0; f < kFingerCount; ++f) {
     const int d = fingerDofBase(f);
-    const bool seen = truth.tips_visible[f];
     for (int k = 0; k < 4; ++k) {
       const int i = d + k;
       double value;
-      if (seen) {
+      if (seen[i]) {
         // Data pulls the finger towards the truth.
         value = start[i] + o.visible_convergence * (truth.theta[i] - start[i]);
       } else {

@@ -15,6 +15,7 @@ void PerturbationOptions::validate() const {
   check(occluded_prior_pull, 0, 1, "perturb.occluded_prior_pull");
   check(prior_flexion_rad, -1, 2, "perturb.prior_flexion_rad");
   check(occluded_drift_rad, 0, 1, "perturb.occluded_drift_rad");
+  check(seen_tolerance_m, 0, 0.1, "perturb.seen_tolerance_m");
   check(jump_probability, 0, 1, "perturb.jump_probability");
   check(jump_rad, 0, 3, "perturb.jump_rad");
   check(object_noise_m, 0, 0.1, "perturb.object_noise_m");
@@ -70,6 +71,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("ik.regularization_rad_weight", &o.ik.regularization_rad_weight, 0.0, 1e3, "tip IK: pull towards theta_kin (m^2/rad^2)");
   r.addDouble("ik.regularization_trans_weight", &o.ik.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");
   r.addDouble("ik.regularization_wrist_rad_weight", &o.ik.regularization_wrist_rad_weight, 0.0, 1e3, "tip IK: pull of the wrist rotation and wrist joints");
+  r.addBool("ik.hold_wrist", &o.ik.hold_wrist, "tip IK: hold the wrist at theta_kin and move the fingers only");
   r.addInt("ik.max_iterations", &o.ik.max_iterations, 1, 1000, "tip IK iterations");
   r.addDouble("eval.contact_eps_m", &o.eval.contact_eps_m, 0.0, 0.1, "Table 2: a tip this close to the surface is in contact (m)");
   r.addInt("perturb.seed", &o.perturb.seed, 0, 1000000, "perturbed-gt: random seed");
@@ -80,6 +82,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("perturb.occluded_prior_pull", &o.perturb.occluded_prior_pull, 0, 1, "perturbed-gt: relaxation of hidden fingers to the open prior a frame");
   r.addDouble("perturb.prior_flexion_rad", &o.perturb.prior_flexion_rad, -1, 2, "perturbed-gt: the prior's mean flexion");
   r.addDouble("perturb.occluded_drift_rad", &o.perturb.occluded_drift_rad, 0, 1, "perturbed-gt: random-walk step of hidden fingers a frame");
+  r.addDouble("perturb.seen_tolerance_m", &o.perturb.seen_tolerance_m, 0, 0.1, "perturbed-gt: depth margin in front of a sphere that still counts it seen");
+  r.addBool("perturb.joints_seen_by_spheres", &o.perturb.joints_seen_by_spheres, "perturbed-gt: a finger joint is seen when a sphere it moves is seen (else: when the tip is)");
   r.addDouble("perturb.jump_probability", &o.perturb.jump_probability, 0, 1, "perturbed-gt: finger jump probability a frame");
   r.addDouble("perturb.jump_rad", &o.perturb.jump_rad, 0, 3, "perturbed-gt: size of a finger jump");
   r.addDouble("perturb.object_noise_m", &o.perturb.object_noise_m, 0, 0.1, "perturbed-gt: object translation noise");

@@ -12,10 +12,12 @@ namespace hoi {
 
 // Imitation of a depth tracker on sequences with ground truth ("perturbed-gt" kinematics), seeded.
 // Like an articulated ICP tracker it starts each frame from the previous result (the refined pose
-// when the physics runs: the paper's feedback) and: locks onto fingers the depth sees (with noise),
-// leaves hidden fingers without data, so they random-walk (tangential drift) and relax towards the
-// hand prior's open pose (tips leave the surface: missing contacts), and now and then lets a finger
-// jump. Angles in radians, lengths in metres.
+// when the physics runs: the paper's feedback) and: locks the finger joints the depth constrains onto
+// the truth (with noise), leaves the others without data, so they random-walk (tangential drift)
+// and relax towards the hand prior's open pose (tips leave the surface: missing contacts), and now
+// and then lets a finger jump. A joint is constrained when a sphere it moves is seen in the frame's
+// depth (a tip hidden behind the object while its finger's base is seen keeps most of its finger
+// on the data, as the depth tracker's does). Angles in radians, lengths in metres.
 struct PerturbationOptions {
   int seed = 1;
   double joint_noise_rad = 0.01;            // white noise on every finger joint
@@ -25,6 +27,8 @@ struct PerturbationOptions {
   double occluded_prior_pull = 0.01;        // fraction of the way to the prior's mean pose a hidden finger relaxes a frame
   double prior_flexion_rad = 0.4;           // the prior's mean flexion of every finger joint
   double occluded_drift_rad = 0.006;        // random-walk step of hidden fingers' abduction and flexion a frame
+  double seen_tolerance_m = 0.006;          // a sphere is seen when nothing at its centre's depth pixel is nearer than its front surface by more
+  bool joints_seen_by_spheres = true;       // false: a finger is seen exactly when its tip is (ground truth's tips_visible)
   double jump_probability = 0.003;          // per finger and frame: a finger jumps
   double jump_rad = 0.25;                   // flexion offset of a jump
   double object_noise_m = 0.0008;           // object pose noise (the object tracker is good)

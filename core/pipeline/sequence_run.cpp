@@ -52,9 +52,9 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
     const GroundTruthFrame& gt = inputs.truth.frames[i];
     HandPose theta_kin;
     Eigen::Isometry3d object_pose;
-    kinematics.next(gt, &theta_kin, &object_pose);
     const Frame frame = source.read(gt.index);
     const cv::Mat depth_m = depthToMetres(frame.depth, source.info().depth_scale_m, options.preprocess);
+    kinematics.next(gt, depth_m, source.info().cameras.depth, &theta_kin, &object_pose);
     results.push_back(refiner.process(gt.index, theta_kin, object_pose, depth_m));
     // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
     if (mode != RefinementMode::kBaseline) kinematics.feedback(results.back().theta);
@@ -80,6 +80,7 @@ HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen
   free_wrist.regularization_trans_weight = 1e-6;
   free_wrist.regularization_wrist_rad_weight = 1e-6;
   free_wrist.max_iterations = 100;
+  free_wrist.hold_wrist = false;
   for (int round = 0; round < 3; ++round) theta = solveTipIk(hand, theta, theta, targets, free_wrist).theta;
   return theta;
 }

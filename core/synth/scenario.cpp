@@ -251,6 +251,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   loose.regularization_trans_weight = 1e-7;
   loose.regularization_wrist_rad_weight = 1e-7;
   loose.max_iterations = 200;
+  loose.hold_wrist = false;  // the grasp places the whole hand
   std::array<std::optional<Vec3>, kFingerCount> surface_targets = script.targets;
   TipIkResult grasp = solveTipIk(hand, guess, guess, centreTargets(object, hand, surface_targets), loose);
   // A second pass from the first solution, to settle.
@@ -267,6 +268,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   tight.regularization_trans_weight = 1e-6;
   tight.regularization_wrist_rad_weight = 1e-6;
   tight.max_iterations = 150;
+  tight.hold_wrist = false;
 
   HandPose theta_object = grasp.theta;  // hand in the object frame, evolving with regrasps
   HandPose previous_world = hand.restPose();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "io/error.h"
 
@@ -63,6 +64,42 @@ TEST(ContactOptimizer, ANeededTipIsPulledIntoContactAndAnUnneededOneStaysAway) {
   EXPECT_GT(r.contacts[3].distance_after_m, 0.025) << "unneeded tip stays away";
   EXPECT_GT(r.contacts[4].distance_after_m, 0.035);
   EXPECT_LT(r.residual_torque.norm(), 2e-3);
+}
+
+// Only E_tac and E_smo (Eqs. 10-11) depend on d~, and together they are a quadratic in it whose
+// minimum lies between 0 and d: no solution may move a tip further from the surface than the
+// kinematics put it (with feedback, such a step accumulates frame after frame). Random grasps of a
+// box, with the required wrench of a carried object.
+TEST(ContactOptimizer, RefinedDistancesNeverExceedTheKinematicOnes) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const ContactOptimizerOptions options;
+  int slack = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<TipContactCandidate, kFingerCount> c;
+    for (int f = 0; f < kFingerCount; ++f) {
+      const int axis = static_cast<int>(3.0 * (0.5 + 0.5 * unit(rng))) % 3;
+      Eigen::Vector3d p(0.04 * unit(rng), 0.035 * unit(rng), 0.035 * unit(rng));
+      const double side = unit(rng) < 0.0 ? -1.0 : 1.0;
+      p[axis] = side * 0.035;
+      Eigen::Vector3d push = Eigen::Vector3d::Zero();
+      push[axis] = -side;
+      c[f] = candidate(p, push, 0.025 * (0.5 + 0.5 * unit(rng)));
+    }
+    ObjectDynamics d = atRest();
+    d.required_force += Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    d.required_torque = 0.02 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    const ContactOptimizationResult r = optimizeContacts(c, d, options);
+    for (int f = 0; f < kFingerCount; ++f) {
+      EXPECT_LE(r.contacts[f].distance_after_m, c[f].distance_m + 1e-9) << "trial " << trial << ", tip " << f;
+      EXPECT_GE(r.contacts[f].distance_after_m, 0.0);
+      // A tip that pushes (almost) nothing keeps (almost) its kinematic distance.
+      if (r.contacts[f].cone_coefficients.norm() < 1e-3 &&
+          std::abs(r.contacts[f].distance_after_m - c[f].distance_m) > 1e-4)
+        ++slack;
+    }
+  }
+  EXPECT_EQ(slack, 0);
 }
 
 TEST(ContactOptimizer, DegenerateInputsGiveFiniteOutputOrAClearError) {

@@ -9,20 +9,30 @@
 namespace hoi {
 namespace {
 
+// The rest pose with every finger joint drawn inside the middle 60 % of its range.
+HandPose randomFingerPose(const HandModel& hand, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  HandPose pose = hand.restPose();
+  for (int i = fingerDofBase(0); i < kHandDofCount; ++i)
+    pose[i] = hand.limits().lower[i] + (hand.limits().upper[i] - hand.limits().lower[i]) * (0.2 + 0.6 * unit(rng));
+  return pose;
+}
+
+// Where pose puts the fingertip sphere centres.
+std::array<std::optional<Eigen::Vector3d>, kFingerCount> tipCentres(const HandModel& hand, const HandPose& pose) {
+  const PosedHand posed = hand.pose(pose);
+  std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+  for (int f = 0; f < kFingerCount; ++f) targets[f] = posed.centres[hand.fingertipSphere(f)];
+  return targets;
+}
+
 TEST(TipIk, ReachesReachableTargetsWithinLimits) {
   const HandModel hand = HandModel::makeDefaultRightHand();
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int trial = 0; trial < 5; ++trial) {
-    HandPose goal = hand.restPose();
-    for (int f = 0; f < kFingerCount; ++f)
-      for (int k = 0; k < 4; ++k) {
-        const int i = fingerDofBase(f) + k;
-        goal[i] = hand.limits().lower[i] + (hand.limits().upper[i] - hand.limits().lower[i]) * (0.2 + 0.6 * unit(rng));
-      }
-    const PosedHand posed = hand.pose(goal);
-    std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
-    for (int f = 0; f < kFingerCount; ++f) targets[f] = posed.centres[hand.fingertipSphere(f)];
+    const HandPose goal = randomFingerPose(hand, rng);
+    const auto targets = tipCentres(hand, goal);
     // Start within 0.15 rad of the goal, as the IK starts from theta_kin near its solution.
     HandPose start = goal;
     for (int i = 6; i < kHandDofCount; ++i) start[i] += 0.3 * (unit(rng) - 0.5);
@@ -32,10 +42,40 @@ TEST(TipIk, ReachesReachableTargetsWithinLimits) {
     options.regularization_rad_weight = 1e-8;  // reach the targets, not the start pose
     options.regularization_trans_weight = 1e-8;
     options.regularization_wrist_rad_weight = 1e-8;
+    options.hold_wrist = false;  // the start's wrist joints are off too
     const TipIkResult r = solveTipIk(hand, start, start, targets, options);
     EXPECT_LT(r.max_target_error_m, 5e-4) << "trial " << trial;
     EXPECT_TRUE(hand.limits().contains(r.theta, 1e-9));
   }
+}
+
+// The default holds the wrist (DOFs 0-7) where the tracker put it: the fingers alone reach the
+// targets, and the wrist comes back bit for bit, even when moving it would be cheaper.
+TEST(TipIk, HeldWristStaysAndTheFingersReach) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const HandPose goal = randomFingerPose(hand, rng);
+  auto targets = tipCentres(hand, goal);
+  HandPose start = goal;
+  for (int i = fingerDofBase(0); i < kHandDofCount; ++i) start[i] += 0.3 * (unit(rng) - 0.5);
+  start = hand.limits().clamp(start);
+  TipIkOptions options;
+  options.max_iterations = 100;
+  options.regularization_rad_weight = 1e-8;
+  options.regularization_trans_weight = 1e-8;  // a free wrist would be cheap to move
+  options.regularization_wrist_rad_weight = 1e-8;
+  ASSERT_TRUE(options.hold_wrist);
+  const TipIkResult held = solveTipIk(hand, start, start, targets, options);
+  EXPECT_LT(held.max_target_error_m, 5e-4);
+  for (int i = 0; i < fingerDofBase(0); ++i) EXPECT_EQ(held.theta[i], start[i]) << "theta[" << i << "]";
+  // Targets that need the wrist to move (all tips 1 cm along x): held, the wrist still stays put.
+  for (auto& t : targets) *t += Eigen::Vector3d(0.01, 0.0, 0.0);
+  const TipIkResult shifted = solveTipIk(hand, start, start, targets, options);
+  for (int i = 0; i < fingerDofBase(0); ++i) EXPECT_EQ(shifted.theta[i], start[i]) << "theta[" << i << "]";
+  options.hold_wrist = false;
+  const TipIkResult free_wrist = solveTipIk(hand, start, start, targets, options);
+  EXPECT_GT((free_wrist.theta.head<3>() - start.head<3>()).norm(), 1e-3);
 }
 
 TEST(TipIk, UnreachableTargetStopsAtTheLimit) {

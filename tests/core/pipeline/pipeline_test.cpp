@@ -104,6 +104,48 @@ TEST(PerturbedGroundTruth, SeededAndDriftsOccludedFingers) {
 namespace hoi {
 namespace {
 
+// A finger joint is seen when a sphere it moves is seen: hiding the distal phalanx hides the last
+// flexion only, while the finger's base keeps the abduction and the first flexion on the data.
+TEST(PerturbedGroundTruth, JointsAreSeenWhenASphereTheyMoveIsSeen) {
+  const Scenario s = buildScenario("movebox", 40);
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  GroundTruthFrame truth;
+  truth.has_theta = true;
+  truth.theta = s.frames[30].theta;
+  truth.tips_visible = {false, false, false, false, false};
+  const int middle = 2, base = fingerDofBase(middle);
+  const cv::Mat far(camera.height, camera.width, CV_32FC1, cv::Scalar(2.0f));  // nothing nearer than the hand
+  const auto all = seenHandDofs(s.hand, truth, far, camera, 0.006);
+  for (int i = 0; i < kHandDofCount; ++i) EXPECT_TRUE(all[i]) << "theta[" << i << "]";
+  const cv::Mat near(camera.height, camera.width, CV_32FC1, cv::Scalar(0.05f));  // something hides everything
+  const auto none = seenHandDofs(s.hand, truth, near, camera, 0.006);
+  for (int i = 0; i < kHandDofCount; ++i) EXPECT_EQ(none[i], i < fingerDofBase(0)) << "theta[" << i << "]";
+
+  // Hide the spheres the middle finger's last flexion moves.
+  cv::Mat partly = far.clone();
+  const PosedHand posed = s.hand.pose(truth.theta);
+  for (size_t k = 0; k < s.hand.spheres().size(); ++k) {
+    if (s.hand.joints()[s.hand.spheres()[k].joint].dof != base + 3) continue;
+    const Eigen::Vector2d px = camera.project(posed.centres[k]);
+    const int half = static_cast<int>(std::ceil(camera.fx * s.hand.spheres()[k].radius / posed.centres[k].z())) + 1;
+    const cv::Rect box = cv::Rect(static_cast<int>(px.x()) - half, static_cast<int>(px.y()) - half, 2 * half + 1, 2 * half + 1) &
+                         cv::Rect(0, 0, camera.width, camera.height);
+    partly(box).setTo(cv::Scalar(0.05f));
+  }
+  const auto some = seenHandDofs(s.hand, truth, partly, camera, 0.006);
+  EXPECT_TRUE(some[base]);
+  EXPECT_TRUE(some[base + 1]);
+  EXPECT_FALSE(some[base + 3]);
+  EXPECT_TRUE(some[fingerDofBase(1) + 3]);  // the index finger's tip is still seen
+
+  // Without depth, a finger is seen exactly when the ground truth sees its tip.
+  truth.tips_visible[middle] = true;
+  const auto tips = seenHandDofs(s.hand, truth, cv::Mat(), camera, 0.006);
+  for (int i = fingerDofBase(0); i < kHandDofCount; ++i)
+    EXPECT_EQ(tips[i], i >= base && i < base + 4) << "theta[" << i << "]";
+  EXPECT_THROW(seenHandDofs(s.hand, truth, cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.0f)), camera, 0.006), InputError);
+}
+
 TEST(PerturbedGroundTruth, ObjectNoiseTurnsAboutTheObjectNotTheCamera) {
   const Scenario s = buildScenario("movebox", 5);
   GroundTruthFrame frame;
