@@ -4,12 +4,14 @@
 #   scripts/accuracy.sh [WORKDIR] [SEEDS...]     (defaults: /tmp/hoi-accuracy, seeds 1 2 3)
 # Generates movebox, rotatebottle and handletoy once (seed 1, sr300 noise), runs the four modes for
 # every seed and prints one markdown row per sequence and mode: mean and per-seed values.
+# HOI_RUN_ARGS adds arguments to every `hoi run`, e.g. HOI_RUN_ARGS='--set perturb.joints_seen_by_spheres=false'.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 hoi="${HOI:-$here/build/bin/hoi}"
 work="${1:-/tmp/hoi-accuracy}"
 shift || true
 seeds=("$@")
+read -r -a run_args <<< "${HOI_RUN_ARGS:-}"
 [ ${#seeds[@]} -eq 0 ] && seeds=(1 2 3)
 mkdir -p "$work"
 echo "| sequence | mode | px error | tip error mm | PCK AUC | implausible | px per seed |"
@@ -20,7 +22,7 @@ for seq in movebox rotatebottle handletoy; do
     px=(); mm=(); auc=(); imp=()
     for seed in "${seeds[@]}"; do
       out="$work/${seq}_${mode}_${seed}.json"
-      "$hoi" run "$work/$seq" --kinematics perturbed-gt --mode "$mode" --set perturb.seed="$seed" --out "$out" > /dev/null
+      "$hoi" run "$work/$seq" --kinematics perturbed-gt --mode "$mode" --set perturb.seed="$seed" "${run_args[@]}" --out "$out" > /dev/null
       "$hoi" eval --sequence "$work/$seq" --results "$out" --json "$work/eval.json" > /dev/null
       read -r p m a i < <(python3 -c "
 import json; m = json.load(open('$work/eval.json'))['modes']['$mode']
