@@ -3,18 +3,25 @@
 # depth (`--kinematics tracker`, deterministic), every mode, plus the object pose error against the
 # ground truth.
 #   scripts/tracker_accuracy.sh [WORKDIR]     (default: /tmp/hoi-accuracy, shared with accuracy.sh)
+# HOI_KNOWN_OBJECT=1 gives the tracker each sequence's own object mesh (`--object-model`) instead of
+# fusing one; HOI_RUN_ARGS adds arguments to every `hoi run`.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 hoi="${HOI:-$here/build/bin/hoi}"
 work="${1:-/tmp/hoi-accuracy}"
 mkdir -p "$work"
+read -r -a run_args <<< "${HOI_RUN_ARGS:-}"
+tag=tracker
+if [ "${HOI_KNOWN_OBJECT:-0}" = 1 ]; then tag=known; fi
 echo "| sequence | mode | px error | tip error mm | PCK AUC | implausible | object mm | object deg | kinematic ms (median) |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for seq in movebox rotatebottle handletoy; do
   [ -f "$work/$seq/sequence.json" ] || "$hoi" synth --scenario "$seq" --out "$work/$seq" > /dev/null
   for mode in bl cso cso+fri full; do
-    out="$work/${seq}_${mode}_tracker.json"
-    "$hoi" run "$work/$seq" --kinematics tracker --mode "$mode" --out "$out" > /dev/null
+    out="$work/${seq}_${mode}_${tag}.json"
+    known=()
+    [ "$tag" = known ] && known=(--object-model "$work/$seq/object.ply")
+    "$hoi" run "$work/$seq" --kinematics tracker --mode "$mode" "${known[@]}" "${run_args[@]}" --out "$out" > /dev/null
     "$hoi" eval --sequence "$work/$seq" --results "$out" --json "$work/eval_tracker.json" > /dev/null
     python3 - "$work/$seq/ground_truth.json" "$out" "$work/eval_tracker.json" "$seq" "$mode" <<'PY'
 import json, math, sys

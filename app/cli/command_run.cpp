@@ -28,7 +28,7 @@ std::atomic<bool> g_interrupted{false};  // set by SIGINT: stop after the curren
 void onInterrupt(int) { g_interrupted = true; }
 
 struct RunArguments {
-  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model;
+  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model, object_model;
   std::vector<std::string> assignments;
   int frames = 0;
 };
@@ -48,6 +48,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--hand", args->hand, "sphere-mesh hand (JSON) for the tracker; default: the sequence's");
   app.add_option("--init-pose", args->init_pose, "hoi-pose/1 file with the first frame's theta and object pose (tracker); "
                                                  "default: the ground truth's first frame");
+  app.add_option("--object-model", args->object_model,
+                 "a known object mesh (PLY or OBJ, metres, the object's canonical frame) for the tracker instead of "
+                 "fusing one; complete from the first frame");
   app.add_option("--save-model", args->save_model,
                  "where the tracker's fused object surface goes (PLY, canonical frame, m); default: OUT.object.ply");
   app.add_option("--out", args->out, "results.json to write")->required();
@@ -80,6 +83,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
         TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
+        if (!args->object_model.empty()) {
+          inputs.known_object = loadKnownObjectModel(
+              args->object_model, options.tracker.tsdf.volume_size_m / options.tracker.tsdf.resolution);
+          fmt::print("tracker: known object model {} ({} vertices), no fusion\n", args->object_model,
+                     inputs.known_object->mesh().vertices.size());
+        }
         std::shared_ptr<const ObjectShape> fused;
         results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused);
         // The fused model goes beside the results (the workbench re-solves frames against it).
@@ -93,6 +102,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
                                                                     : std::filesystem::absolute(model).string();
         }
       } else {
+        if (!args->object_model.empty())
+          throw InputError("--object-model", "is for the tracker", "perturbed-gt uses the sequence's own object model");
         PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
         name = inputs.source->info().name;
         results = runPerturbedGroundTruth(inputs, options, mode, args->frames, progress, &g_interrupted);

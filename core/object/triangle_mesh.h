@@ -4,7 +4,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstddef>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace hoi {
@@ -24,6 +26,11 @@ struct TriangleMesh {
 
 // A sphere tessellated by subdividing an icosahedron (20 * 4^subdivisions triangles).
 TriangleMesh makeIcosphere(const Eigen::Vector3d& centre, double radius, int subdivisions);
+
+// The same surface with every face split into four at its edge midpoints, again, until no edge is
+// longer than max_edge_m or the next round would pass max_vertices vertices (a CAD box's 12 faces
+// become a surface whose vertices a nearest-vertex distance can use).
+TriangleMesh subdivideToEdgeLength(TriangleMesh mesh, double max_edge_m, size_t max_vertices = 400000);
 
 // Reads a PLY or OBJ file (by extension). Coordinates are scaled by `scale_to_m` (e.g. 0.001 for
 // millimetres). Throws InputError naming the file when it is missing, unreadable or has no faces.

@@ -30,6 +30,38 @@ TsdfVolume::TsdfVolume(TsdfOptions options, const Eigen::Vector3d& centre_canoni
   hidden_.assign(n_ * n_ * n_, 0);
 }
 
+void TsdfVolume::fillFromSignedDistance(const std::function<double(const Eigen::Vector3d&)>& signed_distance) {
+  const int n = static_cast<int>(n_), block = 4;
+  const float truncation = static_cast<float>(options_.truncation_m);
+  const double reach = options_.truncation_m + std::sqrt(3.0) * 0.5 * block * voxel_size_;
+  auto centreOf = [&](double x, double y, double z) { return Eigen::Vector3d(origin_ + voxel_size_ * Eigen::Vector3d(x, y, z)); };
+  for (int bz = 0; bz < n; bz += block)
+    for (int by = 0; by < n; by += block)
+      for (int bx = 0; bx < n; bx += block) {
+        const int ex = std::min(n, bx + block), ey = std::min(n, by + block), ez = std::min(n, bz + block);
+        const double at_centre = signed_distance(centreOf(0.5 * (bx + ex - 1), 0.5 * (by + ey - 1), 0.5 * (bz + ez - 1)));
+        const bool far = std::abs(at_centre) >= reach;
+        for (int z = bz; z < ez; ++z)
+          for (int y = by; y < ey; ++y)
+            for (int x = bx; x < ex; ++x) {
+              const double d = far ? at_centre : signed_distance(centreOf(x, y, z));
+              const size_t i = index(x, y, z);
+              tsdf_[i] = std::clamp(static_cast<float>(d), -truncation, truncation);
+              weight_[i] = static_cast<float>(options_.max_weight);
+              hidden_[i] = 0;
+            }
+      }
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const bool border = x == 0 || y == 0 || z == 0 || x == n - 1 || y == n - 1 || z == n - 1;
+        if (border && tsdf_[index(x, y, z)] <= 0.0f)
+          throw InputError("object model", "reaches the border of the TSDF volume (" + std::to_string(options_.volume_size_m) + " m)",
+                           "raise tsdf.volume_size_m or check the model's units (metres)");
+      }
+  integrated_frames_ = 1;
+}
+
 void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
                            const Eigen::Isometry3d& camera_from_object) {
   if (depth_m.type() != CV_32FC1 || pixel_classes.type() != CV_8UC1 || depth_m.size() != pixel_classes.size() ||

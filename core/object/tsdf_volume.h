@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <opencv2/core/mat.hpp>
 #include <string>
 #include <vector>
@@ -43,6 +44,14 @@ class TsdfVolume {
   // PixelClass, same size). camera_from_object = W^t (object canonical -> camera).
   void integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
                  const Eigen::Isometry3d& camera_from_object);
+
+  // A known model instead of fusion: every voxel takes `signed_distance` (metres, negative inside,
+  // canonical frame) at its centre, clipped to the truncation, at full weight, as if seen from
+  // every side; counts as one integrated frame. Blocks of 4^3 voxels whose centre lies further
+  // from the surface than the truncation plus the block's reach are filled without asking each
+  // voxel (a signed distance changes by at most the distance moved). Throws InputError when the
+  // object reaches the volume's border.
+  void fillFromSignedDistance(const std::function<double(const Eigen::Vector3d&)>& signed_distance);
 
   // Trilinear distance in metres at a canonical point; false when the point is outside the volume
   // or next to a voxel no view has reached (no distance there).

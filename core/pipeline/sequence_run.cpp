@@ -5,6 +5,7 @@
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
 #include "io/json_io.h"
+#include "object/fused_object_shape.h"
 #include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/tracking_pipeline.h"
@@ -138,6 +139,12 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
   return inputs;
 }
 
+std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m) {
+  TriangleMesh mesh = subdivideToEdgeLength(loadTriangleMesh(path), spacing_m);
+  mesh.validate(path.string());
+  return makeFusedObjectShape(std::move(mesh), spacing_m, path.stem().string());
+}
+
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress,
                                     const std::atomic<bool>* cancel, std::shared_ptr<const ObjectShape>* fused_model) {
@@ -145,6 +152,7 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   const SequenceInfo& info = source.info();
   TrackingPipeline pipeline(*inputs.hand, info.cameras, info.fps, options, mode, inputs.initial_theta,
                             inputs.initial_object_pose);
+  if (inputs.known_object) pipeline.useKnownObject(inputs.known_object);
   const int available = info.frame_count - inputs.first_frame;
   const int total = frames > 0 ? std::min(frames, available) : available;
   std::vector<FrameResult> results;

@@ -50,7 +50,16 @@ struct TrackerInputs {
   Eigen::Isometry3d initial_object_pose = Eigen::Isometry3d::Identity();
   int first_frame = 0;
   std::string initialisation;  // "ground truth of frame 0" or "pose file P" (the CLI prints it)
+  std::shared_ptr<const ObjectShape> known_object;  // set: the tracker uses it instead of fusing (loadKnownObjectModel)
 };
+
+// A known object model for the tracker (`hoi run --object-model FILE`): a closed mesh (PLY or OBJ,
+// metres) in the object's canonical frame, whose origin is what the initial object pose places.
+// Its faces are split until no edge is longer than spacing_m and it is queried as a fused model of
+// that spacing is (nearest vertex through a k-d tree, tangent plane near the surface); the CLI
+// passes the TSDF voxel, the spacing the workbench assumes when it re-solves a run's frames.
+// Throws InputError naming the file.
+std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m);
 
 // The hand: hand_file, else the one the ground truth names, else SEQ/hand.json, else the default
 // right hand. The initial pose: pose_file (`hoi-pose/1`: "frame", "theta" (28 numbers),

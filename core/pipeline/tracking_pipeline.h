@@ -21,6 +21,8 @@ class TrackingPipeline {
   FrameResult process(const Frame& frame, double depth_scale_m);
 
   void forceObjectComplete() { tracker_.forceObjectComplete(); }
+  // A known object model instead of the fused one (KinematicTracker::useKnownObject); before the first frame.
+  void useKnownObject(std::shared_ptr<const ObjectShape> object) { tracker_.useKnownObject(std::move(object)); }
   const KinematicTracker& tracker() const { return tracker_; }
   // The tracker's current object model (null before the first frame).
   std::shared_ptr<const ObjectShape> objectModel() const { return tracker_.sharedObjectModel(); }

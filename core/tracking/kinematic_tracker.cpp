@@ -67,6 +67,12 @@ void KinematicTracker::forceObjectComplete() {
   rebuildModel();
 }
 
+void KinematicTracker::useKnownObject(std::shared_ptr<const ObjectShape> object) {
+  if (frames_tracked_ > 0) throw InputError("known object model", "set after the first frame", "give it before tracking starts");
+  if (object && object->mesh().empty()) throw InputError("known object model", "has no surface");
+  known_object_ = std::move(object);
+}
+
 void KinematicTracker::rebuildModel() {
   TriangleMesh surface = volume_->extractSurface();
   if (surface.empty()) return;
@@ -109,6 +115,17 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   if (!plane_fitted_) {
     plane_ = fitSupportPlane(cloud, options_.segment.support_band_m);
     plane_fitted_ = true;
+  }
+  if (!volume_ && known_object_) {
+    // Centre the volume on the model's bounding box and fill it from the model's distance.
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& v : known_object_->mesh().vertices) box.extend(v);
+    volume_ = std::make_unique<TsdfVolume>(options_.tsdf, box.center());
+    const ObjectShape& shape = *known_object_;
+    volume_->fillFromSignedDistance([&shape](const Eigen::Vector3d& p) { return shape.signedDistance(p); });
+    complete_ = true;
+    model_ = known_object_;
+    model_changed_ = true;
   }
   if (!volume_) {
     // Centre the volume on the first frame's object points (the object's origin need not be its middle).

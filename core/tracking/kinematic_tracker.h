@@ -80,6 +80,12 @@ class KinematicTracker {
   void feedback(const HandPose& refined_theta);
   // Declares the object model complete now (the GUI's and CLI's "force").
   void forceObjectComplete();
+  // A known object model (a scan or CAD mesh in the object's canonical frame, the frame the initial
+  // object pose places) instead of fusion: the TSDF is filled from its distance, the model is
+  // complete from the first frame, and objectModel() is this shape. Call before the first frame;
+  // initialise() keeps it.
+  void useKnownObject(std::shared_ptr<const ObjectShape> object);
+  bool usesKnownObject() const { return known_object_ != nullptr; }
 
   bool objectComplete() const { return complete_; }
   // The fused surface as an ObjectShape for the physics (rebuilt while fusing, see track()); null
@@ -108,6 +114,7 @@ class KinematicTracker {
   Eigen::Isometry3d object_pose_previous_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<TsdfVolume> volume_;
   std::shared_ptr<const ObjectShape> model_;
+  std::shared_ptr<const ObjectShape> known_object_;  // set: no fusion
   bool model_changed_ = false;
   std::optional<SupportPlane> plane_;
   bool plane_fitted_ = false;

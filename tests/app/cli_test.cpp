@@ -196,6 +196,21 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("pose.json"), std::string::npos) << refused.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.json"));
+  // A known object model instead of fusion; a missing one, or one for perturbed-gt, is refused.
+  const CliResult known = run("run " + seq + " --mode full --frames 4 --object-model " + seq + "/object.ply --out " +
+                              (dir_ / "k.json").string());
+  ASSERT_EQ(known.exit_code, 0) << known.err;
+  EXPECT_NE(known.out.find("known object model"), std::string::npos) << known.out;
+  EXPECT_NE(slurp(dir_ / "k.json").find("\"object_model\": \"k.object.ply\""), std::string::npos);
+  const CliResult missing = run("run " + seq + " --object-model " + (dir_ / "nothing.ply").string() + " --out " +
+                                (dir_ / "y.json").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("nothing.ply"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir_ / "y.json"));
+  const CliResult not_for_gt = run("run " + seq + " --kinematics perturbed-gt --object-model " + seq + "/object.ply --out " +
+                                   (dir_ / "z.json").string());
+  EXPECT_EQ(not_for_gt.exit_code, 2);
+  EXPECT_NE(not_for_gt.err.find("--object-model"), std::string::npos) << not_for_gt.err;
 }
 
 TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {

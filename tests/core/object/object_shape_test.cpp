@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "core/test_support.h"
@@ -86,6 +87,29 @@ TEST(ObjectShape, ImportedObjAndPlyCubesMatchTheBox) {
     for (const Vec3& p : {Vec3(0.03, 0, 0), Vec3(0, 0.005, 0.001), Vec3(0.025, 0.03, -0.01), Vec3(0.0, 0.0, -0.019)})
       EXPECT_NEAR(shape->signedDistance(p), box->signedDistance(p), 1e-6) << file << " at " << p.transpose();
   }
+}
+
+// A 12-face CAD cube split until no edge is longer than 3 mm: the same closed surface (same enclosed
+// volume, every vertex on the cube), and the vertex cap stops the splitting.
+TEST(TriangleMesh, SubdivisionKeepsTheSurfaceAndShortensTheEdges) {
+  const auto box = makeBox(Vec3(0.02, 0.02, 0.02), 0.0);
+  TriangleMesh cube;
+  for (const Vec3& c : {Vec3(-1, -1, -1), Vec3(1, -1, -1), Vec3(1, 1, -1), Vec3(-1, 1, -1), Vec3(-1, -1, 1), Vec3(1, -1, 1),
+                        Vec3(1, 1, 1), Vec3(-1, 1, 1)})
+    cube.vertices.push_back(0.02 * c);
+  cube.faces = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {0, 4, 7}, {0, 7, 3}};
+  const TriangleMesh fine = subdivideToEdgeLength(cube, 0.003);
+  double longest = 0.0;
+  for (const auto& f : fine.faces)
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, (fine.vertices[f[k]] - fine.vertices[f[(k + 1) % 3]]).norm());
+  EXPECT_LE(longest, 0.003);
+  EXPECT_NEAR(enclosedVolume(fine), enclosedVolume(cube), 1e-12);
+  for (const Vec3& v : fine.vertices) EXPECT_NEAR(box->signedDistance(v), 0.0, 1e-12);
+  EXPECT_EQ(fine.vertices.size() + fine.faces.size() / 2, 2u + fine.faces.size());  // Euler: closed genus 0
+  const TriangleMesh capped = subdivideToEdgeLength(cube, 0.003, 100);
+  EXPECT_LE(capped.vertices.size(), 100u);
+  EXPECT_THROW(subdivideToEdgeLength(cube, 0.0), InputError);
 }
 
 TEST(ObjectShape, BadMeshFilesGiveClearErrors) {

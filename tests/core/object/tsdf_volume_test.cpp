@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "io/error.h"
 #include "object/fused_object_shape.h"
+#include "object/object_shape.h"
 #include "synth/sr300_cameras.h"
 #include "core/tracking/tracking_scene.h"
 
@@ -101,6 +103,38 @@ TEST(TsdfVolume, HiddenSpaceIsBoundedByTheThicknessPrior) {
   const double front = box->closestPoint(Eigen::Vector3d(0, 0, -0.5)).z();
   EXPECT_LT(deepest - front, 0.03 + 3 * volume.voxelSizeM());
   EXPECT_GT(deepest - front, 0.03 - 2 * volume.voxelSizeM());
+}
+
+// Filled from a known shape, the volume is that shape: the skipped far blocks hold what asking each
+// voxel would give, the surface is where the shape's is, and a shape beyond the border is refused.
+TEST(TsdfVolume, FilledFromAShapeItIsThatShape) {
+  const auto box = makeBox(Eigen::Vector3d(0.04, 0.035, 0.035));
+  TsdfVolume volume(TsdfOptions{}, Eigen::Vector3d::Zero());
+  volume.fillFromSignedDistance([&](const Eigen::Vector3d& p) { return box->signedDistance(p); });
+  const float truncation = static_cast<float>(volume.options().truncation_m);
+  const int n = volume.options().resolution;
+  int checked = 0;
+  for (int i = 0; i < n * n * n; i += 997) {  // a spread of voxels, near and far
+    const int x = i % n, y = (i / n) % n, z = i / (n * n);
+    const Eigen::Vector3d p = volume.origin() + volume.voxelSizeM() * Eigen::Vector3d(x, y, z);
+    EXPECT_FLOAT_EQ(volume.distances()[i], std::clamp(static_cast<float>(box->signedDistance(p)), -truncation, truncation));
+    EXPECT_GT(volume.weights()[i], 0.0f);
+    ++checked;
+  }
+  EXPECT_GT(checked, 2000);
+  EXPECT_EQ(volume.observedVoxelCount(), n * n * n);
+  EXPECT_EQ(volume.integratedFrames(), 1);
+  float d;
+  ASSERT_TRUE(volume.distance(Eigen::Vector3f(0.0f, 0.0f, 0.0f), &d));
+  EXPECT_FLOAT_EQ(d, -truncation);
+  ASSERT_TRUE(volume.distance(Eigen::Vector3f(0.043f, 0.0f, 0.0f), &d));
+  EXPECT_NEAR(d, 0.003, 5e-4);
+  const TriangleMesh surface = volume.extractSurface();
+  EXPECT_TRUE(everyEdgeSharedByTwoFaces(surface));
+  EXPECT_NEAR(enclosedVolume(surface), 0.08 * 0.07 * 0.07, 0.08 * 0.07 * 0.07 * 0.05);
+  const auto big = makeBox(Eigen::Vector3d(0.2, 0.035, 0.035));
+  TsdfVolume small(TsdfOptions{}, Eigen::Vector3d::Zero());
+  EXPECT_THROW(small.fillFromSignedDistance([&](const Eigen::Vector3d& p) { return big->signedDistance(p); }), InputError);
 }
 
 TEST(TsdfVolume, BadInputIsRejected) {

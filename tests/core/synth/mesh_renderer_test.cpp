@@ -49,7 +49,9 @@ TEST(MeshRenderer, SphereRendersToTheAnalyticDepthAndOccludes) {
       // Within the tessellation error of a 5-times subdivided icosahedron (0.02 mm at 3 cm) except
       // at the rim, where the surface is seen edge-on.
       const double off = (p - centre).norm() - radius;
-      if ((p - centre).normalized().dot((p).normalized()) < -0.3) EXPECT_NEAR(off, 0.0, 1e-4);
+      if ((p - centre).normalized().dot((p).normalized()) < -0.3) {
+        EXPECT_NEAR(off, 0.0, 1e-4);
+      }
     }
   const double expected = M_PI * std::pow(k.fx * radius / centre.z(), 2);
   EXPECT_NEAR(hits, expected, 0.05 * expected);

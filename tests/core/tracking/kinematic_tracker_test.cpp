@@ -55,6 +55,32 @@ TEST(KinematicTracker, TracksTheGeneratedSequenceAndCompletesTheModel) {
   EXPECT_FALSE(tracker.objectModel()->mesh().empty());
 }
 
+// With a known object model (here the sequence's own mesh, as a scan would give it) there is no
+// fusion: the model is complete from the first frame, it is the given shape, and the object is
+// tracked at least as well as with the fused model.
+TEST(KinematicTracker, KnownObjectModelIsCompleteFromTheFirstFrame) {
+  TrackerInputs inputs = loadTrackerInputs(trackerSequence());
+  const GroundTruth truth = readGroundTruth(trackerSequence() / "ground_truth.json");
+  const auto known = loadKnownObjectModel(trackerSequence() / truth.object_mesh_file, 0.003);
+  PipelineOptions options;
+  KinematicTracker tracker(*inputs.hand, inputs.source->info().cameras, options.preprocess, options.tracker);
+  tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+  tracker.useKnownObject(known);
+  EXPECT_TRUE(tracker.usesKnownObject());
+  double object_error = 0.0;
+  const int frames = inputs.source->info().frame_count;
+  for (int i = 0; i < frames; ++i) {
+    const KinematicEstimate e = tracker.track(inputs.source->read(i), inputs.source->info().depth_scale_m);
+    EXPECT_TRUE(e.object_complete) << i;
+    EXPECT_EQ(e.model_changed, i == 0) << i;
+    object_error += translationDistance(e.object_pose, Eigen::Isometry3d(truth.frames[i].object_pose));
+  }
+  EXPECT_EQ(tracker.objectModel(), known.get());
+  EXPECT_LT(object_error / frames, 0.003);
+  EXPECT_THROW(tracker.useKnownObject(known), InputError);  // too late
+  EXPECT_THROW(loadKnownObjectModel(trackerSequence() / "no_such_model.ply", 0.003), InputError);
+}
+
 TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {
   TrackerInputs inputs = loadTrackerInputs(trackerSequence());
   PipelineOptions options;
