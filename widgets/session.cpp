@@ -97,6 +97,7 @@ void Session::startLiveTracking(RefinementMode mode) {
   if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
   live_ = std::make_unique<TrackingPipeline>(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, options_, mode,
                                              tracker_start_->first, tracker_start_->second);
+  if (known_object_) live_->useKnownObject(known_object_);
   LoadedResults live;
   live.sequence = info().name;
   live.mode = refinementModeName(mode);
@@ -110,6 +111,16 @@ void Session::startLiveTracking(RefinementMode mode) {
 }
 
 void Session::stopLiveTracking() { live_.reset(); }
+
+void Session::setKnownObjectModel(const std::string& path) {
+  if (path.empty()) {
+    known_object_.reset();
+    known_object_path_.clear();
+    return;
+  }
+  known_object_ = loadKnownObjectModel(path, options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution);
+  known_object_path_ = path;
+}
 
 void Session::forceObjectComplete() {
   if (live_) live_->forceObjectComplete();

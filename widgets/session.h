@@ -136,6 +136,11 @@ class Session : public QObject {
   // Throws InputError when a pixel has no depth.
   void placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel);
   void startLiveTracking(RefinementMode mode);  // throws InputError without a start pose
+  // A known object model (PLY or OBJ mesh, metres, the object's canonical frame) for the live
+  // tracker instead of fusing one (loadKnownObjectModel at the TSDF voxel); an empty path goes back
+  // to fusion. Takes effect at the next startLiveTracking. Throws InputError naming the file.
+  void setKnownObjectModel(const std::string& path);
+  const std::string& knownObjectModelPath() const { return known_object_path_; }
   void stopLiveTracking();
   bool isLiveTracking() const { return live_ != nullptr; }
   // The object model counts as complete from now on (the physics may start).
@@ -230,6 +235,8 @@ class Session : public QObject {
   // Live tracking.
   std::optional<std::pair<HandPose, Eigen::Isometry3d>> tracker_start_;
   std::unique_ptr<TrackingPipeline> live_;
+  std::shared_ptr<const ObjectShape> known_object_;  // for live tracking; null: fuse
+  std::string known_object_path_;
   size_t live_results_index_ = 0;
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };

@@ -208,6 +208,21 @@ void MainWindow::buildMenus() {
   track_stream_action_ = capture->addAction(tr("&Track the stream (Stage I + physics, mode full)"));
   track_stream_action_->setCheckable(true);
   capture->addAction(tr("&Place the tracker: click the hand, then the object"), this, [this] { beginTrackerPlacement(); });
+  capture->addAction(tr("Use a &known object model..."), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Object mesh (metres, the object's frame)"), QString(),
+                                                      tr("Meshes (*.ply *.obj)"));
+    if (path.isEmpty()) return;
+    try {
+      session_->setKnownObjectModel(path.toStdString());
+      statusBar()->showMessage(tr("live tracking uses %1 instead of fusing the object").arg(path), 5000);
+    } catch (const InputError& e) {
+      reportError(tr("Known object model"), QString::fromStdString(e.what()));
+    }
+  });
+  capture->addAction(tr("&Fuse the object (no known model)"), this, [this] {
+    session_->setKnownObjectModel("");
+    statusBar()->showMessage(tr("live tracking fuses the object"), 5000);
+  });
   capture->addAction(tr("Object model &complete now"), this, [this] {
     session_->forceObjectComplete();
     statusBar()->showMessage(tr("the object model counts as complete from frame %1").arg(session_->currentFrameIndex()), 5000);

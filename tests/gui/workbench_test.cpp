@@ -1,4 +1,5 @@
 // Drives the workbench window as a user does: open, step with the keys, play, screenshot.
+#include <QDir>
 #include <QSet>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
@@ -650,6 +651,38 @@ class WorkbenchTest : public QObject {
     const Eigen::Vector2d object_px = session.info().cameras.depth.project(Eigen::Isometry3d(gt->object_pose).translation());
     session.placeTrackerStart(hand_px, object_px);
     QVERIFY(session.hasTrackerStart());
+  }
+
+  // A known object model for the live tracker: the model is complete from the first streamed frame
+  // and the physics uses it; a missing file is refused with its name and the previous choice stays.
+  void liveTrackingWithAKnownObjectModel() {
+    PhysicsFixture& f = physics();
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    QVERIFY(window.openSequence(f.seq));
+    const std::string mesh = QDir(f.seq).filePath("object.ply").toStdString();
+    session.setKnownObjectModel(mesh);
+    QCOMPARE(QString::fromStdString(session.knownObjectModelPath()), QString::fromStdString(mesh));
+    try {
+      session.setKnownObjectModel(QDir(f.seq).filePath("missing.ply").toStdString());
+      QFAIL("a missing model was accepted");
+    } catch (const InputError& e) {
+      QVERIFY2(QString(e.what()).contains("missing.ply"), e.what());
+    }
+    QCOMPARE(QString::fromStdString(session.knownObjectModelPath()), QString::fromStdString(mesh));
+    window.setTrackStream(true);
+    window.startCapture();
+    QTRY_VERIFY_WITH_TIMEOUT(session.streamedFrames() >= 3, 60000);
+    QVERIFY(session.isLiveTracking());
+    QVERIFY(session.lastLiveEstimate() != nullptr);
+    QVERIFY(session.lastLiveEstimate()->object_complete);  // no fusion to wait for
+    window.stopCapture();
+    QVERIFY(session.physicsObject() != nullptr);
+    QCOMPARE(session.physicsObject()->mesh().vertices.size(),
+             loadKnownObjectModel(mesh, 0.3 / 128)->mesh().vertices.size());
+    session.setKnownObjectModel("");
+    QVERIFY(session.knownObjectModelPath().empty());
   }
 
   // The capture path on a folder source (no device here): stream every frame, record them, and the
