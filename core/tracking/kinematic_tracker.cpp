@@ -152,7 +152,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
     std::vector<Eigen::Vector3f> object_points;
     object_points.reserve(segmentation.object_points.size());
     for (int i : segmentation.object_points) object_points.push_back(cloud.points[i]);
-    const ObjectIcpResult icp = trackObject(object_points, *volume_, predicted_object, options_.object_icp);
+    const ObjectIcpResult icp = trackObject(object_points, *volume_, predicted_object, options_.object_icp, &object_pose_);
     object_pose = icp.camera_from_object;
     estimate.object_rms_mm = 1000.0 * icp.rms_m;
   }

@@ -1,6 +1,7 @@
 #include "tracking/object_icp.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "geometry/rigid_transform.h"
@@ -16,6 +17,7 @@ void ObjectIcpOptions::validate() const {
   requireInRange(min_update_m, 0.0, 0.01, "object_icp.min_update_m");
   requireInRange(motion_prior_weight, 0.0, 100.0, "object_icp.motion_prior_weight");
   requireInRange(max_motion_m, 0.001, 10.0, "object_icp.max_motion_m");
+  requireInRange(unobservable_ratio, 0.0, 1.0, "object_icp.unobservable_ratio");
 }
 
 namespace {
@@ -28,7 +30,8 @@ Eigen::Isometry3d smallMotion(const Eigen::Matrix<double, 6, 1>& xi) {
 }  // namespace
 
 ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const TsdfVolume& model,
-                            const Eigen::Isometry3d& initial, const ObjectIcpOptions& options) {
+                            const Eigen::Isometry3d& initial, const ObjectIcpOptions& options,
+                            const Eigen::Isometry3d* previous) {
   ObjectIcpResult result;
   result.camera_from_object = initial;
   if (points.empty() || model.integratedFrames() == 0) return result;
@@ -36,12 +39,14 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
   const float limit = static_cast<float>(options.max_residual_fraction * model.options().truncation_m);
   const double scale = 1.0 / model.options().truncation_m;  // residuals in truncation units
   Eigen::Isometry3d W = initial;
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // of the last iteration, undamped
+  double mean_squared_radius = 0.0;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     // W' = W exp(xi) (xi in the object frame): q' = q - v + q x omega to first order, so
     // d(q') = d(q) + g.(-v) + omega.(g x q).
     Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
-    double squared = 0.0;
+    double squared = 0.0, radius_squared = 0.0;
     int inliers = 0;
     const Eigen::Isometry3f to_object = W.inverse().cast<float>();
     for (size_t i = 0; i < points.size(); i += stride) {
@@ -58,11 +63,14 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
       JtJ += w * J * J.transpose();
       Jtr += w * J * r;
       squared += double(d) * d;
+      radius_squared += q.cast<double>().squaredNorm();
       ++inliers;
     }
     result.inliers = inliers;
     if (inliers < 12) break;
     result.rms_m = std::sqrt(squared / inliers);
+    information = JtJ;
+    mean_squared_radius = radius_squared / inliers;
     // Damping towards the prediction: W stays put along directions the points do not constrain.
     const double prior = options.motion_prior_weight * inliers / 100.0;
     JtJ.diagonal().array() += prior + 1e-9;
@@ -74,6 +82,28 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
       result.converged = true;
       break;
     }
+  }
+  if (previous && options.unobservable_ratio > 0.0 && result.inliers >= 12 && mean_squared_radius > 0.0) {
+    // In coordinates y = (v, L omega), L the points' rms radius, a turn counts as the surface motion it
+    // makes; directions of little information take the previous pose's component (to first order).
+    const double L = std::sqrt(mean_squared_radius);
+    Eigen::Matrix<double, 6, 1> x_from_y;  // xi = diag(x_from_y) y
+    x_from_y << 1.0, 1.0, 1.0, 1.0 / L, 1.0 / L, 1.0 / L;
+    const Eigen::Matrix<double, 6, 6> H = x_from_y.asDiagonal() * information * x_from_y.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(H);
+    const Eigen::Isometry3d to_previous = W.inverse() * *previous;  // in the object frame, as xi
+    Eigen::Matrix<double, 6, 1> y;
+    y.head<3>() = to_previous.translation();
+    const Eigen::AngleAxisd turn(to_previous.linear());
+    y.tail<3>() = L * turn.angle() * turn.axis();
+    Eigen::Matrix<double, 6, 1> held = Eigen::Matrix<double, 6, 1>::Zero();
+    const double largest = eigen.eigenvalues().maxCoeff();
+    for (int k = 0; k < 6; ++k)
+      if (eigen.eigenvalues()[k] < options.unobservable_ratio * largest) {
+        held += eigen.eigenvectors().col(k) * eigen.eigenvectors().col(k).dot(y);
+        ++result.held_directions;
+      }
+    if (result.held_directions > 0) W = W * smallMotion(x_from_y.asDiagonal() * held);
   }
   if ((W.translation() - initial.translation()).norm() > options.max_motion_m) {
     result.refused = true;  // a jump no hand makes in a frame: keep the prediction

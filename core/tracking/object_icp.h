@@ -21,6 +21,11 @@ struct ObjectIcpOptions {
   // directions the points hardly constrain. It does not hold the pose at the prediction.
   double motion_prior_weight = 0.02;
   double max_motion_m = 0.05;        // a result farther than this from the prediction is refused (lost)
+  // Directions of motion the points do not constrain (a bottle's turn about its axis) keep the
+  // previous frame's pose instead of the constant-velocity prediction, which would carry a spurious
+  // turn on frame after frame: those whose information is below this fraction of the best
+  // constrained direction's (rotations measured as surface motion at the points' mean radius). 0: off.
+  double unobservable_ratio = 1e-4;
   void validate() const;  // throws InputError naming "object_icp.<field>"
 };
 
@@ -31,10 +36,13 @@ struct ObjectIcpResult {
   double rms_m = 0.0;
   bool converged = false;
   bool refused = false;  // moved more than max_motion_m: the prediction was kept
+  int held_directions = 0;  // unobservable directions set back to the previous pose
 };
 
-// points: camera-frame object points; initial: the predicted W^t.
+// points: camera-frame object points; initial: the predicted W^t; previous: W^{t-1}, whose pose the
+// unobservable directions keep (null: they stay at the prediction).
 ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const TsdfVolume& model,
-                            const Eigen::Isometry3d& initial, const ObjectIcpOptions& options);
+                            const Eigen::Isometry3d& initial, const ObjectIcpOptions& options,
+                            const Eigen::Isometry3d* previous = nullptr);
 
 }  // namespace hoi

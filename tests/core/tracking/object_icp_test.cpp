@@ -43,6 +43,39 @@ TEST(ObjectIcp, RecoversAKnownMotionOfTheFusedBox) {
   EXPECT_LT(translationDistance(none.camera_from_object, W0), 1e-12);
 }
 
+// A bottle's turn about its own axis moves none of its surface: the points cannot say how far it
+// turned. That direction keeps the previous frame's pose instead of the prediction, while the
+// directions the points do see follow them; a box, which shows every direction, just follows the points.
+TEST(ObjectIcp, UnobservableDirectionsKeepThePreviousPose) {
+  const auto bottle = makeBottle();
+  const auto box = makeObjectByName("box");
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0.0, 0.0, 0.45);
+  truth.rotate(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()));
+  for (const ObjectShape* shape : {bottle.get(), box.get()}) {
+    Eigen::AlignedBox3d bounds;
+    for (const auto& v : shape->mesh().vertices) bounds.extend(v);
+    TsdfVolume volume(TsdfOptions{}, bounds.center());
+    volume.fillFromSignedDistance([shape](const Eigen::Vector3d& p) { return shape->signedDistance(p); });
+    std::vector<Eigen::Vector3f> points;
+    for (const auto& p : shape->sampleSurface(1500, 7)) points.push_back((truth * p).cast<float>());
+    // The prediction: turned 10 degrees about the object's z (the bottle's axis) and 2 mm off along x.
+    Eigen::Isometry3d predicted = truth * Eigen::AngleAxisd(0.17, Eigen::Vector3d::UnitZ());
+    predicted.pretranslate(Eigen::Vector3d(0.002, 0.0, 0.0));
+    const ObjectIcpResult held = trackObject(points, volume, predicted, ObjectIcpOptions{}, &truth);
+    const ObjectIcpResult free = trackObject(points, volume, predicted, ObjectIcpOptions{});
+    EXPECT_LT(translationDistance(held.camera_from_object, truth), 5e-4) << shape->name();
+    EXPECT_LT(rotationAngleBetween(held.camera_from_object, truth), 0.004) << shape->name();
+    if (shape == bottle.get()) {
+      EXPECT_GE(held.held_directions, 1);
+      EXPECT_GT(rotationAngleBetween(free.camera_from_object, truth), 0.08);  // most of the prediction's turn stays
+    } else {
+      EXPECT_EQ(held.held_directions, 0);
+      EXPECT_LT(rotationAngleBetween(free.camera_from_object, truth), 0.004);
+    }
+  }
+}
+
 TEST(ObjectIcp, OptionsAreValidated) {
   ObjectIcpOptions options;
   options.huber_m = 0.0;
