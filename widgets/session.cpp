@@ -118,7 +118,7 @@ void Session::setKnownObjectModel(const std::string& path) {
     known_object_path_.clear();
     return;
   }
-  known_object_ = loadKnownObjectModel(path, options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution);
+  known_object_ = loadKnownObjectModel(path, options_.tracker.tsdf.voxelSizeM());
   known_object_path_ = path;
 }
 
@@ -294,7 +294,7 @@ void Session::finishApply() {
     results.friction_mu = options_.optimizer.friction_mu;
     results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
     results.frames = std::move(apply_output_);
-    results.object_model_spacing_m = options_.tracker.tsdf.volume_size_m / options_.tracker.tsdf.resolution;
+    results.object_model_spacing_m = options_.tracker.tsdf.voxelSizeM();
     setResults(std::move(results), std::move(apply_model_));
   }
   apply_output_.clear();

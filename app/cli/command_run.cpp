@@ -84,8 +84,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
         if (!args->object_model.empty()) {
-          inputs.known_object = loadKnownObjectModel(
-              args->object_model, options.tracker.tsdf.volume_size_m / options.tracker.tsdf.resolution);
+          inputs.known_object = loadKnownObjectModel(args->object_model, options.tracker.tsdf.voxelSizeM());
           fmt::print("tracker: known object model {} ({} vertices), no fusion\n", args->object_model,
                      inputs.known_object->mesh().vertices.size());
         }

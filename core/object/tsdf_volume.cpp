@@ -15,15 +15,15 @@ void TsdfOptions::validate() const {
   requireInRange(truncation_m, 0.001, 0.1, "tsdf.truncation_m");
   requireInRange(max_weight, 1.0, 10000.0, "tsdf.max_weight");
   requireInRange(hidden_depth_m, 0.0, 2.0, "tsdf.hidden_depth_m");
-  if (truncation_m < 1.5 * volume_size_m / resolution)
-    throw InputError("tsdf.truncation_m", "is below 1.5 voxels (" + std::to_string(1.5 * volume_size_m / resolution) + " m)",
+  if (truncation_m < 1.5 * voxelSizeM())
+    throw InputError("tsdf.truncation_m", "is below 1.5 voxels (" + std::to_string(1.5 * voxelSizeM()) + " m)",
                      "raise it or the resolution");
 }
 
 TsdfVolume::TsdfVolume(TsdfOptions options, const Eigen::Vector3d& centre_canonical) : options_(options) {
   options_.validate();
   n_ = static_cast<size_t>(options_.resolution);
-  voxel_size_ = options_.volume_size_m / options_.resolution;
+  voxel_size_ = options_.voxelSizeM();
   origin_ = centre_canonical - Eigen::Vector3d::Constant(0.5 * voxel_size_ * (options_.resolution - 1));
   tsdf_.assign(n_ * n_ * n_, static_cast<float>(options_.truncation_m));
   weight_.assign(n_ * n_ * n_, 0.0f);
@@ -46,18 +46,14 @@ void TsdfVolume::fillFromSignedDistance(const std::function<double(const Eigen::
             for (int x = bx; x < ex; ++x) {
               const double d = far ? at_centre : signed_distance(centreOf(x, y, z));
               const size_t i = index(x, y, z);
+              const bool border = x == 0 || y == 0 || z == 0 || x == n - 1 || y == n - 1 || z == n - 1;
+              if (border && d <= 0.0)
+                throw InputError("object model", "reaches the border of the TSDF volume (" + std::to_string(options_.volume_size_m) + " m)",
+                                 "raise tsdf.volume_size_m or check the model's units (metres)");
               tsdf_[i] = std::clamp(static_cast<float>(d), -truncation, truncation);
               weight_[i] = static_cast<float>(options_.max_weight);
               hidden_[i] = 0;
             }
-      }
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const bool border = x == 0 || y == 0 || z == 0 || x == n - 1 || y == n - 1 || z == n - 1;
-        if (border && tsdf_[index(x, y, z)] <= 0.0f)
-          throw InputError("object model", "reaches the border of the TSDF volume (" + std::to_string(options_.volume_size_m) + " m)",
-                           "raise tsdf.volume_size_m or check the model's units (metres)");
       }
   integrated_frames_ = 1;
 }

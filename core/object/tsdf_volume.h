@@ -25,6 +25,7 @@ struct TsdfOptions {
   // surface (a thickness prior: a single view cannot see the back); elsewhere (depth dropouts,
   // outside the frustum) it counts as empty.
   double hidden_depth_m = 0.06;
+  double voxelSizeM() const { return volume_size_m / resolution; }
   // Throws InputError naming "tsdf.<field>" and its range.
   void validate() const;
 };

@@ -9,7 +9,7 @@
 namespace hoi {
 namespace {
 
-constexpr int kWristDofs = 8;                            // wrist translation, rotation, abduction, flexion
+constexpr int kWristDofs = fingerDofBase(0);             // wrist translation, rotation, abduction, flexion
 constexpr int kFingerDofs = kHandDofCount - kWristDofs;  // four a finger
 
 // Residuals: for each active finger, (centre_f(theta) - target_f); then the weighted departure

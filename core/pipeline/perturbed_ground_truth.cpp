@@ -53,7 +53,7 @@ std::array<bool, kHandDofCount> seenHandDofs(const HandModel& hand, const Ground
 }
 
 void PerturbedGroundTruth::next(const GroundTruthFrame& truth, HandPose* theta, Eigen::Isometry3d* object_pose) {
-  step(truth, seenHandDofs(hand_, truth, cv::Mat(), PinholeIntrinsics(), 0.0), theta, object_pose);
+  next(truth, cv::Mat(), PinholeIntrinsics(), theta, object_pose);
 }
 
 void PerturbedGroundTruth::next(const GroundTruthFrame& truth, const cv::Mat& depth_m,
@@ -65,7 +65,6 @@ void PerturbedGroundTruth::next(const GroundTruthFrame& truth, const cv::Mat& de
 
 void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<bool, kHandDofCount>& seen,
                                 HandPose* theta, Eigen::Isometry3d* object_pose) {
-  requireTheta(truth);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const PerturbationOptions& o = options_;

@@ -4,7 +4,6 @@
 #include <array>
 #include <optional>
 #include <random>
-#include <vector>
 
 #include <opencv2/core/mat.hpp>
 
@@ -37,6 +36,7 @@ class PerturbedGroundTruth {
   void feedback(const HandPose& refined_theta) { previous_ = refined_theta; }
 
  private:
+  // seen: seenHandDofs of `truth` (which also checks that it has a theta).
   void step(const GroundTruthFrame& truth, const std::array<bool, kHandDofCount>& seen, HandPose* theta,
             Eigen::Isometry3d* object_pose);
 
