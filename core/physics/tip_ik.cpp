@@ -13,7 +13,8 @@ constexpr int kWristDofs = fingerDofBase(0);             // wrist translation, r
 constexpr int kFingerDofs = kHandDofCount - kWristDofs;  // four a finger
 
 // Residuals: for each active finger, (centre_f(theta) - target_f); then the weighted departure
-// from the reference, sqrt(w) (theta - theta_ref), one per DOF. Two parameter blocks, theta[0..7]
+// from the reference, sqrt(w) (theta - theta_ref), one per DOF (w by kind: wrist translation, wrist
+// rotation and joints, finger abduction, finger flexion). Two parameter blocks, theta[0..7]
 // (the wrist) and theta[8..27] (the fingers), so the wrist can be held.
 class TipIkCost : public ceres::CostFunction {
  public:
@@ -23,9 +24,10 @@ class TipIkCost : public ceres::CostFunction {
     for (int f = 0; f < kFingerCount; ++f)
       if (targets[f]) active_.push_back(f);
     for (int i = 0; i < kHandDofCount; ++i)
-      sqrt_weight_[i] = std::sqrt(i < 3   ? options.regularization_trans_weight
-                                  : i < 8 ? options.regularization_wrist_rad_weight
-                                          : options.regularization_rad_weight);
+      sqrt_weight_[i] = std::sqrt(i < 3                            ? options.regularization_trans_weight
+                                  : i < kWristDofs                 ? options.regularization_wrist_rad_weight
+                                  : (i - kWristDofs) % 4 == 0      ? options.regularization_abduction_rad_weight
+                                                                   : options.regularization_rad_weight);
     set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount);
     mutable_parameter_block_sizes()->push_back(kWristDofs);
     mutable_parameter_block_sizes()->push_back(kFingerDofs);
@@ -78,6 +80,8 @@ void TipIkOptions::validate() const {
     throw InputError("ik.regularization_trans_weight", "must be >= 0");
   if (!(regularization_wrist_rad_weight >= 0) || !std::isfinite(regularization_wrist_rad_weight))
     throw InputError("ik.regularization_wrist_rad_weight", "must be >= 0");
+  if (!(regularization_abduction_rad_weight >= 0) || !std::isfinite(regularization_abduction_rad_weight))
+    throw InputError("ik.regularization_abduction_rad_weight", "must be >= 0");
   if (max_iterations < 1 || max_iterations > 1000) throw InputError("ik.max_iterations", "must be in 1..1000");
 }
 

@@ -16,6 +16,12 @@ struct TipIkOptions {
   // The wrist (DOFs 3-7) is well seen by the tracker: moving it to reach hidden tips would move
   // every visible tip too.
   double regularization_wrist_rad_weight = 1e-2;  // m^2 per rad^2
+  // Finger abduction (the first DOF of each finger), by default as free as the flexions. Raised to
+  // the wrist's 1e-2 the flexions do the reaching and a target's sideways part is mostly left:
+  // better with perturbed-gt, whose hidden fingers never lose an abduction the IK gave them, worse
+  // with the depth tracker and a known model, whose contacts move sideways as the object turns
+  // (docs/method.md has the figures).
+  double regularization_abduction_rad_weight = 1e-4;  // m^2 per rad^2
   // Hold the wrist (DOFs 0-7) at the initial pose and move the fingers only. A wrist moved to reach
   // tips is undone by a tracker that sees it, while the fingers' compensation for it stays: fed
   // back frame after frame, the hidden fingers walked off the object (movebox, perturbed-gt, cso:

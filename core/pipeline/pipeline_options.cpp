@@ -70,6 +70,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("slide.gamma", &o.slide.gamma, 0.0, 1.0, "Eq. 14: smoothed-slide blend (paper 0.5)");
   r.addDouble("ik.regularization_rad_weight", &o.ik.regularization_rad_weight, 0.0, 1e3, "tip IK: pull towards theta_kin (m^2/rad^2)");
   r.addDouble("ik.regularization_trans_weight", &o.ik.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");
+  r.addDouble("ik.regularization_abduction_rad_weight", &o.ik.regularization_abduction_rad_weight, 0.0, 1e3, "tip IK: pull of the finger abductions towards theta_kin (m^2/rad^2)");
   r.addDouble("ik.regularization_wrist_rad_weight", &o.ik.regularization_wrist_rad_weight, 0.0, 1e3, "tip IK: pull of the wrist rotation and wrist joints");
   r.addBool("ik.hold_wrist", &o.ik.hold_wrist, "tip IK: hold the wrist at theta_kin and move the fingers only");
   r.addInt("ik.max_iterations", &o.ik.max_iterations, 1, 1000, "tip IK iterations");

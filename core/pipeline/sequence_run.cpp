@@ -80,6 +80,7 @@ HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen
   TipIkOptions free_wrist;
   free_wrist.regularization_trans_weight = 1e-6;
   free_wrist.regularization_wrist_rad_weight = 1e-6;
+  free_wrist.regularization_abduction_rad_weight = free_wrist.regularization_rad_weight;
   free_wrist.max_iterations = 100;
   free_wrist.hold_wrist = false;
   for (int round = 0; round < 3; ++round) theta = solveTipIk(hand, theta, theta, targets, free_wrist).theta;

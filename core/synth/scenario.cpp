@@ -250,6 +250,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   loose.regularization_rad_weight = 1e-7;
   loose.regularization_trans_weight = 1e-7;
   loose.regularization_wrist_rad_weight = 1e-7;
+  loose.regularization_abduction_rad_weight = loose.regularization_rad_weight;
   loose.max_iterations = 200;
   loose.hold_wrist = false;  // the grasp places the whole hand
   std::array<std::optional<Vec3>, kFingerCount> surface_targets = script.targets;
@@ -267,6 +268,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   tight.regularization_rad_weight = 1e-6;
   tight.regularization_trans_weight = 1e-6;
   tight.regularization_wrist_rad_weight = 1e-6;
+  tight.regularization_abduction_rad_weight = tight.regularization_rad_weight;
   tight.max_iterations = 150;
   tight.hold_wrist = false;
 

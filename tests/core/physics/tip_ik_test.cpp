@@ -42,6 +42,7 @@ TEST(TipIk, ReachesReachableTargetsWithinLimits) {
     options.regularization_rad_weight = 1e-8;  // reach the targets, not the start pose
     options.regularization_trans_weight = 1e-8;
     options.regularization_wrist_rad_weight = 1e-8;
+    options.regularization_abduction_rad_weight = 1e-8;
     options.hold_wrist = false;  // the start's wrist joints are off too
     const TipIkResult r = solveTipIk(hand, start, start, targets, options);
     EXPECT_LT(r.max_target_error_m, 5e-4) << "trial " << trial;
@@ -65,6 +66,7 @@ TEST(TipIk, HeldWristStaysAndTheFingersReach) {
   options.regularization_rad_weight = 1e-8;
   options.regularization_trans_weight = 1e-8;  // a free wrist would be cheap to move
   options.regularization_wrist_rad_weight = 1e-8;
+  options.regularization_abduction_rad_weight = 1e-8;
   ASSERT_TRUE(options.hold_wrist);
   const TipIkResult held = solveTipIk(hand, start, start, targets, options);
   EXPECT_LT(held.max_target_error_m, 5e-4);
@@ -76,6 +78,40 @@ TEST(TipIk, HeldWristStaysAndTheFingersReach) {
   options.hold_wrist = false;
   const TipIkResult free_wrist = solveTipIk(hand, start, start, targets, options);
   EXPECT_GT((free_wrist.theta.head<3>() - start.head<3>()).norm(), 1e-3);
+}
+
+// With the abduction as stiff as the wrist (regularization_abduction_rad_weight 1e-2) the IK reaches
+// with the flexions: a target in the finger's flexion plane is reached, a sideways one is mostly
+// refused; with the default (as free as the flexions) the same sideways target is met.
+TEST(TipIk, StiffAbductionReachesByFlexing) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const int finger = 1;  // index
+  const int abduction = fingerDofBase(finger);
+  HandPose start = hand.restPose();
+  for (int k = 1; k <= 3; ++k) start[abduction + k] = 0.5;
+  const PosedHand posed = hand.pose(start);
+  const Eigen::Vector3d tip = posed.centres[hand.fingertipSphere(finger)];
+  const Eigen::MatrixXd jacobian = hand.pointJacobian(posed, hand.fingertipJoint(finger), tip);
+  const Eigen::Vector3d sideways = jacobian.col(abduction).normalized();
+  const Eigen::Vector3d in_plane = jacobian.col(abduction + 1).normalized();
+  auto solveFor = [&](const Eigen::Vector3d& target, const TipIkOptions& options) {
+    std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+    targets[finger] = target;
+    return solveTipIk(hand, start, start, targets, options);
+  };
+  TipIkOptions stiff;
+  stiff.regularization_abduction_rad_weight = 1e-2;
+  const TipIkResult flexed = solveFor(tip + 0.004 * in_plane, stiff);
+  EXPECT_LT(flexed.max_target_error_m, 5e-4);
+  EXPECT_LT(std::abs(flexed.theta[abduction] - start[abduction]), 0.005);
+
+  const TipIkResult refused = solveFor(tip + 0.004 * sideways, stiff);
+  EXPECT_LT(std::abs(refused.theta[abduction] - start[abduction]), 0.02);
+  EXPECT_GT(refused.max_target_error_m, 0.002);
+
+  const TipIkResult met = solveFor(tip + 0.004 * sideways, TipIkOptions());
+  EXPECT_LT(met.max_target_error_m, 1e-3);
+  EXPECT_GT(std::abs(met.theta[abduction] - start[abduction]), 0.03);
 }
 
 TEST(TipIk, UnreachableTargetStopsAtTheLimit) {
