@@ -6,12 +6,44 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "widgets/session.h"
 #include "workbench/main_window.h"
 
+namespace {
+
+bool environmentSet(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr && value[0] != '\0';
+}
+
+bool asksOnlyForHelpOrVersion(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    for (const char* flag : {"-h", "--help", "--help-all", "-v", "--version"})
+      if (std::strcmp(argv[i], flag) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Without a display Qt aborts with a message about platform plugins. Say what is missing instead,
+  // and still answer --help and --version (they need no window).
+  if (!environmentSet("DISPLAY") && !environmentSet("WAYLAND_DISPLAY") && !environmentSet("QT_QPA_PLATFORM")) {
+    if (asksOnlyForHelpOrVersion(argc, argv)) {
+      qputenv("QT_QPA_PLATFORM", "offscreen");
+    } else {
+      std::fprintf(stderr,
+                   "error: hoi-workbench needs a display, and neither DISPLAY nor WAYLAND_DISPLAY is set.\n"
+                   "Run it in a desktop session, or under a virtual one: xvfb-run -a -s \"-screen 0 1280x1024x24\" "
+                   "hoi-workbench ...\n"
+                   "The command-line tool needs none: hoi run, hoi eval, hoi info.\n");
+      return 2;
+    }
+  }
   // VTK 9.1 with Qt: the default surface format must be set before QApplication exists.
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);

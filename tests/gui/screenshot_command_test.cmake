@@ -25,6 +25,18 @@ if(NOT err MATCHES "missing")
 endif()
 message(STATUS "screenshot ${size} bytes; missing sequence -> exit 2: ${err}")
 
+# No display at all: a clear message and exit code 2 instead of Qt's abort; --help still works.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY --unset=QT_QPA_PLATFORM
+  ${WORKBENCH} ${OUT_DIR}/demo RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "needs a display")
+  message(FATAL_ERROR "no display: expected exit code 2 and a message, got ${rc}: ${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY --unset=QT_QPA_PLATFORM
+  ${WORKBENCH} --help RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "--screenshot")
+  message(FATAL_ERROR "no display: --help should print the options, got ${rc}: ${out} ${err}")
+endif()
+
 # --profile-scrub K: scrubs, prints the median redraw time on its last line, exits 0.
 execute_process(COMMAND ${launcher} ${WORKBENCH} ${OUT_DIR}/demo --profile-scrub 6
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
