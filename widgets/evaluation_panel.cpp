@@ -27,7 +27,10 @@ EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(pa
   table_->setHorizontalHeaderLabels({tr("mode"), tr("px error"), tr("tip mm"), tr("PCK AUC"), tr("implausible")});
   table_->verticalHeader()->setVisible(false);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  // The figures share the width; the mode column takes only what its names need.
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setMinimumSectionSize(40);
   table_->setMaximumHeight(140);
   layout->addWidget(table_);
   auto* charts = new QTabWidget(this);
@@ -74,13 +77,15 @@ void EvaluationPanel::refresh() {
     return;
   }
   TipReference reference;
+  QString note;
   const GroundTruth* truth = session_->groundTruth();
   if (use_labels && have_labels) {
     reference = referenceFromLabels(session_->labels().labels(), "labels", truth);
   } else if (!use_labels && truth) {
     reference = referenceFromGroundTruth(*truth);
   } else if (use_labels && truth) {
-    reference = referenceFromGroundTruth(*truth);  // nothing labelled yet: the ground truth stands in
+    reference = referenceFromGroundTruth(*truth);
+    note = tr(" (no labelled frame yet: the ground truth stands in)");
   } else {
     status_->setText(use_labels ? tr("No labelled frame yet: label fingertips in the colour view (Labels > Labelling mode).")
                                 : tr("This sequence has no ground truth."));
@@ -116,9 +121,11 @@ void EvaluationPanel::refresh() {
     show(per_frame_chart_, perFrameErrorChart(metrics_, reference.name));
   }
   const int frames = metrics_.empty() ? 0 : metrics_.front().frames;
-  status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2").arg(frames).arg(reference_name_)
+  status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2%3").arg(frames).arg(reference_name_).arg(note)
                                       : problems.join("\n"));
 }
+
+QString EvaluationPanel::statusText() const { return status_->text(); }
 
 void EvaluationPanel::exportPlots(const QString& folder) const {
   if (metrics_.empty()) throw InputError(folder.toStdString(), "nothing to plot", "load results and labels first");

@@ -24,6 +24,7 @@ class EvaluationPanel : public QWidget {
   void refresh();
   const std::vector<ModeMetrics>& metrics() const { return metrics_; }
   QString referenceName() const { return reference_name_; }
+  QString statusText() const;
   // Writes pck.{png,svg,csv} and per_frame_error.{png,svg,csv}; throws InputError.
   void exportPlots(const QString& folder) const;
 

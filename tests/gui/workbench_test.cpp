@@ -434,6 +434,7 @@ class WorkbenchTest : public QObject {
     reference->setCurrentIndex(0);
     QCOMPARE(table->rowCount(), 2);  // nothing labelled yet: the ground truth stands in
     QCOMPARE(window.evaluationPanel()->referenceName(), QString("ground truth"));
+    QVERIFY(window.evaluationPanel()->statusText().contains("the ground truth stands in"));
     QVERIFY(session.setCurrentFrame(2));
     window.setLabelingMode(true);
     auto* view = window.findChild<ImageView*>("color_view");
@@ -442,6 +443,7 @@ class WorkbenchTest : public QObject {
     QCOMPARE(table->rowCount(), 2);
     QCOMPARE(table->item(1, 1)->text(), QString("4.00"));
     QCOMPARE(window.evaluationPanel()->metrics()[0].tips, 1);
+    QVERIFY(!window.evaluationPanel()->statusText().contains("stands in"));
     // Results markers are drawn in the colour view: 5 per mode, plus ground truth and the label.
     QCOMPARE(static_cast<int>(view->markers().size()), 5 * 2 + 5 + 1);
     QVERIFY(window.saveScreenshot(dir.filePath("evaluation.png")));
