@@ -37,6 +37,7 @@
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCellData.h>
 #include <vtkRendererCollection.h>
+#include <vtkCallbackCommand.h>
 #include <QEvent>
 #include <QMouseEvent>
 
@@ -97,9 +98,60 @@ struct PointCloudView::Impl {
   PointLabeller labeller;                               // at full detail
   double near_m = 0.0, far_m = 1.0;
   QPoint press_position;
+  vtkNew<vtkCallbackCommand> label_layout;  // before each render: the labels' rows (layoutLabels)
   void rebuildPhysics();
   void fillCloud(int budget);
+  void layoutLabels();
 };
+
+std::vector<double> stackedLabelOffsets(const std::vector<QPointF>& anchors_px, const std::vector<double>& widths_px,
+                                        double row_px) {
+  struct Placed {
+    double x0, x1, y;
+  };
+  std::vector<size_t> order(anchors_px.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return anchors_px[a].y() < anchors_px[b].y(); });
+  std::vector<double> offsets(anchors_px.size(), 0.0);
+  std::vector<Placed> placed;
+  for (size_t k : order) {
+    const double half = 0.5 * widths_px[k];
+    Placed box{anchors_px[k].x() - half, anchors_px[k].x() + half, anchors_px[k].y()};
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (const Placed& other : placed)
+        if (box.x0 < other.x1 && other.x0 < box.x1 && std::abs(box.y - other.y) < row_px) {
+          box.y = other.y + row_px;
+          moved = true;
+        }
+    }
+    placed.push_back(box);
+    offsets[k] = box.y - anchors_px[k].y();
+  }
+  return offsets;
+}
+
+// Neighbouring fingers' contacts lie 2 cm apart, and their labels are wider than that on screen.
+// Before each render (the camera may have moved) the labels are stacked in rows.
+void PointCloudView::Impl::layoutLabels() {
+  constexpr double kRowPx = 18.0, kCharPx = 7.5;  // font size 13
+  std::vector<QPointF> anchors;
+  std::vector<double> widths;
+  std::vector<int> fingers;
+  for (int f = 0; f < static_cast<int>(labels.size()); ++f) {
+    if (!labels[f]->GetVisibility()) continue;
+    double world[3], display[3];
+    labels[f]->GetPosition(world);
+    renderer->SetWorldPoint(world[0], world[1], world[2], 1.0);
+    renderer->WorldToDisplay();
+    renderer->GetDisplayPoint(display);
+    anchors.emplace_back(display[0], display[1]);
+    widths.push_back(kCharPx * static_cast<double>(std::strlen(labels[f]->GetInput() ? labels[f]->GetInput() : "")));
+    fingers.push_back(f);
+  }
+  const std::vector<double> offsets = stackedLabelOffsets(anchors, widths, kRowPx);
+  for (size_t k = 0; k < fingers.size(); ++k) labels[fingers[k]]->SetDisplayOffset(0, static_cast<int>(std::lround(offsets[k])));
+}
 
 namespace {
 // True when `data` holds the vertex count and the triangles of `mesh` (sizes and the first triangle:
@@ -331,8 +383,12 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
   heads_mapper->SetScalarModeToUsePointData();
   impl_->physics_points_actor->SetMapper(heads_mapper);
   impl_->renderer->AddActor(impl_->physics_points_actor);
+  impl_->label_layout->SetClientData(impl_.get());
+  impl_->label_layout->SetCallback([](vtkObject*, unsigned long, void* impl, void*) { static_cast<Impl*>(impl)->layoutLabels(); });
+  impl_->renderer->AddObserver(vtkCommand::StartEvent, impl_->label_layout);
   for (auto& label : impl_->labels) {
     label->GetTextProperty()->SetFontSize(13);
+    label->GetTextProperty()->SetJustificationToCentered();
     label->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
     label->GetTextProperty()->SetBackgroundOpacity(0.6);
     impl_->renderer->AddActor(label);

@@ -50,6 +50,12 @@ struct PhysicsLayers {
   std::array<bool, 5> fingers{true, true, true, true, true};
 };
 
+// Rows for text labels at anchors on screen (display pixels, y up), each label `widths_px` wide and
+// centred on its anchor: in order of the anchors' height, a label that would cover one already
+// placed moves up a row (row_px) until it covers none. Returns each label's vertical offset (>= 0).
+std::vector<double> stackedLabelOffsets(const std::vector<QPointF>& anchors_px, const std::vector<double>& widths_px,
+                                        double row_px);
+
 class PointCloudView : public QWidget {
   Q_OBJECT
  public:

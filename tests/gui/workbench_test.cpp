@@ -451,6 +451,23 @@ class WorkbenchTest : public QObject {
     QVERIFY(window.lastError().contains("missing.json"));
   }
 
+  // Contact labels of neighbouring fingers get rows of their own; a label alone, or one beside the
+  // others, stays at its anchor.
+  void contactLabelsAreStackedInRows() {
+    const std::vector<QPointF> anchors = {{100, 50}, {120, 52}, {140, 49}, {400, 50}, {130, 300}};
+    const std::vector<double> widths = {200, 200, 200, 100, 200};
+    const std::vector<double> offsets = stackedLabelOffsets(anchors, widths, 18.0);
+    QCOMPARE(static_cast<int>(offsets.size()), 5);
+    QCOMPARE(offsets[2], 0.0);   // the lowest of the three overlapping ones
+    QCOMPARE(offsets[3], 0.0);   // far to the right: covers nothing
+    QCOMPARE(offsets[4], 0.0);   // far above
+    for (size_t a = 0; a < 3; ++a) {
+      QVERIFY(offsets[a] >= 0.0);
+      for (size_t b = a + 1; b < 3; ++b)
+        QVERIFY(std::abs((anchors[a].y() + offsets[a]) - (anchors[b].y() + offsets[b])) >= 18.0 - 1e-9);
+    }
+  }
+
   void physicsLayersMarkersAndInspector() {
     PhysicsFixture& f = physics();
     Session session;
