@@ -34,7 +34,6 @@
 #include <vtkTransform.h>
 #include <vtkWindowToImageFilter.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkBillboardTextActor3D.h>
 #include <vtkCellData.h>
 #include <vtkRendererCollection.h>
 #include <vtkCallbackCommand.h>
@@ -77,7 +76,9 @@ struct PointCloudView::Impl {
   vtkNew<vtkPolyData> physics_points;  // arrow heads and the centre of mass
   vtkNew<vtkGlyph3D> physics_glyphs;
   vtkNew<vtkActor> physics_points_actor;
-  std::array<vtkNew<vtkBillboardTextActor3D>, 5> labels;
+  // 2D text drawn in the overlay, over the scene; placed at its anchor's projection before each render.
+  std::array<vtkNew<vtkTextActor>, 5> labels;
+  std::array<Eigen::Vector3d, 5> label_anchors;  // world points the labels belong to
   PhysicsOverlay overlay;
   PhysicsLayers layers;
   double force_scale_m_per_n = 0.02;
@@ -109,21 +110,28 @@ std::vector<double> stackedLabelOffsets(const std::vector<QPointF>& anchors_px, 
   struct Placed {
     double x0, x1, y;
   };
-  std::vector<size_t> order(anchors_px.size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  // Anchors behind the camera project far off the screen (or to inf and NaN). There y + row_px can
+  // equal y, and NaN cannot be sorted: those labels keep their anchor and take no part.
+  constexpr double kOnScreenPx = 1e5;
+  std::vector<size_t> order;
+  for (size_t k = 0; k < anchors_px.size(); ++k)
+    if (std::abs(anchors_px[k].x()) < kOnScreenPx && std::abs(anchors_px[k].y()) < kOnScreenPx && std::isfinite(widths_px[k]))
+      order.push_back(k);
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return anchors_px[a].y() < anchors_px[b].y(); });
   std::vector<double> offsets(anchors_px.size(), 0.0);
   std::vector<Placed> placed;
   for (size_t k : order) {
     const double half = 0.5 * widths_px[k];
     Placed box{anchors_px[k].x() - half, anchors_px[k].x() + half, anchors_px[k].y()};
-    for (bool moved = true; moved;) {
-      moved = false;
+    // Each move goes above one more placed label, so placed.size() moves are enough.
+    for (size_t moves = 0; moves <= placed.size(); ++moves) {
+      bool moved = false;
       for (const Placed& other : placed)
         if (box.x0 < other.x1 && other.x0 < box.x1 && std::abs(box.y - other.y) < row_px) {
           box.y = other.y + row_px;
           moved = true;
         }
+      if (!moved) break;
     }
     placed.push_back(box);
     offsets[k] = box.y - anchors_px[k].y();
@@ -140,9 +148,9 @@ void PointCloudView::Impl::layoutLabels() {
   std::vector<int> fingers;
   for (int f = 0; f < static_cast<int>(labels.size()); ++f) {
     if (!labels[f]->GetVisibility()) continue;
-    double world[3], display[3];
-    labels[f]->GetPosition(world);
-    renderer->SetWorldPoint(world[0], world[1], world[2], 1.0);
+    double display[3];
+    const Eigen::Vector3d& world = label_anchors[f];
+    renderer->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
     renderer->WorldToDisplay();
     renderer->GetDisplayPoint(display);
     anchors.emplace_back(display[0], display[1]);
@@ -150,7 +158,14 @@ void PointCloudView::Impl::layoutLabels() {
     fingers.push_back(f);
   }
   const std::vector<double> offsets = stackedLabelOffsets(anchors, widths, kRowPx);
-  for (size_t k = 0; k < fingers.size(); ++k) labels[fingers[k]]->SetDisplayOffset(0, static_cast<int>(std::lround(offsets[k])));
+  for (size_t k = 0; k < fingers.size(); ++k) {
+    const bool shown = std::isfinite(offsets[k]) && std::abs(anchors[k].x()) < 1e5 && std::abs(anchors[k].y()) < 1e5;
+    if (shown)
+      labels[fingers[k]]->SetDisplayPosition(static_cast<int>(std::lround(anchors[k].x())),
+                                             static_cast<int>(std::lround(anchors[k].y() + offsets[k])));
+    else
+      labels[fingers[k]]->SetDisplayPosition(-10000, -10000);  // behind the camera: off the screen
+  }
 }
 
 namespace {
@@ -298,8 +313,7 @@ void PointCloudView::Impl::rebuildPhysics() {
       std::snprintf(text, sizeof text, "%s F_N %.2f N  d %.1f -> %.1f mm  C %.2f", c.slide_branch.c_str(),
                     c.normal_force_n, 1000 * c.distance_before_m, 1000 * c.final_distance_m, c.confidence);
       label->SetInput(text);
-      const Eigen::Vector3d at = c.surface_point + 0.02 * c.outward_normal;
-      label->SetPosition(at.x(), at.y(), at.z());
+      label_anchors[c.finger] = c.surface_point + 0.02 * c.outward_normal;
       label->GetTextProperty()->SetColor(fc[0], fc[1], fc[2]);
       label->SetVisibility(true);
     }
@@ -334,6 +348,7 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
 
   impl_->window->AddRenderer(impl_->renderer);
   impl_->renderer->SetBackground(0.12, 0.12, 0.14);
+
   impl_->mapper->SetInputData(impl_->cloud);
   impl_->mapper->SetScalarModeToUsePointData();
   impl_->actor->SetMapper(impl_->mapper);
@@ -391,7 +406,8 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
     label->GetTextProperty()->SetJustificationToCentered();
     label->GetTextProperty()->SetBackgroundColor(0.1, 0.1, 0.1);
     label->GetTextProperty()->SetBackgroundOpacity(0.6);
-    impl_->renderer->AddActor(label);
+    label->GetTextProperty()->SetVerticalJustificationToCentered();
+    impl_->renderer->AddActor2D(label);
   }
   impl_->widget->embeddedOpenGLWindow()->installEventFilter(this);  // mouse events go to the native window
   impl_->still_timer = new QTimer(this);

@@ -6,6 +6,7 @@
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
+#include <limits>
 
 #include <QComboBox>
 #include <QTableWidget>
@@ -466,6 +467,14 @@ class WorkbenchTest : public QObject {
       for (size_t b = a + 1; b < 3; ++b)
         QVERIFY(std::abs((anchors[a].y() + offsets[a]) - (anchors[b].y() + offsets[b])) >= 18.0 - 1e-9);
     }
+    // Anchors behind the camera project to huge, infinite or NaN pixels: they keep their place and
+    // the layout ends (at 1e20, y + 18 == y, and an unguarded search never did).
+    const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<QPointF> far = {{0, 1e20}, {10, 1e20}, {0, inf}, {nan, 5}, {0, 0}, {5, 1}};
+    const std::vector<double> far_offsets = stackedLabelOffsets(far, std::vector<double>(far.size(), 200.0), 18.0);
+    for (int k = 0; k < 4; ++k) QCOMPARE(far_offsets[k], 0.0);
+    QCOMPARE(far_offsets[4], 0.0);
+    QCOMPARE(far_offsets[5], 17.0);  // above the label at y 0
   }
 
   void physicsLayersMarkersAndInspector() {
