@@ -105,17 +105,21 @@ struct PointCloudView::Impl {
   void layoutLabels();
 };
 
+namespace {
+// Anchors behind the camera project far off the screen (or to inf and NaN).
+bool labelAnchorOnScreen(const QPointF& px) { return std::abs(px.x()) < 1e5 && std::abs(px.y()) < 1e5; }
+}  // namespace
+
 std::vector<double> stackedLabelOffsets(const std::vector<QPointF>& anchors_px, const std::vector<double>& widths_px,
                                         double row_px) {
   struct Placed {
     double x0, x1, y;
   };
-  // Anchors behind the camera project far off the screen (or to inf and NaN). There y + row_px can
-  // equal y, and NaN cannot be sorted: those labels keep their anchor and take no part.
-  constexpr double kOnScreenPx = 1e5;
+  // Off-screen anchors keep their place and take no part: far out y + row_px can equal y, and NaN
+  // cannot be sorted.
   std::vector<size_t> order;
   for (size_t k = 0; k < anchors_px.size(); ++k)
-    if (std::abs(anchors_px[k].x()) < kOnScreenPx && std::abs(anchors_px[k].y()) < kOnScreenPx && std::isfinite(widths_px[k]))
+    if (labelAnchorOnScreen(anchors_px[k]) && std::isfinite(widths_px[k]))
       order.push_back(k);
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return anchors_px[a].y() < anchors_px[b].y(); });
   std::vector<double> offsets(anchors_px.size(), 0.0);
@@ -159,8 +163,7 @@ void PointCloudView::Impl::layoutLabels() {
   }
   const std::vector<double> offsets = stackedLabelOffsets(anchors, widths, kRowPx);
   for (size_t k = 0; k < fingers.size(); ++k) {
-    const bool shown = std::isfinite(offsets[k]) && std::abs(anchors[k].x()) < 1e5 && std::abs(anchors[k].y()) < 1e5;
-    if (shown)
+    if (labelAnchorOnScreen(anchors[k]))
       labels[fingers[k]]->SetDisplayPosition(static_cast<int>(std::lround(anchors[k].x())),
                                              static_cast<int>(std::lround(anchors[k].y() + offsets[k])));
     else
