@@ -10,52 +10,83 @@
 namespace hoi {
 namespace {
 
-// E_f and E_m (Eqs. 6-8) over the five tips' cone coefficients.
-struct WrenchResidual {
-  std::array<FrictionConeBasis, kFingerCount> cones;
-  std::array<Eigen::Vector3d, kFingerCount> levers;  // p_i - c_o
-  Eigen::Vector3d required_force, required_torque;
-  double sqrt_wf, sqrt_wm;
+// E_f and E_m (Eqs. 6-8) over the five tips' cone coefficients. Both are linear in the f_i, so the
+// residual is J f - b with a constant J: column e of tip i is sqrt(w_f) x_e over sqrt(w_m) (p_i - c_o) x x_e.
+class WrenchResidual : public ceres::SizedCostFunction<6, 4, 4, 4, 4, 4> {
+ public:
+  WrenchResidual(const std::array<FrictionConeBasis, kFingerCount>& cones,
+                 const std::array<Eigen::Vector3d, kFingerCount>& levers, const Eigen::Vector3d& required_force,
+                 const Eigen::Vector3d& required_torque, double sqrt_wf, double sqrt_wm) {
+    for (int i = 0; i < kFingerCount; ++i)
+      for (int e = 0; e < 4; ++e) {
+        jacobian_[i].block<3, 1>(0, e) = sqrt_wf * cones[i].col(e);
+        jacobian_[i].block<3, 1>(3, e) = sqrt_wm * levers[i].cross(cones[i].col(e));
+      }
+    target_ << sqrt_wf * required_force, sqrt_wm * required_torque;
+  }
 
-  template <typename T>
-  bool operator()(const T* f0, const T* f1, const T* f2, const T* f3, const T* f4, T* residual) const {
-    const T* f[kFingerCount] = {f0, f1, f2, f3, f4};
-    Eigen::Matrix<T, 3, 1> force = Eigen::Matrix<T, 3, 1>::Zero(), torque = Eigen::Matrix<T, 3, 1>::Zero();
-    for (int i = 0; i < kFingerCount; ++i) {
-      Eigen::Matrix<T, 3, 1> fi = Eigen::Matrix<T, 3, 1>::Zero();
-      for (int e = 0; e < 4; ++e) fi += cones[i].col(e).template cast<T>() * f[i][e];
-      force += fi;
-      torque += levers[i].template cast<T>().cross(fi);
-    }
-    for (int a = 0; a < 3; ++a) {
-      residual[a] = T(sqrt_wf) * (force[a] - T(required_force[a]));
-      residual[3 + a] = T(sqrt_wm) * (torque[a] - T(required_torque[a]));
-    }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    Eigen::Map<Eigen::Matrix<double, 6, 1>> r(residuals);
+    r = -target_;
+    for (int i = 0; i < kFingerCount; ++i) r += jacobian_[i] * Eigen::Map<const Eigen::Vector4d>(parameters[i]);
+    if (jacobians)
+      for (int i = 0; i < kFingerCount; ++i)
+        if (jacobians[i]) {
+          Eigen::Map<Eigen::Matrix<double, 6, 4, Eigen::RowMajor>> block(jacobians[i]);
+          block = jacobian_[i];
+        }
     return true;
   }
+
+ private:
+  std::array<Eigen::Matrix<double, 6, 4>, kFingerCount> jacobian_;
+  Eigen::Matrix<double, 6, 1> target_;
 };
 
 // E_reg and E_tac (Eqs. 9-10) of one tip: sqrt(w_reg) f and sqrt(w_tac) d~ f.
-struct TipForceResidual {
-  double sqrt_wreg, sqrt_wtac;
-  template <typename T>
-  bool operator()(const T* f, const T* d, T* residual) const {
+class TipForceResidual : public ceres::SizedCostFunction<8, 4, 1> {
+ public:
+  TipForceResidual(double sqrt_wreg, double sqrt_wtac) : sqrt_wreg_(sqrt_wreg), sqrt_wtac_(sqrt_wtac) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* f = parameters[0];
+    const double d = parameters[1][0];
     for (int e = 0; e < 4; ++e) {
-      residual[e] = T(sqrt_wreg) * f[e];
-      residual[4 + e] = T(sqrt_wtac) * d[0] * f[e];
+      residuals[e] = sqrt_wreg_ * f[e];
+      residuals[4 + e] = sqrt_wtac_ * d * f[e];
+    }
+    if (jacobians && jacobians[0]) {
+      Eigen::Map<Eigen::Matrix<double, 8, 4, Eigen::RowMajor>> J(jacobians[0]);
+      J.setZero();
+      J.topRows<4>().diagonal().setConstant(sqrt_wreg_);
+      J.bottomRows<4>().diagonal().setConstant(sqrt_wtac_ * d);
+    }
+    if (jacobians && jacobians[1]) {
+      for (int e = 0; e < 4; ++e) {
+        jacobians[1][e] = 0.0;
+        jacobians[1][4 + e] = sqrt_wtac_ * f[e];
+      }
     }
     return true;
   }
+
+ private:
+  double sqrt_wreg_, sqrt_wtac_;
 };
 
 // E_smo (Eq. 11): sqrt(w_smo) (d~ - d), distances in the energy's unit.
-struct SmoothResidual {
-  double sqrt_wsmo, kinematic_distance;
-  template <typename T>
-  bool operator()(const T* d, T* residual) const {
-    residual[0] = T(sqrt_wsmo) * (d[0] - T(kinematic_distance));
+class SmoothResidual : public ceres::SizedCostFunction<1, 1> {
+ public:
+  SmoothResidual(double sqrt_wsmo, double kinematic_distance) : sqrt_wsmo_(sqrt_wsmo), kinematic_distance_(kinematic_distance) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    residuals[0] = sqrt_wsmo_ * (parameters[0][0] - kinematic_distance_);
+    if (jacobians && jacobians[0]) jacobians[0][0] = sqrt_wsmo_;
     return true;
   }
+
+ private:
+  double sqrt_wsmo_, kinematic_distance_;
 };
 
 }  // namespace
@@ -70,15 +101,12 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
     throw InputError("object dynamics", "is NaN", "check the object poses");
 
   const double unit = options.distance_unit_m;
-  WrenchResidual wrench;
+  std::array<FrictionConeBasis, kFingerCount> cones;
+  std::array<Eigen::Vector3d, kFingerCount> levers;
   for (int i = 0; i < kFingerCount; ++i) {
-    wrench.cones[i] = frictionConeBasis(candidates[i].push_normal, options.friction_mu);
-    wrench.levers[i] = candidates[i].surface_point - dynamics.centre_of_mass;
+    cones[i] = frictionConeBasis(candidates[i].push_normal, options.friction_mu);
+    levers[i] = candidates[i].surface_point - dynamics.centre_of_mass;
   }
-  wrench.required_force = dynamics.required_force;
-  wrench.required_torque = dynamics.required_torque;
-  wrench.sqrt_wf = std::sqrt(options.weight_force);
-  wrench.sqrt_wm = std::sqrt(options.weight_torque);
 
   std::array<Eigen::Vector4d, kFingerCount> f;
   std::array<double, kFingerCount> d;
@@ -89,14 +117,14 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
     d[i] = candidates[i].distance_m / unit;
   }
   ceres::Problem problem;
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WrenchResidual, 6, 4, 4, 4, 4, 4>(new WrenchResidual(wrench)),
+  problem.AddResidualBlock(new WrenchResidual(cones, levers, dynamics.required_force, dynamics.required_torque,
+                                              std::sqrt(options.weight_force), std::sqrt(options.weight_torque)),
                            nullptr, f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data());
   for (int i = 0; i < kFingerCount; ++i) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TipForceResidual, 8, 4, 1>(new TipForceResidual{
-                                 std::sqrt(options.weight_regularization), std::sqrt(options.weight_tactile)}),
-                             nullptr, f[i].data(), &d[i]);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothResidual, 1, 1>(
-                                 new SmoothResidual{std::sqrt(options.weight_smooth), candidates[i].distance_m / unit}),
+    problem.AddResidualBlock(
+        new TipForceResidual(std::sqrt(options.weight_regularization), std::sqrt(options.weight_tactile)), nullptr,
+        f[i].data(), &d[i]);
+    problem.AddResidualBlock(new SmoothResidual(std::sqrt(options.weight_smooth), candidates[i].distance_m / unit),
                              nullptr, &d[i]);
     for (int e = 0; e < 4; ++e) problem.SetParameterLowerBound(f[i].data(), e, 0.0);  // f_i >= 0
     problem.SetParameterLowerBound(&d[i], 0, 0.0);                                      // d~_i >= 0
@@ -136,7 +164,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   Eigen::Vector3d total_force = Eigen::Vector3d::Zero(), total_torque = Eigen::Vector3d::Zero();
   for (int i = 0; i < kFingerCount; ++i) {
     OptimizedContact& c = result.contacts[i];
-    c.cone = wrench.cones[i];
+    c.cone = cones[i];
     c.cone_coefficients = f[i].cwiseMax(0.0);
     c.force = c.cone * c.cone_coefficients;
     c.normal_force_n = candidates[i].push_normal.dot(c.force);
@@ -144,7 +172,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
     c.distance_after_m = std::max(0.0, d[i]) * unit;
     c.refined_tip = candidates[i].surface_point - c.distance_after_m * candidates[i].push_normal;  // off the surface
     total_force += c.force;
-    total_torque += wrench.levers[i].cross(c.force);
+    total_torque += levers[i].cross(c.force);
     result.energies.regularization += options.weight_regularization * c.cone_coefficients.squaredNorm();
     result.energies.tactile += options.weight_tactile * std::pow(d[i], 2) * c.cone_coefficients.squaredNorm();
     result.energies.smooth += options.weight_smooth * std::pow(d[i] - candidates[i].distance_m / unit, 2);

@@ -30,6 +30,25 @@ ConfidenceMeasure kinematicConfidence(const cv::Mat& depth_m, const PinholeIntri
   return out;
 }
 
+std::array<double, kHandDofCount> fingerJointConfidences(const HandModel& hand, const PosedHand& posed,
+                                                         const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics,
+                                                         const ConfidenceOptions& options) {
+  std::array<double, kHandDofCount> confidence{};
+  const auto& joints = hand.joints();
+  for (size_t s = 0; s < hand.spheres().size(); ++s) {
+    bool moved_by_finger = false;
+    for (int j = hand.spheres()[s].joint; j >= 0 && !moved_by_finger; j = joints[j].parent)
+      moved_by_finger = joints[j].dof >= fingerDofBase(0);
+    if (!moved_by_finger) continue;
+    const double c =
+        kinematicConfidence(depth_m, intrinsics, posed.centres[s], hand.spheres()[s].radius, options).confidence;
+    if (c <= 0.0) continue;
+    for (int j = hand.spheres()[s].joint; j >= 0; j = joints[j].parent)
+      if (joints[j].dof >= fingerDofBase(0)) confidence[joints[j].dof] = std::max(confidence[joints[j].dof], c);
+  }
+  return confidence;
+}
+
 const char* slideBranchName(SlideBranch branch) {
   switch (branch) {
     case SlideBranch::kAllowed: return "allowed";

@@ -2,7 +2,10 @@
 // Kinematic confidence (Eq. 12), the no-slide position (Eq. 13) and the slide rule (Eq. 14).
 #include <opencv2/core/mat.hpp>
 
+#include <array>
+
 #include "geometry/camera.h"
+#include "hand/hand_model.h"
 #include "physics/physics_options.h"
 #include <Eigen/Geometry>
 
@@ -17,6 +20,12 @@ struct ConfidenceMeasure {
 ConfidenceMeasure kinematicConfidence(const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics,
                                       const Eigen::Vector3d& sphere_centre, double sphere_radius,
                                       const ConfidenceOptions& options);
+
+// Eq. 12 carried over to the joints: a finger DOF's confidence is the largest C of the spheres it
+// moves (the wrist's DOFs are left at 0). The tip IK keeps confident joints where the tracker put them.
+std::array<double, kHandDofCount> fingerJointConfidences(const HandModel& hand, const PosedHand& posed,
+                                                         const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics,
+                                                         const ConfidenceOptions& options);
 
 enum class SlideBranch { kAllowed = 0, kPrevented = 1, kSmoothed = 2 };
 const char* slideBranchName(SlideBranch branch);

@@ -19,15 +19,19 @@ constexpr int kFingerDofs = kHandDofCount - kWristDofs;  // four a finger
 class TipIkCost : public ceres::CostFunction {
  public:
   TipIkCost(const HandModel& hand, const HandPose& reference,
-            const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets, const TipIkOptions& options)
+            const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets, const TipIkOptions& options,
+            const std::array<double, kHandDofCount>* dof_confidence)
       : hand_(hand), reference_(reference), targets_(targets) {
     for (int f = 0; f < kFingerCount; ++f)
       if (targets[f]) active_.push_back(f);
-    for (int i = 0; i < kHandDofCount; ++i)
-      sqrt_weight_[i] = std::sqrt(i < 3                            ? options.regularization_trans_weight
-                                  : i < kWristDofs                 ? options.regularization_wrist_rad_weight
-                                  : (i - kWristDofs) % 4 == 0      ? options.regularization_abduction_rad_weight
-                                                                   : options.regularization_rad_weight);
+    for (int i = 0; i < kHandDofCount; ++i) {
+      const double weight = i < 3                       ? options.regularization_trans_weight
+                            : i < kWristDofs            ? options.regularization_wrist_rad_weight
+                            : (i - kWristDofs) % 4 == 0 ? options.regularization_abduction_rad_weight
+                                                        : options.regularization_rad_weight;
+      const double seen = dof_confidence && i >= kWristDofs ? options.seen_joint_rad_weight * (*dof_confidence)[i] : 0.0;
+      sqrt_weight_[i] = std::sqrt(weight + seen);
+    }
     set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount);
     mutable_parameter_block_sizes()->push_back(kWristDofs);
     mutable_parameter_block_sizes()->push_back(kFingerDofs);
@@ -82,12 +86,14 @@ void TipIkOptions::validate() const {
     throw InputError("ik.regularization_wrist_rad_weight", "must be >= 0");
   if (!(regularization_abduction_rad_weight >= 0) || !std::isfinite(regularization_abduction_rad_weight))
     throw InputError("ik.regularization_abduction_rad_weight", "must be >= 0");
+  if (!(seen_joint_rad_weight >= 0) || !std::isfinite(seen_joint_rad_weight))
+    throw InputError("ik.seen_joint_rad_weight", "must be >= 0");
   if (max_iterations < 1 || max_iterations > 1000) throw InputError("ik.max_iterations", "must be in 1..1000");
 }
 
 TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
                        const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
-                       const TipIkOptions& options) {
+                       const TipIkOptions& options, const std::array<double, kHandDofCount>* dof_confidence) {
   if (!initial.allFinite()) throw InputError("ik initial theta", "contains NaN or infinity");
   if (!reference.allFinite()) throw InputError("ik reference theta", "contains NaN or infinity");
   for (int f = 0; f < kFingerCount; ++f)
@@ -100,7 +106,7 @@ TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const Han
   ceres::Problem problem(problem_options);
   double* wrist = result.theta.data();
   double* fingers = result.theta.data() + kWristDofs;
-  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options), nullptr, wrist, fingers);
+  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options, dof_confidence), nullptr, wrist, fingers);
   for (int i = 0; i < kHandDofCount; ++i) {
     double* block = i < kWristDofs ? wrist : fingers;
     const int at = i < kWristDofs ? i : i - kWristDofs;

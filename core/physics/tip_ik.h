@@ -22,6 +22,9 @@ struct TipIkOptions {
   // with the depth tracker and a known model, whose contacts move sideways as the object turns
   // (docs/method.md has the figures).
   double regularization_abduction_rad_weight = 1e-4;  // m^2 per rad^2
+  // Added to a finger DOF's weight in proportion to its depth confidence (dof_confidence of
+  // solveTipIk, 0..1): joints the depth sees are left where the tracker put them.
+  double seen_joint_rad_weight = 2e-3;  // m^2 per rad^2 at confidence 1 (0: off)
   // Hold the wrist (DOFs 0-7) at the initial pose and move the fingers only. A wrist moved to reach
   // tips is undone by a tracker that sees it, while the fingers' compensation for it stays: fed
   // back frame after frame, the hidden fingers walked off the object (movebox, perturbed-gt, cso:
@@ -43,6 +46,7 @@ struct TipIkResult {
 // finger left free (held near the reference). The solve starts from `initial`.
 TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
                        const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
-                       const TipIkOptions& options = {});
+                       const TipIkOptions& options = {},
+                       const std::array<double, kHandDofCount>* dof_confidence = nullptr);
 
 }  // namespace hoi

@@ -150,7 +150,12 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
       // the centre's target is its kinematic position displaced by T^(s) - T.
       targets[f] = posed_kin.centres[sphere] + (target_tip - candidates[f].tip_point);
     }
-    const TipIkResult ik = solveTipIk(hand_, theta_kin, theta_kin, targets, options_.ik);
+    std::array<double, kHandDofCount> joint_confidence{};
+    const bool weigh_joints = mode_ == RefinementMode::kFull && options_.ik.seen_joint_rad_weight > 0.0;
+    if (weigh_joints)
+      joint_confidence = fingerJointConfidences(hand_, posed_kin, depth_m, cameras_.depth, options_.confidence);
+    const TipIkResult ik =
+        solveTipIk(hand_, theta_kin, theta_kin, targets, options_.ik, weigh_joints ? &joint_confidence : nullptr);
     theta = ik.theta;
     result.ik_max_error_m = ik.max_target_error_m;
   }

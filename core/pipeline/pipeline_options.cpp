@@ -72,6 +72,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("ik.regularization_trans_weight", &o.ik.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");
   r.addDouble("ik.regularization_abduction_rad_weight", &o.ik.regularization_abduction_rad_weight, 0.0, 1e3, "tip IK: pull of the finger abductions towards theta_kin (m^2/rad^2)");
   r.addDouble("ik.regularization_wrist_rad_weight", &o.ik.regularization_wrist_rad_weight, 0.0, 1e3, "tip IK: pull of the wrist rotation and wrist joints");
+  r.addDouble("ik.seen_joint_rad_weight", &o.ik.seen_joint_rad_weight, 0.0, 1e3, "tip IK (full): added pull of a finger joint towards theta_kin at depth confidence 1 (m^2/rad^2)");
   r.addBool("ik.hold_wrist", &o.ik.hold_wrist, "tip IK: hold the wrist at theta_kin and move the fingers only");
   r.addInt("ik.max_iterations", &o.ik.max_iterations, 1, 1000, "tip IK iterations");
   r.addDouble("eval.contact_eps_m", &o.eval.contact_eps_m, 0.0, 0.1, "Table 2: a tip this close to the surface is in contact (m)");

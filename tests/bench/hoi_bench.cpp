@@ -76,6 +76,13 @@ void BM_RenderDemoDepth320x240(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderDemoDepth320x240)->Unit(benchmark::kMillisecond);
 
+// The object and the posed hand of one scenario frame, as the mesh renderer takes them.
+std::vector<MeshInstance> frameInstances(const Scenario& scenario, const ScenarioFrame& frame, const HandSurfaceMesh& hand,
+                                         const std::vector<Eigen::Vector3d>& object_normals) {
+  return {{&scenario.object->mesh(), &object_normals, frame.object_pose, SceneLabel::kObject, {}},
+          {&hand.mesh, &hand.normals, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
+}
+
 // One generated benchmark frame: hand tessellation, z-buffered depth at 320x240, SR300 noise and
 // quantisation (what `hoi synth` does per frame, without the colour image and the PNG encoding).
 void BM_RenderScenarioDepth320x240WithNoise(benchmark::State& state) {
@@ -87,9 +94,7 @@ void BM_RenderScenarioDepth320x240WithNoise(benchmark::State& state) {
   int index = 0;
   for (auto _ : state) {
     const HandSurfaceMesh hand = tessellateHand(scenario.hand, scenario.hand.pose(frame.theta));
-    const std::vector<MeshInstance> instances = {
-        {&scenario.object->mesh(), &object_normals, frame.object_pose, SceneLabel::kObject, {}},
-        {&hand.mesh, &hand.normals, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
+    const std::vector<MeshInstance> instances = frameInstances(scenario, frame, hand, object_normals);
     MeshRenderOptions options;
     options.with_color = false;
     const MeshRenderedView view = renderMeshes(instances, rig.depth, Eigen::Isometry3d::Identity(), options);
@@ -106,9 +111,7 @@ void BM_ModelSegmentation320x240(benchmark::State& state) {
   const RgbdCameraRig rig = sr300CameraRig();
   const std::vector<Eigen::Vector3d> object_normals = scenario.object->mesh().vertexNormals();
   const HandSurfaceMesh hand = tessellateHand(scenario.hand, scenario.hand.pose(frame.theta));
-  const std::vector<MeshInstance> instances = {
-      {&scenario.object->mesh(), &object_normals, frame.object_pose, SceneLabel::kObject, {}},
-      {&hand.mesh, &hand.normals, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
+  const std::vector<MeshInstance> instances = frameInstances(scenario, frame, hand, object_normals);
   MeshRenderOptions render;
   render.with_color = false;
   const cv::Mat raw = quantizeDepth(renderMeshes(instances, rig.depth, Eigen::Isometry3d::Identity(), render).depth_m,
@@ -128,11 +131,25 @@ void BM_ModelSegmentation320x240(benchmark::State& state) {
 BENCHMARK(BM_ModelSegmentation320x240)->Unit(benchmark::kMillisecond);
 
 // Stages II+III with IK for one frame of five fingertips (the paper: 8 ms on a Ryzen 5700G):
-// perturbed-gt kinematics on movebox, frames of the carry phase, mode full, one thread.
-void BM_PhysicsFrame(benchmark::State& state) {
+// perturbed-gt kinematics on movebox, frames of the carry phase, mode full, one thread, each frame
+// with its rendered depth (the confidences of Eq. 12 count real points).
+void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options) {
   static const Scenario scenario = buildScenario("movebox", 480);
+  constexpr int kFirst = 130, kLast = 300;
   const RgbdCameraRig rig = sr300CameraRig();
-  PipelineOptions options;
+  static const std::vector<cv::Mat> depths = [&] {
+    const std::vector<Eigen::Vector3d> object_normals = scenario.object->mesh().vertexNormals();
+    std::vector<cv::Mat> out(kLast);
+    for (int i = kFirst; i < kLast; ++i) {
+      const ScenarioFrame& frame = scenario.frames[i];
+      const HandSurfaceMesh hand = tessellateHand(scenario.hand, scenario.hand.pose(frame.theta));
+      const std::vector<MeshInstance> instances = frameInstances(scenario, frame, hand, object_normals);
+      MeshRenderOptions render;
+      render.with_color = false;
+      out[i] = renderMeshes(instances, rig.depth, Eigen::Isometry3d::Identity(), render).depth_m;
+    }
+    return out;
+  }();
   PerturbedGroundTruth kinematics(scenario.hand, options.perturb);
   std::vector<HandPose> thetas;
   std::vector<Eigen::Isometry3d> poses;
@@ -149,19 +166,26 @@ void BM_PhysicsFrame(benchmark::State& state) {
     poses.push_back(pose);
   }
   PhysicsRefiner refiner(scenario.hand, *scenario.object, options, RefinementMode::kFull, 30.0, rig);
-  const cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.0f));
-  int i = 140;
-  for (int warm = 130; warm < 140; ++warm) refiner.process(warm, thetas[warm], poses[warm], depth);
+  int i = kFirst + 10;
+  for (int warm = kFirst; warm < i; ++warm) refiner.process(warm, thetas[warm], poses[warm], depths[warm]);
   for (auto _ : state) {
-    const FrameResult r = refiner.process(i, thetas[i], poses[i], depth);
+    const FrameResult r = refiner.process(i, thetas[i], poses[i], depths[i]);
     benchmark::DoNotOptimize(r.theta.data());
-    if (++i >= 300) {  // the held part of the sequence, in order
-      i = 140;
+    if (++i >= kLast) {  // the held part of the sequence, in order
+      i = kFirst + 10;
       refiner.reset();
     }
   }
 }
+void BM_PhysicsFrame(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions()); }
 BENCHMARK(BM_PhysicsFrame)->Unit(benchmark::kMillisecond);
+// The same without the finger joints' confidences (ik.seen_joint_rad_weight 0): what they cost.
+void BM_PhysicsFrameWithoutJointConfidences(benchmark::State& state) {
+  PipelineOptions options;
+  options.ik.seen_joint_rad_weight = 0.0;
+  runPhysicsFrames(state, options);
+}
+BENCHMARK(BM_PhysicsFrameWithoutJointConfidences)->Unit(benchmark::kMillisecond);
 
 // The first 60 frames of movebox as `hoi synth` writes them (SR300 noise), once per run.
 const std::filesystem::path& benchSequence() {

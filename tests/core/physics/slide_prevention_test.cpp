@@ -63,5 +63,37 @@ TEST(KinematicConfidence, CountsPointsNearTheTipSphere) {
   EXPECT_EQ(kinematicConfidence(cv::Mat(), k, c, 0.005, options).confidence, 0.0);
 }
 
+// Depth on one sphere of the index's middle bone only: the joints that move it (the index's
+// abduction, knuckle and middle joint) take its confidence, the index's last joint, the other
+// fingers and the wrist none.
+TEST(KinematicConfidence, FingerJointsTakeTheConfidenceOfTheSpheresTheyMove) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const PinholeIntrinsics k{320, 240, 236.6, 236.6, 158.3, 122.6};
+  const PosedHand posed = hand.pose(hand.restPose());
+  const auto& joints = hand.joints();
+  const int middle_joint = fingerDofBase(1) + 2;
+  int sphere = -1;
+  for (size_t s = 0; s < hand.spheres().size() && sphere < 0; ++s)
+    if (joints[hand.spheres()[s].joint].dof == middle_joint) sphere = static_cast<int>(s);
+  ASSERT_GE(sphere, 0);
+  const Eigen::Vector3d c = posed.centres[sphere];
+  const double r = hand.spheres()[sphere].radius;
+  // The sphere's front surface seen over a few pixels around its centre's projection.
+  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(0.0f));
+  const Eigen::Vector2d px = k.project(c);
+  for (int v = -2; v <= 2; ++v)
+    for (int u = -2; u <= 2; ++u)
+      depth.at<float>(static_cast<int>(px.y()) + v, static_cast<int>(px.x()) + u) = static_cast<float>(c.z() - r);
+  const auto confidence = fingerJointConfidences(hand, posed, depth, k, ConfidenceOptions());
+  for (int dof = 0; dof < kHandDofCount; ++dof) {
+    const bool moves_it = dof >= fingerDofBase(1) && dof <= middle_joint;
+    if (moves_it)
+      EXPECT_GT(confidence[dof], 0.0) << "theta[" << dof << "]";
+    else
+      EXPECT_EQ(confidence[dof], 0.0) << "theta[" << dof << "]";
+  }
+  EXPECT_EQ(fingerJointConfidences(hand, posed, cv::Mat(), k, ConfidenceOptions())[middle_joint], 0.0);
+}
+
 }  // namespace
 }  // namespace hoi

@@ -114,6 +114,33 @@ TEST(TipIk, StiffAbductionReachesByFlexing) {
   EXPECT_GT(std::abs(met.theta[abduction] - start[abduction]), 0.03);
 }
 
+// A finger DOF with depth confidence 1 takes seen_joint_rad_weight on top of its own weight: the
+// other joints of the finger do the reaching, and without the confidences the same joint moves.
+TEST(TipIk, ConfidentJointsStayWhereTheTrackerPutThem) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const int finger = 1;  // index
+  const int mcp = fingerDofBase(finger) + 1;
+  HandPose start = hand.restPose();
+  for (int k = 1; k <= 3; ++k) start[fingerDofBase(finger) + k] = 0.5;
+  const PosedHand posed = hand.pose(start);
+  const Eigen::Vector3d tip = posed.centres[hand.fingertipSphere(finger)];
+  const Eigen::Vector3d along_flexion = hand.pointJacobian(posed, hand.fingertipJoint(finger), tip).col(mcp + 1).normalized();
+  std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+  targets[finger] = tip + 0.004 * along_flexion;
+  TipIkOptions options;
+  options.seen_joint_rad_weight = 0.1;
+  std::array<double, kHandDofCount> confidence{};
+  confidence[mcp] = 1.0;
+  const TipIkResult seen = solveTipIk(hand, start, start, targets, options, &confidence);
+  EXPECT_LT(seen.max_target_error_m, 1e-3);
+  EXPECT_LT(std::abs(seen.theta[mcp] - start[mcp]), 0.002);
+  const TipIkResult unseen = solveTipIk(hand, start, start, targets, options);
+  EXPECT_LT(unseen.max_target_error_m, 1e-3);
+  EXPECT_GT(std::abs(unseen.theta[mcp] - start[mcp]), 0.01);
+  options.seen_joint_rad_weight = -1.0;
+  EXPECT_THROW(options.validate(), InputError);
+}
+
 TEST(TipIk, UnreachableTargetStopsAtTheLimit) {
   const HandModel hand = HandModel::makeDefaultRightHand();
   const HandPose start = hand.restPose();

@@ -208,6 +208,39 @@ TEST(PhysicsRefiner, FarFingersKeepTheirKinematicPose) {
   EXPECT_GT(far_checked, 100);
 }
 
+// Full mode: finger joints the frame's depth sees (Eq. 12 per sphere) are held near theta_kin by
+// ik.seen_joint_rad_weight, so the IK reaches with the others. A held movebox frame whose depth
+// shows every finger sphere (a wall at each sphere's front), with the fingers bent off the truth.
+TEST(PhysicsRefiner, SeenFingerJointsMoveLessInTheIk) {
+  const Scenario s = buildScenario("movebox");
+  const RgbdCameraRig rig = sr300CameraRig();
+  auto run = [&](double seen_weight) {
+    PipelineOptions options;
+    options.ik.seen_joint_rad_weight = seen_weight;
+    options.dynamics.activation_motion_m = 0.0;  // physics on in every frame
+    PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, rig);
+    for (int i = 190; i < 200; ++i) refiner.process(i, s.frames[i].theta, s.frames[i].object_pose, cv::Mat());
+    HandPose theta_kin = s.frames[200].theta;
+    for (int f = 1; f < kFingerCount; ++f) theta_kin[fingerDofBase(f) + 2] -= 0.15;
+    const PosedHand posed = s.hand.pose(theta_kin);
+    cv::Mat depth(rig.depth.height, rig.depth.width, CV_32FC1, cv::Scalar(0.0f));
+    for (size_t k = 0; k < s.hand.spheres().size(); ++k) {
+      const Eigen::Vector2d px = rig.depth.project(posed.centres[k]);
+      const int u = static_cast<int>(px.x()), v = static_cast<int>(px.y());
+      if (u >= 1 && v >= 1 && u + 1 < depth.cols && v + 1 < depth.rows)
+        depth(cv::Rect(u - 1, v - 1, 3, 3)) = static_cast<float>(posed.centres[k].z() - s.hand.spheres()[k].radius);
+    }
+    const FrameResult r = refiner.process(200, theta_kin, s.frames[200].object_pose, depth);
+    EXPECT_TRUE(r.physics_active);
+    double moved = 0.0;
+    for (int i = fingerDofBase(0); i < kHandDofCount; ++i) moved += std::abs(r.theta[i] - theta_kin[i]);
+    return moved;
+  };
+  const double free_joints = run(0.0), seen_joints = run(0.1);
+  EXPECT_GT(free_joints, 0.05);
+  EXPECT_LT(seen_joints, 0.5 * free_joints);
+}
+
 }  // namespace
 }  // namespace hoi
 
