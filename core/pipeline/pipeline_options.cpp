@@ -102,6 +102,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("object_icp.huber_m", &t.object_icp.huber_m, 1e-5, 0.1, "Stage I: robust scale of the object ICP (m)");
   r.addDouble("object_icp.motion_prior_weight", &t.object_icp.motion_prior_weight, 0.0, 100.0, "Stage I: damping towards the predicted object pose");
   r.addDouble("object_icp.max_motion_m", &t.object_icp.max_motion_m, 0.001, 10.0, "Stage I: an object ICP result farther than this from the prediction is refused (m)");
+  r.addDouble("object_icp.min_inlier_retention", &t.object_icp.min_inlier_retention, 0.0, 1.0, "Stage I: an object ICP result explaining fewer than this fraction of the points the prediction explained is refused");
   r.addDouble("object_icp.unobservable_ratio", &t.object_icp.unobservable_ratio, 0.0, 1.0, "Stage I: motion directions with less information than this fraction of the best keep the previous pose (0: off)");
   r.addInt("hand_icp.max_iterations", &t.hand_icp.max_iterations, 0, 200, "Stage I: hand LM iterations");
   r.addInt("hand_icp.max_points", &t.hand_icp.max_points, 10, 100000, "Stage I: hand points used by the articulated ICP");

@@ -148,6 +148,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
 
   step = std::chrono::steady_clock::now();
   Eigen::Isometry3d object_pose = predicted_object;
+  bool object_refused = false;
   if (volume_->integratedFrames() > 0) {
     std::vector<Eigen::Vector3f> object_points;
     object_points.reserve(segmentation.object_points.size());
@@ -155,11 +156,13 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
     const ObjectIcpResult icp = trackObject(object_points, *volume_, predicted_object, options_.object_icp, &object_pose_);
     object_pose = icp.camera_from_object;
     estimate.object_rms_mm = 1000.0 * icp.rms_m;
+    object_refused = icp.refused || icp.lost;
+    estimate.object_lost = icp.lost;
   }
   estimate.object_ms = millisecondsSince(step);
 
   step = std::chrono::steady_clock::now();
-  if (!complete_) {
+  if (!complete_ && !object_refused) {  // a pose the ICP did not confirm would smear the model
     volume_->integrate(depth_m, classes_, cameras_.depth, object_pose);
     updateCompletion(frame.index);
     // The physics' model: the first frame's surface (for the contact distances while the physics
@@ -186,7 +189,9 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
 
   theta_previous_ = hand.theta;
   theta_ = hand.theta;
-  object_pose_previous_ = object_pose_;
+  // A refused or lost object restarts from rest: the next prediction does not carry on a velocity
+  // the data did not confirm.
+  object_pose_previous_ = object_refused ? object_pose : object_pose_;
   object_pose_ = object_pose;
   ++frames_tracked_;
 

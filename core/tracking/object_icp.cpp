@@ -18,6 +18,7 @@ void ObjectIcpOptions::validate() const {
   requireInRange(motion_prior_weight, 0.0, 100.0, "object_icp.motion_prior_weight");
   requireInRange(max_motion_m, 0.001, 10.0, "object_icp.max_motion_m");
   requireInRange(unobservable_ratio, 0.0, 1.0, "object_icp.unobservable_ratio");
+  requireInRange(min_inlier_retention, 0.0, 1.0, "object_icp.min_inlier_retention");
 }
 
 namespace {
@@ -34,7 +35,14 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
                             const Eigen::Isometry3d* previous) {
   ObjectIcpResult result;
   result.camera_from_object = initial;
-  if (points.empty() || model.integratedFrames() == 0) return result;
+  if (model.integratedFrames() == 0) return result;
+  auto lost = [&] {
+    result.lost = true;
+    result.converged = false;
+    result.camera_from_object = previous ? *previous : initial;
+    return result;
+  };
+  if (points.empty()) return lost();
   const size_t stride = std::max<size_t>(1, points.size() / options.max_points);
   const float limit = static_cast<float>(options.max_residual_fraction * model.options().truncation_m);
   const double scale = 1.0 / model.options().truncation_m;  // residuals in truncation units
@@ -67,7 +75,11 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
       ++inliers;
     }
     result.inliers = inliers;
-    if (inliers < 12) break;
+    if (iteration == 0) result.initial_inliers = inliers;
+    if (inliers < 12) {
+      if (iteration == 0) return lost();
+      break;
+    }
     result.rms_m = std::sqrt(squared / inliers);
     information = JtJ;
     mean_squared_radius = radius_squared / inliers;
@@ -105,8 +117,10 @@ ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const Ts
       }
     if (result.held_directions > 0) W = W * smallMotion(x_from_y.asDiagonal() * held);
   }
-  if ((W.translation() - initial.translation()).norm() > options.max_motion_m) {
-    result.refused = true;  // a jump no hand makes in a frame: keep the prediction
+  // A jump no hand makes in a frame, or an ICP that walked away from the points: keep the prediction.
+  if ((W.translation() - initial.translation()).norm() > options.max_motion_m ||
+      result.inliers < options.min_inlier_retention * result.initial_inliers) {
+    result.refused = true;
     result.converged = false;
     return result;
   }

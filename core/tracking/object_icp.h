@@ -21,6 +21,10 @@ struct ObjectIcpOptions {
   // directions the points hardly constrain. It does not hold the pose at the prediction.
   double motion_prior_weight = 0.02;
   double max_motion_m = 0.05;        // a result farther than this from the prediction is refused (lost)
+  // A result that explains fewer points than this fraction of those the prediction explained has
+  // diverged and is refused; the prediction is kept (on the generated benchmark a good frame keeps at
+  // least 0.87 of them; the divergence of movebox seed 3, frame 210, kept 0.61).
+  double min_inlier_retention = 0.75;
   // Directions of motion the points do not constrain (a bottle's turn about its axis) keep the
   // previous frame's pose instead of the constant-velocity prediction, which would carry a spurious
   // turn on frame after frame: those whose information is below this fraction of the best
@@ -33,14 +37,20 @@ struct ObjectIcpResult {
   Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
   int iterations = 0;
   int inliers = 0;
+  int initial_inliers = 0;  // at the prediction (the first iteration)
   double rms_m = 0.0;
   bool converged = false;
-  bool refused = false;  // moved more than max_motion_m: the prediction was kept
+  // Refused: moved more than max_motion_m or diverged (min_inlier_retention); the prediction was kept.
+  bool refused = false;
+  // Lost: no points, or fewer than 12 the model explains. With `previous` given, its pose is kept
+  // rather than the prediction: a constant-velocity prediction without data would carry the object
+  // away frame after frame.
+  bool lost = false;
   int held_directions = 0;  // unobservable directions set back to the previous pose
 };
 
 // points: camera-frame object points; initial: the predicted W^t; previous: W^{t-1}, whose pose the
-// unobservable directions keep (null: they stay at the prediction).
+// unobservable directions keep, and the whole pose when the object is lost (null: the prediction).
 ObjectIcpResult trackObject(const std::vector<Eigen::Vector3f>& points, const TsdfVolume& model,
                             const Eigen::Isometry3d& initial, const ObjectIcpOptions& options,
                             const Eigen::Isometry3d* previous = nullptr);

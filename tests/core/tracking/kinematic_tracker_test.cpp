@@ -8,6 +8,9 @@
 #include "synth/ground_truth.h"
 #include "synth/scenario_writer.h"
 #include "core/test_support.h"
+#include "core/tracking/tracking_scene.h"
+#include "synth/primitive_scene.h"
+#include "synth/sr300_cameras.h"
 
 namespace hoi {
 namespace {
@@ -79,6 +82,52 @@ TEST(KinematicTracker, KnownObjectModelIsCompleteFromTheFirstFrame) {
   EXPECT_LT(object_error / frames, 0.003);
   EXPECT_THROW(tracker.useKnownObject(known), InputError);  // too late
   EXPECT_THROW(loadKnownObjectModel(trackerSequence() / "no_such_model.ply", 0.003), InputError);
+}
+
+// An object that leaves the depth is lost: the tracker keeps the pose where it was last seen
+// instead of carrying it on at its last speed (a runaway of half a metre on movebox seed 3), and
+// takes it up again when it is back there. A known box moving 8 mm a frame, then four empty frames.
+TEST(KinematicTracker, ALostObjectStaysWhereItWasLastSeen) {
+  const RgbdCameraRig rig = sr300CameraRig();
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const std::shared_ptr<const ObjectShape> box = makeObjectByName("box");
+  auto poseAt = [](int step) {
+    Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
+    W.translation() = Eigen::Vector3d(0.008 * step, 0.0, 0.45);
+    W.rotate(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+    return W;
+  };
+  auto frameOf = [&](int index, const cv::Mat& depth_m) {
+    Frame frame;
+    frame.index = index;
+    frame.depth = quantizeDepth(depth_m, kSr300DepthScaleM);
+    return frame;
+  };
+  HandPose away = hand.restPose();
+  away[0] += 0.5;  // the hand out of view
+  PipelineOptions options;
+  KinematicTracker tracker(hand, rig, options.preprocess, options.tracker);
+  tracker.initialise(away, poseAt(0));
+  tracker.useKnownObject(box);
+  int index = 0;
+  Eigen::Isometry3d last_seen;
+  for (int step = 0; step <= 5; ++step) {
+    const auto seen = test::renderTrackingScene(rig.depth, nullptr, away, *box, poseAt(step), 0.0);
+    const KinematicEstimate e = tracker.track(frameOf(index++, seen.depth_m), kSr300DepthScaleM);
+    EXPECT_LT(translationDistance(e.object_pose, poseAt(step)), 0.002) << "step " << step;
+    EXPECT_FALSE(e.object_lost);
+    last_seen = e.object_pose;
+  }
+  const cv::Mat empty(rig.depth.height, rig.depth.width, CV_32FC1, cv::Scalar(0.0f));
+  for (int k = 0; k < 4; ++k) {
+    const KinematicEstimate e = tracker.track(frameOf(index++, empty), kSr300DepthScaleM);
+    EXPECT_TRUE(e.object_lost);
+    EXPECT_LT(translationDistance(e.object_pose, last_seen), 1e-9) << "empty frame " << k;
+  }
+  const auto back = test::renderTrackingScene(rig.depth, nullptr, away, *box, poseAt(5), 0.0);
+  const KinematicEstimate e = tracker.track(frameOf(index++, back.depth_m), kSr300DepthScaleM);
+  EXPECT_FALSE(e.object_lost);
+  EXPECT_LT(translationDistance(e.object_pose, poseAt(5)), 0.002);
 }
 
 TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {

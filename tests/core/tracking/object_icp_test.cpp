@@ -38,9 +38,22 @@ TEST(ObjectIcp, RecoversAKnownMotionOfTheFusedBox) {
   EXPECT_LT(rotationAngleBetween(result.camera_from_object, moved), 0.01);
   EXPECT_LT(result.rms_m, 0.001);
   EXPECT_GT(result.inliers, 100);
-  // No points: the prediction is kept.
+  // No points: lost; the prediction is kept, or the previous pose when it is given.
   const ObjectIcpResult none = trackObject({}, volume, W0, ObjectIcpOptions{});
+  EXPECT_TRUE(none.lost);
   EXPECT_LT(translationDistance(none.camera_from_object, W0), 1e-12);
+  const ObjectIcpResult held = trackObject({}, volume, moved, ObjectIcpOptions{}, &W0);
+  EXPECT_TRUE(held.lost);
+  EXPECT_LT(translationDistance(held.camera_from_object, W0), 1e-12);
+  // Points the model cannot explain (all 10 cm away): lost as well.
+  std::vector<Eigen::Vector3f> far = objectPoints(frame, camera);
+  for (auto& p : far) p.z() += 0.1f;
+  const ObjectIcpResult away = trackObject(far, volume, moved, ObjectIcpOptions{}, &W0);
+  EXPECT_TRUE(away.lost);
+  EXPECT_LT(translationDistance(away.camera_from_object, W0), 1e-12);
+  // A result that explains fewer points than the prediction did is refused (here any loss counts).
+  EXPECT_FALSE(result.refused);
+  EXPECT_GE(result.inliers, result.initial_inliers);
 }
 
 // A bottle's turn about its own axis moves none of its surface: the points cannot say how far it
@@ -79,6 +92,9 @@ TEST(ObjectIcp, UnobservableDirectionsKeepThePreviousPose) {
 TEST(ObjectIcp, OptionsAreValidated) {
   ObjectIcpOptions options;
   options.huber_m = 0.0;
+  EXPECT_THROW(options.validate(), InputError);
+  options = ObjectIcpOptions{};
+  options.min_inlier_retention = 1.5;
   EXPECT_THROW(options.validate(), InputError);
 }
 
