@@ -14,6 +14,8 @@ seeds=("$@")
 read -r -a run_args <<< "${HOI_RUN_ARGS:-}"
 [ ${#seeds[@]} -eq 0 ] && seeds=(1 2 3)
 mkdir -p "$work"
+evaluation="$(mktemp --suffix=.json)"  # per run of the script: two may share WORKDIR
+trap 'rm -f "$evaluation"' EXIT
 echo "| sequence | mode | px error | tip error mm | PCK AUC | implausible | px per seed |"
 echo "| --- | --- | --- | --- | --- | --- | --- |"
 for seq in movebox rotatebottle handletoy; do
@@ -23,9 +25,9 @@ for seq in movebox rotatebottle handletoy; do
     for seed in "${seeds[@]}"; do
       out="$work/${seq}_${mode}_${seed}.json"
       "$hoi" run "$work/$seq" --kinematics perturbed-gt --mode "$mode" --set perturb.seed="$seed" "${run_args[@]}" --out "$out" > /dev/null
-      "$hoi" eval --sequence "$work/$seq" --results "$out" --json "$work/eval.json" > /dev/null
+      "$hoi" eval --sequence "$work/$seq" --results "$out" --json "$evaluation" > /dev/null
       read -r p m a i < <(python3 -c "
-import json; m = json.load(open('$work/eval.json'))['modes']['$mode']
+import json; m = json.load(open('$evaluation'))['modes']['$mode']
 print(m['mean_px_error'], m['mean_tip_error_mm'], m['pck_auc'], m['implausible_ratio'])")
       px+=("$p"); mm+=("$m"); auc+=("$a"); imp+=("$i")
     done

@@ -4,30 +4,40 @@
 # ground truth.
 #   scripts/tracker_accuracy.sh [WORKDIR]     (default: /tmp/hoi-accuracy, shared with accuracy.sh)
 # HOI_KNOWN_OBJECT=1 gives the tracker each sequence's own object mesh (`--object-model`) instead of
-# fusing one; HOI_RUN_ARGS adds arguments to every `hoi run`.
+# fusing one; HOI_RUN_ARGS adds arguments to every `hoi run`; HOI_SYNTH_SEEDS="1 2 3" runs the
+# sequences generated with each sensor-noise seed (`hoi synth --seed S`; seed 1 in WORKDIR/SEQ, the
+# others in WORKDIR/seedS/SEQ) and prints means over them, with each seed's pixel error.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 hoi="${HOI:-$here/build/bin/hoi}"
 work="${1:-/tmp/hoi-accuracy}"
 mkdir -p "$work"
 read -r -a run_args <<< "${HOI_RUN_ARGS:-}"
+read -r -a seeds <<< "${HOI_SYNTH_SEEDS:-1}"
 tag=tracker
 if [ "${HOI_KNOWN_OBJECT:-0}" = 1 ]; then tag=known; fi
-echo "| sequence | mode | px error | tip error mm | PCK AUC | implausible | object mm | object deg | kinematic ms (median) |"
-echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+rows="$(mktemp)"
+evaluation="$(mktemp --suffix=.json)"  # per run of the script: two may share WORKDIR
+trap 'rm -f "$rows" "$evaluation"' EXIT
+echo "| sequence | mode | px error | tip error mm | PCK AUC | implausible | object mm | object deg | kinematic ms (median) | px per seed |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 for seq in movebox rotatebottle handletoy; do
-  [ -f "$work/$seq/sequence.json" ] || "$hoi" synth --scenario "$seq" --out "$work/$seq" > /dev/null
   for mode in bl cso cso+fri full; do
-    out="$work/${seq}_${mode}_${tag}.json"
-    known=()
-    [ "$tag" = known ] && known=(--object-model "$work/$seq/object.ply")
-    "$hoi" run "$work/$seq" --kinematics tracker --mode "$mode" "${known[@]}" "${run_args[@]}" --out "$out" > /dev/null
-    "$hoi" eval --sequence "$work/$seq" --results "$out" --json "$work/eval_tracker.json" > /dev/null
-    python3 - "$work/$seq/ground_truth.json" "$out" "$work/eval_tracker.json" "$seq" "$mode" <<'PY'
+    : > "$rows"
+    for seed in "${seeds[@]}"; do
+      folder="$work/$seq"
+      [ "$seed" = 1 ] || folder="$work/seed$seed/$seq"
+      [ -f "$folder/sequence.json" ] || "$hoi" synth --scenario "$seq" --seed "$seed" --out "$folder" > /dev/null
+      out="$folder/../${seq}_${mode}_${tag}.json"
+      known=()
+      [ "$tag" = known ] && known=(--object-model "$folder/object.ply")
+      "$hoi" run "$folder" --kinematics tracker --mode "$mode" "${known[@]}" "${run_args[@]}" --out "$out" > /dev/null
+      "$hoi" eval --sequence "$folder" --results "$out" --json "$evaluation" > /dev/null
+      python3 - "$folder/ground_truth.json" "$out" "$evaluation" "$mode" >> "$rows" <<'PY'
 import json, math, sys
 truth = {f['index']: f for f in json.load(open(sys.argv[1]))['frames']}
 run = json.load(open(sys.argv[2]))['frames']
-m = json.load(open(sys.argv[3]))['modes'][sys.argv[5]]
+m = json.load(open(sys.argv[3]))['modes'][sys.argv[4]]
 mm = deg = 0.0
 for f in run:
     W, G = f['object_pose'], truth[f['index']]['object_pose']
@@ -35,8 +45,16 @@ for f in run:
     trace = sum(W[k][i] * G[k][i] for i in range(3) for k in range(3))
     deg += math.degrees(math.acos(max(-1.0, min(1.0, (trace - 1) / 2))))
 kin = sorted(f['timings_ms']['kinematic'] for f in run)
-print(f"| {sys.argv[4]} | {sys.argv[5]} | {m['mean_px_error']:.2f} | {m['mean_tip_error_mm']:.2f} | {m['pck_auc']:.3f} | "
-      f"{100 * m['implausible_ratio']:.1f} % | {mm / len(run):.1f} | {deg / len(run):.2f} | {kin[len(kin) // 2]:.1f} |")
+print(m['mean_px_error'], m['mean_tip_error_mm'], m['pck_auc'], m['implausible_ratio'], mm / len(run), deg / len(run),
+      kin[len(kin) // 2])
+PY
+    done
+    python3 - "$rows" "$seq" "$mode" <<'PY'
+import statistics as s, sys
+rows = [[float(v) for v in line.split()] for line in open(sys.argv[1])]
+mean = [s.mean(column) for column in zip(*rows)]
+print(f"| {sys.argv[2]} | {sys.argv[3]} | {mean[0]:.2f} | {mean[1]:.2f} | {mean[2]:.3f} | {100 * mean[3]:.1f} % | "
+      f"{mean[4]:.1f} | {mean[5]:.2f} | {mean[6]:.1f} | " + " / ".join(f"{r[0]:.2f}" for r in rows) + " |")
 PY
   done
 done

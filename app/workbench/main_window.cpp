@@ -808,7 +808,10 @@ void MainWindow::startCapture(const QString& record_folder) {
       }
       QString tracking;
       if (const KinematicEstimate* e = session_->lastLiveEstimate(); e && session_->isLiveTracking())
-        tracking = tr(", Stage I %1 ms, object model %2").arg(e->total_ms, 0, 'f', 1).arg(e->object_complete ? tr("complete") : tr("fusing"));
+        tracking = tr(", Stage I %1 ms, object model %2%3")
+                       .arg(e->total_ms, 0, 'f', 1)
+                       .arg(e->object_complete ? tr("complete") : tr("fusing"))
+                       .arg(e->object_lost ? tr(", object lost: it stays where it was last seen until it is back there") : QString());
       statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3%4")
                                    .arg(session_->streamedFrames())
                                    .arg(session_->streamFps(), 0, 'f', 1)
