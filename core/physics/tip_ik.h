@@ -43,7 +43,9 @@ struct TipIkResult {
 };
 
 // targets[f]: the world position the centre of fingertip sphere f must reach, or nullopt for a
-// finger left free (held near the reference). The solve starts from `initial`.
+// finger left free (held near the reference). The solve starts from `initial`. dof_confidence
+// (optional, 0..1 per DOF, fingerJointConfidences): each finger DOF's pull towards the reference
+// grows by options.seen_joint_rad_weight times it.
 TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
                        const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
                        const TipIkOptions& options = {},
