@@ -351,7 +351,6 @@ PointCloudView::PointCloudView(QWidget* parent) : QWidget(parent), impl_(std::ma
 
   impl_->window->AddRenderer(impl_->renderer);
   impl_->renderer->SetBackground(0.12, 0.12, 0.14);
-
   impl_->mapper->SetInputData(impl_->cloud);
   impl_->mapper->SetScalarModeToUsePointData();
   impl_->actor->SetMapper(impl_->mapper);

@@ -36,15 +36,14 @@ std::array<double, kHandDofCount> fingerJointConfidences(const HandModel& hand, 
   std::array<double, kHandDofCount> confidence{};
   const auto& joints = hand.joints();
   for (size_t s = 0; s < hand.spheres().size(); ++s) {
-    bool moved_by_finger = false;
-    for (int j = hand.spheres()[s].joint; j >= 0 && !moved_by_finger; j = joints[j].parent)
-      moved_by_finger = joints[j].dof >= fingerDofBase(0);
-    if (!moved_by_finger) continue;
-    const double c =
-        kinematicConfidence(depth_m, intrinsics, posed.centres[s], hand.spheres()[s].radius, options).confidence;
-    if (c <= 0.0) continue;
-    for (int j = hand.spheres()[s].joint; j >= 0; j = joints[j].parent)
-      if (joints[j].dof >= fingerDofBase(0)) confidence[joints[j].dof] = std::max(confidence[joints[j].dof], c);
+    double c = -1.0;  // measured once the sphere turns out to be moved by a finger joint
+    for (int j = hand.spheres()[s].joint; j >= 0; j = joints[j].parent) {
+      const int dof = joints[j].dof;
+      if (dof < fingerDofBase(0)) continue;
+      if (c < 0.0)
+        c = kinematicConfidence(depth_m, intrinsics, posed.centres[s], hand.spheres()[s].radius, options).confidence;
+      confidence[dof] = std::max(confidence[dof], c);
+    }
   }
   return confidence;
 }

@@ -61,7 +61,7 @@ struct KinematicEstimate {
   int object_points = 0;
   double hand_rms_mm = 0.0;
   double object_rms_mm = 0.0;
-  bool object_lost = false;  // the object ICP found no object points: W^t is W^{t-1}
+  bool object_lost = false;  // the object ICP had fewer than 12 points the model explains: W^t is W^{t-1}
   double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0, total_ms = 0.0;
 };
 
