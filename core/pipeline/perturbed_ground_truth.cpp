@@ -68,11 +68,25 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const PerturbationOptions& o = options_;
+  // Pose noise as a tracker makes it: an AR(1) process per component, stationary unit variance, with
+  // o.pose_noise_correlation from one frame to the next (0: white noise).
+  const double rho = o.pose_noise_correlation, innovation = std::sqrt(1.0 - rho * rho);
+  const auto correlated = [&](double* state) {
+    *state = noise_started_ ? rho * *state + innovation * gauss(rng_) : gauss(rng_);
+    return *state;
+  };
   // The wrist and palm are well seen: truth plus noise.
   HandPose t = truth.theta;
-  for (int i = 0; i < 3; ++i) t[i] += o.wrist_noise_m * gauss(rng_);
-  for (int i = 3; i < 6; ++i) t[i] += o.wrist_rotation_noise_rad * gauss(rng_);
-  for (int i = 6; i < 8; ++i) t[i] += o.joint_noise_rad * gauss(rng_);
+  for (int i = 0; i < 3; ++i) t[i] += o.wrist_noise_m * correlated(&wrist_noise_[i]);
+  for (int i = 3; i < 6; ++i) t[i] += o.wrist_rotation_noise_rad * correlated(&wrist_noise_[i]);
+  for (int i = 6; i < 8; ++i) t[i] += o.joint_noise_rad * correlated(&wrist_noise_[i]);
+  // A seen finger joint's noise is correlated too (o.joint_noise_correlation), scaled so that its
+  // error after the convergence below has the same variance as with white noise: with
+  // e_t = (1 - c) e_{t-1} + s n_t and n AR(1) with correlation r, var e = s^2 (1 + (1-c) r) /
+  // ((1 - (1-c)^2) (1 - (1-c) r)). A hidden joint's noise stays white: its estimate integrates it.
+  const double keep = 1.0 - o.visible_convergence, rj = o.joint_noise_correlation;
+  const double seen_noise_scale = std::sqrt((1.0 - keep * rj) / (1.0 + keep * rj));
+  const double joint_innovation = std::sqrt(1.0 - rj * rj);
   const HandPose start = previous_ ? *previous_ : truth.theta;
   for (int f = 0; f < kFingerCount; ++f) {
     const int d = fingerDofBase(f);
@@ -89,7 +103,10 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
         value = start[i] + o.occluded_prior_pull * (prior - start[i]);
         if (k <= 1) value += o.occluded_drift_rad * gauss(rng_);
       }
-      t[i] = value + o.joint_noise_rad * gauss(rng_);
+      const double white = gauss(rng_);
+      double& state = finger_noise_[i - fingerDofBase(0)];
+      state = noise_started_ ? rj * state + joint_innovation * white : white;
+      t[i] = value + o.joint_noise_rad * (seen[i] ? seen_noise_scale * state : white);
     }
     if (unit(rng_) < o.jump_probability) {
       const double jump = (unit(rng_) < 0.5 ? -1.0 : 1.0) * o.jump_rad;
@@ -101,7 +118,10 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
   previous_ = *theta;
   Eigen::Isometry3d w;
   w.matrix() = truth.object_pose;
-  const Eigen::Vector3d dr(gauss(rng_), gauss(rng_), gauss(rng_)), dt(gauss(rng_), gauss(rng_), gauss(rng_));
+  for (double& component : object_noise_) correlated(&component);
+  noise_started_ = true;
+  const Eigen::Vector3d dr(object_noise_[0], object_noise_[1], object_noise_[2]);
+  const Eigen::Vector3d dt(object_noise_[3], object_noise_[4], object_noise_[5]);
   // Rotation noise about the object's own origin (not the camera's: that would add lever-arm
   // translation noise of rotation x distance to the camera), translation noise separately.
   const Eigen::Isometry3d rotation_noise = rigidFromAxisAngle(o.object_rotation_noise_rad * dr, Eigen::Vector3d::Zero());

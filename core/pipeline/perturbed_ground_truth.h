@@ -44,6 +44,12 @@ class PerturbedGroundTruth {
   PerturbationOptions options_;
   std::mt19937 rng_;
   std::optional<HandPose> previous_;
+  // The correlated noise's state (unit variance): wrist DOFs 0-7, object rotation and translation,
+  // finger joints.
+  std::array<double, 8> wrist_noise_{};
+  std::array<double, 6> object_noise_{};
+  std::array<double, 4 * kFingerCount> finger_noise_{};
+  bool noise_started_ = false;
 };
 
 }  // namespace hoi

@@ -20,6 +20,8 @@ void PerturbationOptions::validate() const {
   check(jump_rad, 0, 3, "perturb.jump_rad");
   check(object_noise_m, 0, 0.1, "perturb.object_noise_m");
   check(object_rotation_noise_rad, 0, 1, "perturb.object_rotation_noise_rad");
+  check(pose_noise_correlation, 0, 1, "perturb.pose_noise_correlation");
+  check(joint_noise_correlation, 0, 1, "perturb.joint_noise_correlation");
 }
 
 void PipelineOptions::validate() const {
@@ -90,6 +92,10 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("perturb.jump_rad", &o.perturb.jump_rad, 0, 3, "perturbed-gt: size of a finger jump");
   r.addDouble("perturb.object_noise_m", &o.perturb.object_noise_m, 0, 0.1, "perturbed-gt: object translation noise");
   r.addDouble("perturb.object_rotation_noise_rad", &o.perturb.object_rotation_noise_rad, 0, 1, "perturbed-gt: object rotation noise");
+  r.addDouble("perturb.pose_noise_correlation", &o.perturb.pose_noise_correlation, 0, 1,
+              "perturbed-gt: frame-to-frame correlation of the wrist and object noise (0: white)");
+  r.addDouble("perturb.joint_noise_correlation", &o.perturb.joint_noise_correlation, 0, 1,
+              "perturbed-gt: frame-to-frame correlation of a seen finger joint's noise (0: white)");
   // Stage I (the depth tracker).
   TrackerOptions& t = o.tracker;
   r.addDouble("segment.roi_margin_m", &t.segment.roi_margin_m, 0.0, 0.5, "Stage I: margin of the hand and object regions of interest (m)");

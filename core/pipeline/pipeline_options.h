@@ -20,8 +20,8 @@ namespace hoi {
 // on the data, as the depth tracker's does). Angles in radians, lengths in metres.
 struct PerturbationOptions {
   int seed = 1;
-  double joint_noise_rad = 0.01;            // white noise on every finger joint
-  double wrist_noise_m = 0.0015;            // white noise on the wrist translation
+  double joint_noise_rad = 0.01;            // noise on every finger joint (white) and wrist joint (correlated)
+  double wrist_noise_m = 0.0015;            // noise on the wrist translation (standard deviation)
   double wrist_rotation_noise_rad = 0.01;
   double visible_convergence = 0.6;         // fraction of the way to the truth a seen finger moves a frame
   double occluded_prior_pull = 0.01;        // fraction of the way to the prior's mean pose a hidden finger relaxes a frame
@@ -33,6 +33,8 @@ struct PerturbationOptions {
   double jump_rad = 0.25;                   // flexion offset of a jump
   double object_noise_m = 0.0008;           // object pose noise (the object tracker is good)
   double object_rotation_noise_rad = 0.005;
+  double pose_noise_correlation = 0.99;     // frame-to-frame correlation of the wrist and object noise (0: white)
+  double joint_noise_correlation = 0.95;    // ... of a seen finger joint's noise (0: white)
   void validate() const;
 };
 

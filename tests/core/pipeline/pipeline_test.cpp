@@ -12,6 +12,16 @@
 namespace hoi {
 namespace {
 
+// Ground truth of a scenario frame as a generated sequence stores it.
+GroundTruthFrame truthOf(const Scenario& s, int index, std::array<bool, kFingerCount> tips_visible) {
+  GroundTruthFrame frame;
+  frame.has_theta = true;
+  frame.theta = s.frames[index].theta;
+  frame.object_pose = s.frames[index].object_pose.matrix();
+  frame.tips_visible = tips_visible;
+  return frame;
+}
+
 TEST(ParameterRegistry, SetValidatesAndRoundTripsThroughJson) {
   PipelineOptions options;
   ParameterRegistry registry = makeParameterRegistry(options);
@@ -73,11 +83,7 @@ TEST(PhysicsRefiner, NaNInputIsAClearError) {
 
 TEST(PerturbedGroundTruth, SeededAndDriftsOccludedFingers) {
   const Scenario s = buildScenario("movebox", 60);
-  GroundTruthFrame frame;
-  frame.has_theta = true;
-  frame.theta = s.frames[30].theta;
-  frame.object_pose = s.frames[30].object_pose.matrix();
-  frame.tips_visible = {true, false, false, false, false};
+  const GroundTruthFrame frame = truthOf(s, 30, {true, false, false, false, false});
   PerturbationOptions options;
   PerturbedGroundTruth a(s.hand, options), b(s.hand, options);
   HandPose ta, tb;
@@ -148,10 +154,7 @@ TEST(PerturbedGroundTruth, JointsAreSeenWhenASphereTheyMoveIsSeen) {
 
 TEST(PerturbedGroundTruth, ObjectNoiseTurnsAboutTheObjectNotTheCamera) {
   const Scenario s = buildScenario("movebox", 5);
-  GroundTruthFrame frame;
-  frame.has_theta = true;
-  frame.theta = s.frames[0].theta;
-  frame.object_pose = s.frames[0].object_pose.matrix();
+  const GroundTruthFrame frame = truthOf(s, 0, {false, false, false, false, false});
   PerturbationOptions options;
   options.object_noise_m = 0.0;
   options.object_rotation_noise_rad = 0.05;
@@ -163,6 +166,56 @@ TEST(PerturbedGroundTruth, ObjectNoiseTurnsAboutTheObjectNotTheCamera) {
   // by centimetres. About its own origin, the translation stays.
   EXPECT_LT((pose.translation() - s.frames[0].object_pose.translation()).norm(), 1e-12);
   EXPECT_GT(Eigen::AngleAxisd(pose.linear() * s.frames[0].object_pose.linear().transpose()).angle(), 1e-3);
+}
+
+// A tracker's pose error lingers from frame to frame (our depth tracker's wrist error has a lag-1
+// autocorrelation of 0.97-1.00): perturbed-gt's noise is correlated like that, with the same spread
+// as white noise of the same magnitude.
+TEST(PerturbedGroundTruth, PoseNoiseLingersLikeATrackersWithTheSameSpread) {
+  const Scenario s = buildScenario("movebox", 5);
+  const GroundTruthFrame frame = truthOf(s, 0, {true, true, true, true, true});
+  const int seen_joint = fingerDofBase(1) + 1;
+  struct Statistics {
+    double deviation, lag1;
+  };
+  const auto statistics = [](const std::vector<double>& x) {
+    double mean = 0.0, variance = 0.0, covariance = 0.0;
+    for (double v : x) mean += v / x.size();
+    for (size_t i = 0; i < x.size(); ++i) {
+      variance += (x[i] - mean) * (x[i] - mean) / x.size();
+      if (i > 0) covariance += (x[i] - mean) * (x[i - 1] - mean) / x.size();
+    }
+    return Statistics{std::sqrt(variance), covariance / variance};
+  };
+  const auto run = [&](double pose_correlation, double joint_correlation) {
+    PerturbationOptions options;
+    options.jump_probability = 0.0;
+    options.pose_noise_correlation = pose_correlation;
+    options.joint_noise_correlation = joint_correlation;
+    PerturbedGroundTruth perturbed(s.hand, options);
+    std::vector<double> wrist, object, joint;
+    HandPose theta;
+    Eigen::Isometry3d pose;
+    for (int i = 0; i < 20000; ++i) {
+      perturbed.next(frame, &theta, &pose);
+      wrist.push_back(theta[0] - frame.theta[0]);
+      object.push_back(pose.translation().x() - s.frames[0].object_pose.translation().x());
+      joint.push_back(theta[seen_joint] - frame.theta[seen_joint]);
+    }
+    return std::array<Statistics, 3>{statistics(wrist), statistics(object), statistics(joint)};
+  };
+  const auto white = run(0.0, 0.0), lingering = run(0.99, 0.95);
+  const PerturbationOptions defaults;
+  EXPECT_NEAR(white[0].deviation, defaults.wrist_noise_m, 0.05 * defaults.wrist_noise_m);
+  EXPECT_NEAR(lingering[0].deviation, defaults.wrist_noise_m, 0.25 * defaults.wrist_noise_m);
+  EXPECT_NEAR(lingering[1].deviation, defaults.object_noise_m, 0.25 * defaults.object_noise_m);
+  EXPECT_NEAR(lingering[2].deviation, white[2].deviation, 0.15 * white[2].deviation);
+  EXPECT_LT(std::abs(white[0].lag1), 0.05);
+  EXPECT_LT(std::abs(white[1].lag1), 0.05);
+  EXPECT_NEAR(white[2].lag1, 1.0 - defaults.visible_convergence, 0.05);  // the convergence alone
+  EXPECT_NEAR(lingering[0].lag1, 0.99, 0.01);
+  EXPECT_NEAR(lingering[1].lag1, 0.99, 0.01);
+  EXPECT_GT(lingering[2].lag1, 0.95);
 }
 
 // Where the object rests on its support it needs no hand (physics off) even under pose noise;
