@@ -120,10 +120,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
       std::sort(values.begin(), values.end());
       return values.empty() ? 0.0 : values[values.size() / 2];
     };
-    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}\n",
+    const auto lost = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.object_lost; });
+    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}{}\n",
                args->kinematics, results.size(), name, refinementModeName(mode), args->out,
                median([](const FrameResult& r) { return r.kinematic_ms; }),
-               median([](const FrameResult& r) { return r.physics_ms; }), g_interrupted ? " [interrupted]" : "");
+               median([](const FrameResult& r) { return r.physics_ms; }),
+               lost ? fmt::format("; the object was lost in {} frames and kept its last pose", lost) : std::string(),
+               g_interrupted ? " [interrupted]" : "");
     return g_interrupted ? 130 : kExitOk;
   };
 }

@@ -20,7 +20,12 @@ CommandRunner registerSynthCommand(CLI::App& app) {
       ->check(CLI::IsMember(knownScenarios()))
       ->capture_default_str();
   app.add_option("--out", *out, "output sequence folder")->required();
-  app.add_option("--frames", options->frame_count, "number of frames (0: the scenario's length)")
+  app.add_option("--frames", options->frame_count,
+                 "length in frames: a scenario plays whole over them, faster when fewer (0: its own "
+                 "length); recorded motion (--ijcv16) keeps its first N frames")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--first", options->first_frames,
+                 "write only the first N frames, at the scenario's own pace (0: all)")
       ->check(CLI::Range(0, 100000));
   app.add_option("--seed", options->seed, "seed of the sensor noise (same seed, same bytes)")->capture_default_str();
   app.add_option("--noise", options->noise, "sensor model: sr300 or none")
@@ -37,7 +42,7 @@ CommandRunner registerSynthCommand(CLI::App& app) {
     if (!ijcv16->empty()) {
       Ijcv16ImportOptions import;
       import.sequence = *sequence;
-      import.frame_count = options->frame_count;
+      import.frame_count = options->first_frames > 0 ? options->first_frames : options->frame_count;
       import.seed = options->seed;
       import.noise = options->noise;
       import.overwrite = options->overwrite;

@@ -7,6 +7,7 @@ const char* frameEventName(FrameEventKind kind) {
     case FrameEventKind::kImplausible: return "implausible";
     case FrameEventKind::kContactChange: return "contact change";
     case FrameEventKind::kPreventedSlide: return "prevented slide";
+    case FrameEventKind::kObjectLost: return "object lost";
   }
   return "event";
 }

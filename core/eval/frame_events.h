@@ -1,13 +1,13 @@
 #pragma once
 // Frames worth a look on the timeline: where the result is implausible (Table 2), where the set of
-// tips in contact changes, and where a slide was prevented (Eq. 14).
+// tips in contact changes, where a slide was prevented (Eq. 14), and where the tracker lost the object.
 #include <vector>
 
 #include "pipeline/frame_result.h"
 
 namespace hoi {
 
-enum class FrameEventKind { kImplausible = 0, kContactChange = 1, kPreventedSlide = 2 };
+enum class FrameEventKind { kImplausible = 0, kContactChange = 1, kPreventedSlide = 2, kObjectLost = 3 };
 const char* frameEventName(FrameEventKind kind);
 
 struct FrameEvent {
@@ -33,6 +33,7 @@ std::vector<FrameEvent> findFrameEvents(const std::vector<FrameResult>& frames, 
         events.push_back({r.index, FrameEventKind::kPreventedSlide});
         break;
       }
+    if (r.object_lost) events.push_back({r.index, FrameEventKind::kObjectLost});
     previous = &r;
   }
   return events;

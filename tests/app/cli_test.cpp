@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/sequence_folder.h"
+#include "synth/ground_truth.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -161,6 +162,21 @@ TEST_F(CliTest, BenchmarkScenarioIsDeterministicUnderASeed) {
   EXPECT_EQ(info.exit_code, 0);
   EXPECT_NE(info.out.find("ground truth"), std::string::npos) << info.out;
   EXPECT_EQ(run("synth --scenario movebox --noise fog --out " + (dir_ / "d").string()).exit_code, 2);
+}
+
+// --frames plays the whole scenario over that many frames; --first keeps the scenario's pace and
+// writes its beginning only.
+TEST_F(CliTest, SynthFirstKeepsTheScenariosPace) {
+  ASSERT_EQ(run("synth --scenario movebox --noise none --first 3 --out " + (dir_ / "first").string()).exit_code, 0);
+  ASSERT_EQ(run("synth --scenario movebox --noise none --frames 3 --out " + (dir_ / "whole").string()).exit_code, 0);
+  const auto wristTravel = [](const std::filesystem::path& folder) {
+    const hoi::GroundTruth truth = hoi::readGroundTruth(folder / "ground_truth.json");
+    EXPECT_EQ(truth.frames.size(), 3u);
+    return (truth.frames.back().theta.head<3>() - truth.frames.front().theta.head<3>()).norm();
+  };
+  const double paced = wristTravel(dir_ / "first"), compressed = wristTravel(dir_ / "whole");
+  EXPECT_LT(paced, 0.02);             // two frames of the approach at 30 fps
+  EXPECT_GT(compressed, 3.0 * paced);  // the whole approach, grasp and lift in three frames
 }
 
 TEST_F(CliTest, MissingIjcv16FolderExitsTwo) {

@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
+#include "eval/frame_events.h"
+#include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
+#include "pipeline/tracking_pipeline.h"
 #include "synth/ground_truth.h"
 #include "synth/scenario_writer.h"
 #include "core/test_support.h"
@@ -84,50 +89,88 @@ TEST(KinematicTracker, KnownObjectModelIsCompleteFromTheFirstFrame) {
   EXPECT_THROW(loadKnownObjectModel(trackerSequence() / "no_such_model.ply", 0.003), InputError);
 }
 
-// An object that leaves the depth is lost: the tracker keeps the pose where it was last seen
-// instead of carrying it on at its last speed (a runaway of half a metre on movebox seed 3), and
-// takes it up again when it is back there. A known box moving 8 mm a frame, then four empty frames.
-TEST(KinematicTracker, ALostObjectStaysWhereItWasLastSeen) {
-  const RgbdCameraRig rig = sr300CameraRig();
-  const HandModel hand = HandModel::makeDefaultRightHand();
-  const std::shared_ptr<const ObjectShape> box = makeObjectByName("box");
-  auto poseAt = [](int step) {
+// The scene of the lost-object tests: a known box moving 8 mm a frame (step 0, 1, ...), the hand
+// out of view, and frames of it or of nothing.
+struct MovingBoxScene {
+  RgbdCameraRig rig = sr300CameraRig();
+  HandModel hand = HandModel::makeDefaultRightHand();
+  std::shared_ptr<const ObjectShape> box = makeObjectByName("box");
+  HandPose away = [this] {
+    HandPose pose = hand.restPose();
+    pose[0] += 0.5;
+    return pose;
+  }();
+  int next_index = 0;
+
+  static Eigen::Isometry3d poseAt(int step) {
     Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
     W.translation() = Eigen::Vector3d(0.008 * step, 0.0, 0.45);
     W.rotate(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
     return W;
-  };
-  auto frameOf = [&](int index, const cv::Mat& depth_m) {
+  }
+  Frame frameAt(int step) {
+    return frameOf(test::renderTrackingScene(rig.depth, nullptr, away, *box, poseAt(step), 0.0).depth_m);
+  }
+  Frame emptyFrame() { return frameOf(cv::Mat(rig.depth.height, rig.depth.width, CV_32FC1, cv::Scalar(0.0f))); }
+
+ private:
+  Frame frameOf(const cv::Mat& depth_m) {
     Frame frame;
-    frame.index = index;
+    frame.index = next_index++;
     frame.depth = quantizeDepth(depth_m, kSr300DepthScaleM);
     return frame;
-  };
-  HandPose away = hand.restPose();
-  away[0] += 0.5;  // the hand out of view
+  }
+};
+
+// An object that leaves the depth is lost: the tracker keeps the pose where it was last seen
+// instead of carrying it on at its last speed (a runaway of half a metre on movebox seed 3), and
+// takes it up again when it is back there. Six frames of the box, then four empty frames.
+TEST(KinematicTracker, ALostObjectStaysWhereItWasLastSeen) {
+  MovingBoxScene scene;
   PipelineOptions options;
-  KinematicTracker tracker(hand, rig, options.preprocess, options.tracker);
-  tracker.initialise(away, poseAt(0));
-  tracker.useKnownObject(box);
-  int index = 0;
+  KinematicTracker tracker(scene.hand, scene.rig, options.preprocess, options.tracker);
+  tracker.initialise(scene.away, MovingBoxScene::poseAt(0));
+  tracker.useKnownObject(scene.box);
   Eigen::Isometry3d last_seen;
   for (int step = 0; step <= 5; ++step) {
-    const auto seen = test::renderTrackingScene(rig.depth, nullptr, away, *box, poseAt(step), 0.0);
-    const KinematicEstimate e = tracker.track(frameOf(index++, seen.depth_m), kSr300DepthScaleM);
-    EXPECT_LT(translationDistance(e.object_pose, poseAt(step)), 0.002) << "step " << step;
+    const KinematicEstimate e = tracker.track(scene.frameAt(step), kSr300DepthScaleM);
+    EXPECT_LT(translationDistance(e.object_pose, MovingBoxScene::poseAt(step)), 0.002) << "step " << step;
     EXPECT_FALSE(e.object_lost);
     last_seen = e.object_pose;
   }
-  const cv::Mat empty(rig.depth.height, rig.depth.width, CV_32FC1, cv::Scalar(0.0f));
   for (int k = 0; k < 4; ++k) {
-    const KinematicEstimate e = tracker.track(frameOf(index++, empty), kSr300DepthScaleM);
+    const KinematicEstimate e = tracker.track(scene.emptyFrame(), kSr300DepthScaleM);
     EXPECT_TRUE(e.object_lost);
     EXPECT_LT(translationDistance(e.object_pose, last_seen), 1e-9) << "empty frame " << k;
   }
-  const auto back = test::renderTrackingScene(rig.depth, nullptr, away, *box, poseAt(5), 0.0);
-  const KinematicEstimate e = tracker.track(frameOf(index++, back.depth_m), kSr300DepthScaleM);
+  const KinematicEstimate e = tracker.track(scene.frameAt(5), kSr300DepthScaleM);
   EXPECT_FALSE(e.object_lost);
-  EXPECT_LT(translationDistance(e.object_pose, poseAt(5)), 0.002);
+  EXPECT_LT(translationDistance(e.object_pose, MovingBoxScene::poseAt(5)), 0.002);
+}
+
+// The frames where the object was lost say so in the results, through their JSON too, and the
+// timeline's events mark them.
+TEST(TrackingPipeline, FramesThatLostTheObjectSaySoInTheResults) {
+  MovingBoxScene scene;
+  PipelineOptions options;
+  TrackingPipeline pipeline(scene.hand, scene.rig, 30.0, options, RefinementMode::kFull, scene.away,
+                            MovingBoxScene::poseAt(0));
+  pipeline.useKnownObject(scene.box);
+  std::vector<FrameResult> frames;
+  for (int step = 0; step <= 2; ++step) frames.push_back(pipeline.process(scene.frameAt(step), kSr300DepthScaleM));
+  frames.push_back(pipeline.process(scene.emptyFrame(), kSr300DepthScaleM));
+  frames.push_back(pipeline.process(scene.frameAt(2), kSr300DepthScaleM));
+  std::vector<int> lost;
+  for (const FrameResult& r : frames) {
+    const FrameResult read = frameResultFromJson(frameResultToJson(r), options.optimizer.friction_mu, "frame");
+    EXPECT_EQ(read.object_lost, r.object_lost) << "frame " << r.index;
+    if (read.object_lost) lost.push_back(read.index);
+  }
+  EXPECT_EQ(lost, std::vector<int>{3});
+  std::vector<int> marked;
+  for (const FrameEvent& e : findFrameEvents(frames, [](const FrameResult&) { return false; }))
+    if (e.kind == FrameEventKind::kObjectLost) marked.push_back(e.frame);
+  EXPECT_EQ(marked, std::vector<int>{3});
 }
 
 TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {
