@@ -127,6 +127,10 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("tsdf.max_weight", &t.tsdf.max_weight, 1.0, 10000.0, "Stage I: TSDF weight cap");
   r.addBool("tracker.feedback_fingers_only", &t.feedback_fingers_only, "feed only the refined finger joints back to the tracker (false: the whole pose, as the paper)");
   r.addBool("tracker.temporal_prior_from_kinematics", &t.temporal_prior_from_kinematics, "the hand ICP's temporal term pulls towards the tracker's own last estimate (false: towards the fed-back pose)");
+  r.addBool("tracker.hand_constant_velocity", &t.hand_constant_velocity, "the hand's prediction moves the wrist on by its last frame's motion (false: where the last frame left it)");
+  r.addInt("tracker.hand_lost_points", &t.hand_lost_points, 0, 100000, "a frame with fewer hand points did not see the hand: it keeps its pose");
+  r.addInt("tracker.reacquire_frames", &t.reacquire_frames, 0, 1000, "frames after a lost hand that re-acquire it: no temporal term, more iterations");
+  r.addInt("tracker.reacquire_iterations", &t.reacquire_iterations, 0, 200, "hand ICP iterations of a re-acquiring frame");
   r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
   r.addDouble("tracker.completion_growth_ratio", &t.completion.growth_ratio, 0.0, 10.0, "... by less than this fraction");
   r.addInt("tracker.completion_min_frames", &t.completion.min_frames, 1, 100000, "... after at least this many fused frames");

@@ -28,6 +28,9 @@ void TrackerOptions::validate() const {
   hand_icp.validate();
   tsdf.validate();
   completion.validate();
+  requireInRange(hand_lost_points, 0, 100000, "tracker.hand_lost_points");
+  requireInRange(reacquire_frames, 0, 1000, "tracker.reacquire_frames");
+  requireInRange(reacquire_iterations, 0, 200, "tracker.reacquire_iterations");
 }
 
 KinematicTracker::KinematicTracker(const HandModel& hand, RgbdCameraRig cameras, DepthPreprocessOptions preprocess,
@@ -49,6 +52,9 @@ void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d
   plane_.reset();
   inside_history_.clear();
   frames_tracked_ = 0;
+  reacquire_left_ = 0;
+  wrist_step_.setZero();
+  hand_lost_previous_ = false;
   initialised_ = true;
 }
 
@@ -106,10 +112,18 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   const cv::Mat& depth_m = preprocessor_.filteredDepthMetres();
   estimate.preprocess_ms = millisecondsSince(step);
 
-  // Prediction: the object at constant velocity, the hand where the last frame (or the physics) left it.
+  // Prediction: the object at constant velocity; the hand where the last frame (or the physics) left
+  // it, its wrist moved on by the last frame's motion.
   const Eigen::Isometry3d predicted_object =
       frames_tracked_ == 0 ? object_pose_ : orthonormalized(object_pose_ * object_pose_previous_.inverse() * object_pose_);
-  const PosedHand predicted_hand = hand_.pose(theta_);
+  HandPose predicted_theta = theta_, predicted_previous = theta_previous_;
+  if (options_.hand_constant_velocity) {
+    predicted_theta.head<6>() += wrist_step_;
+    predicted_previous.head<6>() += wrist_step_;
+    predicted_theta = hand_.limits().clamp(predicted_theta);
+    predicted_previous = hand_.limits().clamp(predicted_previous);
+  }
+  const PosedHand predicted_hand = hand_.pose(predicted_theta);
 
   step = std::chrono::steady_clock::now();
   if (!plane_fitted_) {
@@ -182,8 +196,27 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   input.camera_from_object = object_pose;
   // Start from where the physics left the hand; the temporal prior is the tracker's own last
   // estimate (or the start, see TrackerOptions::temporal_prior_from_kinematics).
-  const HandPose& prior = options_.temporal_prior_from_kinematics ? theta_previous_ : theta_;
-  const HandIcpResult hand = trackHand(hand_, theta_, prior, input, options_.hand_icp);
+  const HandPose& prior = options_.temporal_prior_from_kinematics ? predicted_previous : predicted_theta;
+  HandIcpResult hand;
+  estimate.hand_lost = static_cast<int>(input.points.size()) < options_.hand_lost_points;
+  if (estimate.hand_lost) {
+    hand.theta = theta_;  // nothing to fit: the priors alone would only pull it about
+    reacquire_left_ = options_.reacquire_frames;
+  } else if (reacquire_left_ > 0) {
+    // The hand moved on while it was not seen: the last estimate is no prior for where it is now.
+    HandIcpOptions reacquire = options_.hand_icp;
+    reacquire.temporal_weight = 0.0;
+    reacquire.max_iterations = std::max(reacquire.max_iterations, options_.reacquire_iterations);
+    hand = trackHand(hand_, predicted_theta, prior, input, reacquire);
+    --reacquire_left_;
+  } else {
+    hand = trackHand(hand_, predicted_theta, prior, input, options_.hand_icp);
+  }
+  // Across a lost frame the step is not one frame's motion: the next prediction starts from rest.
+  wrist_step_ = estimate.hand_lost || hand_lost_previous_
+                    ? Eigen::Matrix<double, 6, 1>::Zero()
+                    : Eigen::Matrix<double, 6, 1>(hand.theta.head<6>() - theta_previous_.head<6>());
+  hand_lost_previous_ = estimate.hand_lost;
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;
 

@@ -49,6 +49,15 @@ struct TrackerOptions {
   // previous estimate (true) or towards that start (false). With false the IK's corrections of
   // hidden fingers, which no data contradicts, accumulate frame after frame.
   bool temporal_prior_from_kinematics = true;
+  // A frame with fewer hand points than this did not see the hand (a sensor dropout, the hand out
+  // of view): the hand keeps its pose. The frames after it re-acquire the hand: their temporal term
+  // would pull towards that stale pose, so it is off, and the hand ICP runs reacquire_iterations.
+  int hand_lost_points = 30;
+  // The hand's prediction moves the wrist (DOFs 0-5) on by its last frame's motion, as the object's
+  // does at constant velocity; false: the hand starts where the last frame left it.
+  bool hand_constant_velocity = true;
+  int reacquire_frames = 3;
+  int reacquire_iterations = 60;
   void validate() const;
 };
 
@@ -62,6 +71,7 @@ struct KinematicEstimate {
   double hand_rms_mm = 0.0;
   double object_rms_mm = 0.0;
   bool object_lost = false;  // the object ICP had fewer than 12 points the model explains: W^t is W^{t-1}
+  bool hand_lost = false;    // fewer than tracker.hand_lost_points hand points: theta^t is theta^{t-1}
   double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0, total_ms = 0.0;
 };
 
@@ -121,6 +131,9 @@ class KinematicTracker {
   bool plane_fitted_ = false;
   std::vector<int> inside_history_;  // observedInsideVoxelCount per fused frame
   int frames_tracked_ = 0;
+  int reacquire_left_ = 0;  // frames still to re-acquire the hand after it was lost
+  Eigen::Matrix<double, 6, 1> wrist_step_ = Eigen::Matrix<double, 6, 1>::Zero();  // last frame's wrist motion
+  bool hand_lost_previous_ = false;
   cv::Mat classes_;
 };
 

@@ -173,6 +173,57 @@ TEST(TrackingPipeline, FramesThatLostTheObjectSaySoInTheResults) {
   EXPECT_EQ(marked, std::vector<int>{3});
 }
 
+// A hand moving 3.6 mm a frame (its wrist error, mm, per frame), with four blank frames from
+// frame 10: a sensor dropout.
+std::vector<double> wristErrorsThroughADropout(const TrackerOptions& tracker_options) {
+  MovingBoxScene scene;
+  const auto handAt = [&](int step) {
+    HandPose theta = scene.hand.restPose();
+    theta[0] += 0.003 * step;
+    theta[1] -= 0.002 * step;
+    return theta;
+  };
+  PipelineOptions options;
+  options.tracker = tracker_options;
+  KinematicTracker tracker(scene.hand, scene.rig, options.preprocess, options.tracker);
+  Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+  behind.translation() = Eigen::Vector3d(0, 0, -5);  // the object is not in the picture
+  tracker.initialise(handAt(0), behind);
+  tracker.useKnownObject(scene.box);
+  std::vector<double> wrist_error_mm;
+  for (int step = 0; step < 22; ++step) {
+    const bool dropout = step >= 10 && step < 14;
+    Frame frame = scene.emptyFrame();
+    if (!dropout)
+      frame.depth = quantizeDepth(
+          test::renderTrackingScene(scene.rig.depth, &scene.hand, handAt(step), *scene.box, behind, 0.0).depth_m,
+          kSr300DepthScaleM);
+    const KinematicEstimate e = tracker.track(frame, kSr300DepthScaleM);
+    EXPECT_EQ(e.hand_lost, dropout) << "step " << step;
+    wrist_error_mm.push_back(1000.0 * (e.theta.head<3>() - handAt(step).head<3>()).norm());
+  }
+  return wrist_error_mm;
+}
+
+// The hand's prediction carries the wrist's motion on, so a moving hand is followed. A hand that
+// was not seen for a few frames moved on meanwhile; when it is seen again the temporal term would
+// hold it at its stale pose, and the re-acquiring frames fit it without that term.
+TEST(KinematicTracker, AMovingHandIsFollowedAndReacquiredAfterADropout) {
+  const TrackerOptions defaults;
+  TrackerOptions no_velocity = defaults, no_reacquire = defaults;
+  no_velocity.hand_constant_velocity = false;
+  no_reacquire.reacquire_frames = 0;
+  const std::vector<double> followed = wristErrorsThroughADropout(defaults);
+  const std::vector<double> lagging = wristErrorsThroughADropout(no_velocity);
+  const std::vector<double> held_back = wristErrorsThroughADropout(no_reacquire);
+  EXPECT_LT(followed[9], 2.0);    // settled on the motion
+  EXPECT_GT(lagging[9], 10.0);    // without the prediction the hand falls behind, 1-2 mm a frame
+  EXPECT_GT(followed[13], 10.0);  // the dropout: four frames of 3.6 mm unseen
+  EXPECT_LT(followed[14], 1.5);   // re-acquired in the first frame back
+  EXPECT_LT(followed.back(), 1.5);
+  EXPECT_GT(held_back[16], 10.0);  // without re-acquiring, the stale prior holds it back
+}
+
 TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {
   TrackerInputs inputs = loadTrackerInputs(trackerSequence());
   PipelineOptions options;
