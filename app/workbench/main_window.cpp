@@ -810,10 +810,11 @@ void MainWindow::startCapture(const QString& record_folder) {
       }
       QString tracking;
       if (const KinematicEstimate* e = session_->lastLiveEstimate(); e && session_->isLiveTracking())
-        tracking = tr(", Stage I %1 ms, object model %2%3")
+        tracking = tr(", Stage I %1 ms, object model %2%3%4")
                        .arg(e->total_ms, 0, 'f', 1)
                        .arg(e->object_complete ? tr("complete") : tr("fusing"))
-                       .arg(e->object_lost ? tr(", object lost: it stays where it was last seen until it is back there") : QString());
+                       .arg(e->object_lost ? tr(", object lost: it stays where it was last seen until it is back there") : QString())
+                       .arg(e->hand_lost ? tr(", hand not seen: it keeps its pose and is picked up again when seen") : QString());
       statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3%4")
                                    .arg(session_->streamedFrames())
                                    .arg(session_->streamFps(), 0, 'f', 1)
