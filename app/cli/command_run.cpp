@@ -121,11 +121,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
       return values.empty() ? 0.0 : values[values.size() / 2];
     };
     const auto lost = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.object_lost; });
-    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}{}\n",
+    const auto unseen = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.hand_lost; });
+    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}{}{}\n",
                args->kinematics, results.size(), name, refinementModeName(mode), args->out,
                median([](const FrameResult& r) { return r.kinematic_ms; }),
                median([](const FrameResult& r) { return r.physics_ms; }),
                lost ? fmt::format("; the object was lost in {} frames and kept its last pose", lost) : std::string(),
+               unseen ? fmt::format("; the hand was not seen in {} frames and kept its last pose", unseen) : std::string(),
                g_interrupted ? " [interrupted]" : "");
     return g_interrupted ? 130 : kExitOk;
   };

@@ -371,8 +371,8 @@ void MainWindow::showTimelineMarkers() {
         if (const GroundTruthFrame* gt = session_->groundTruthFrame(r.index)) return gt->held;
       return r.object_carried;
     };
-    static const QColor colours[4] = {QColor(230, 60, 60), QColor(80, 140, 240), QColor(245, 150, 40),
-                                      QColor(150, 70, 200)};
+    static const QColor colours[5] = {QColor(230, 60, 60), QColor(80, 140, 240), QColor(245, 150, 40),
+                                      QColor(150, 70, 200), QColor(150, 150, 150)};
     for (const FrameEvent& e : findFrameEvents(session_->loadedResults(static_cast<size_t>(mode)).frames, held))
       markers.push_back({e.frame, colours[static_cast<int>(e.kind)], QString(frameEventName(e.kind))});
   }
@@ -491,7 +491,8 @@ void MainWindow::showInspector() {
   QString html = QString("<b>%1</b>%4, frame %2, physics %3%5<br>").arg(QString::fromStdString(session_->results()[mode].mode))
                      .arg(index).arg(r->physics_active ? tr("on") : tr("off"))
                      .arg(tuned ? tr(" (re-solved with the tuning panel's parameters)") : QString())
-                     .arg(r->object_lost ? tr(", <b>object lost</b> (the tracker kept its last pose)") : QString());
+                     .arg(QString(r->object_lost ? tr(", <b>object lost</b> (the tracker kept its last pose)") : QString()) +
+                          (r->hand_lost ? tr(", <b>hand not seen</b> (the tracker kept its last pose)") : QString()));
   html += QString("energies: force %1, torque %2, reg %3, tactile %4, smooth %5<br>")
               .arg(r->energies.force, 0, 'g', 3).arg(r->energies.torque, 0, 'g', 3)
               .arg(r->energies.regularization, 0, 'g', 3).arg(r->energies.tactile, 0, 'g', 3)

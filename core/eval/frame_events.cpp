@@ -8,6 +8,7 @@ const char* frameEventName(FrameEventKind kind) {
     case FrameEventKind::kContactChange: return "contact change";
     case FrameEventKind::kPreventedSlide: return "prevented slide";
     case FrameEventKind::kObjectLost: return "object lost";
+    case FrameEventKind::kHandLost: return "hand not seen";
   }
   return "event";
 }

@@ -1,13 +1,14 @@
 #pragma once
 // Frames worth a look on the timeline: where the result is implausible (Table 2), where the set of
-// tips in contact changes, where a slide was prevented (Eq. 14), and where the tracker lost the object.
+// tips in contact changes, where a slide was prevented (Eq. 14), and where the tracker lost the
+// object or did not see the hand.
 #include <vector>
 
 #include "pipeline/frame_result.h"
 
 namespace hoi {
 
-enum class FrameEventKind { kImplausible = 0, kContactChange = 1, kPreventedSlide = 2, kObjectLost = 3 };
+enum class FrameEventKind { kImplausible = 0, kContactChange = 1, kPreventedSlide = 2, kObjectLost = 3, kHandLost = 4 };
 const char* frameEventName(FrameEventKind kind);
 
 struct FrameEvent {
@@ -34,6 +35,7 @@ std::vector<FrameEvent> findFrameEvents(const std::vector<FrameResult>& frames, 
         break;
       }
     if (r.object_lost) events.push_back({r.index, FrameEventKind::kObjectLost});
+    if (r.hand_lost) events.push_back({r.index, FrameEventKind::kHandLost});
     previous = &r;
   }
   return events;

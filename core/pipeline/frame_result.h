@@ -30,6 +30,7 @@ struct FrameResult {
   bool physics_active = false;
   bool object_carried = false;  // the object moved within the activation window (every mode)
   bool object_lost = false;     // the depth tracker lost the object (too few points): W^t is W^{t-1}
+  bool hand_lost = false;       // the depth tracker did not see the hand: theta_kinematic^t is theta^{t-1}
   HandPose theta_kinematic = HandPose::Zero();
   HandPose theta = HandPose::Zero();  // refined (= kinematic in bl)
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();

@@ -22,6 +22,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   j["physics_active"] = r.physics_active;
   j["object_carried"] = r.object_carried;
   j["object_lost"] = r.object_lost;
+  j["hand_lost"] = r.hand_lost;
   j["theta"] = std::vector<double>(r.theta.data(), r.theta.data() + kHandDofCount);
   j["theta_kinematic"] = std::vector<double>(r.theta_kinematic.data(), r.theta_kinematic.data() + kHandDofCount);
   for (int f = 0; f < kFingerCount; ++f) {
@@ -90,7 +91,8 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
   const std::string where = where_frames + " " + std::to_string(r.index);
   r.physics_active = jf.value("physics_active", false);
   r.object_carried = jf.value("object_carried", false);
-  r.object_lost = jf.value("object_lost", false);  // absent in files of older versions and of perturbed-gt runs before it
+  r.object_lost = jf.value("object_lost", false);  // both absent in files of older versions
+  r.hand_lost = jf.value("hand_lost", false);
   const auto pose = [&](const char* key, HandPose* theta) {
     const auto& j = requireField(jf, key, where);
     if (!j.is_array() || j.size() != kHandDofCount) throw InputError(where + ": " + key, "must hold 28 numbers");

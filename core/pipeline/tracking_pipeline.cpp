@@ -30,6 +30,7 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
       refiner_->process(frame.index, estimate_.theta, estimate_.object_pose, tracker_.depthMetres(), estimate_.object_complete);
   result.kinematic_ms = estimate_.total_ms;
   result.object_lost = estimate_.object_lost;
+  result.hand_lost = estimate_.hand_lost;
   // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
   if (mode_ != RefinementMode::kBaseline && result.physics_active) tracker_.feedback(result.theta);
   return result;

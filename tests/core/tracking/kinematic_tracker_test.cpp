@@ -148,9 +148,9 @@ TEST(KinematicTracker, ALostObjectStaysWhereItWasLastSeen) {
   EXPECT_LT(translationDistance(e.object_pose, MovingBoxScene::poseAt(5)), 0.002);
 }
 
-// The frames where the object was lost say so in the results, through their JSON too, and the
-// timeline's events mark them.
-TEST(TrackingPipeline, FramesThatLostTheObjectSaySoInTheResults) {
+// The frames where the object was lost, or the hand not seen, say so in the results, through their
+// JSON too, and the timeline's events mark them.
+TEST(TrackingPipeline, FramesThatLostTheObjectOrTheHandSaySoInTheResults) {
   MovingBoxScene scene;
   PipelineOptions options;
   TrackingPipeline pipeline(scene.hand, scene.rig, 30.0, options, RefinementMode::kFull, scene.away,
@@ -164,13 +164,18 @@ TEST(TrackingPipeline, FramesThatLostTheObjectSaySoInTheResults) {
   for (const FrameResult& r : frames) {
     const FrameResult read = frameResultFromJson(frameResultToJson(r), options.optimizer.friction_mu, "frame");
     EXPECT_EQ(read.object_lost, r.object_lost) << "frame " << r.index;
+    EXPECT_TRUE(read.hand_lost) << "frame " << r.index;  // the hand is out of view throughout
     if (read.object_lost) lost.push_back(read.index);
   }
   EXPECT_EQ(lost, std::vector<int>{3});
   std::vector<int> marked;
-  for (const FrameEvent& e : findFrameEvents(frames, [](const FrameResult&) { return false; }))
+  int hand_marks = 0;
+  for (const FrameEvent& e : findFrameEvents(frames, [](const FrameResult&) { return false; })) {
     if (e.kind == FrameEventKind::kObjectLost) marked.push_back(e.frame);
+    hand_marks += e.kind == FrameEventKind::kHandLost;
+  }
   EXPECT_EQ(marked, std::vector<int>{3});
+  EXPECT_EQ(hand_marks, 5);
 }
 
 // A hand moving 3.6 mm a frame (its wrist error, mm, per frame), with four blank frames from
