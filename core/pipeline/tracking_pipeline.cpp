@@ -1,5 +1,7 @@
 #include "pipeline/tracking_pipeline.h"
 
+#include <algorithm>
+
 #include "io/error.h"
 
 namespace hoi {
@@ -25,9 +27,13 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
     else
       refiner_ = std::make_unique<PhysicsRefiner>(hand_, *model, options_, mode_, fps_, cameras_);
   }
+  // Eq. 4's finite differences over W^{t-2}, W^{t-1}, W^t must not span a lost object's jump back:
+  // the physics waits while the object or the hand is lost and for two frames after the object was.
+  frames_since_object_lost_ = estimate_.object_lost ? 0 : std::min(frames_since_object_lost_ + 1, 1000);
+  const bool tracked = !estimate_.hand_lost && frames_since_object_lost_ > 2;
   // The confidence (Eq. 12) counts raw depth points, as resolveFrame and perturbed-gt runs do.
-  FrameResult result =
-      refiner_->process(frame.index, estimate_.theta, estimate_.object_pose, tracker_.depthMetres(), estimate_.object_complete);
+  FrameResult result = refiner_->process(frame.index, estimate_.theta, estimate_.object_pose, tracker_.depthMetres(),
+                                         estimate_.object_complete && tracked);
   result.kinematic_ms = estimate_.total_ms;
   result.object_lost = estimate_.object_lost;
   result.hand_lost = estimate_.hand_lost;

@@ -1,6 +1,7 @@
 #pragma once
 // Stage I and Stages II-III for one frame after another: the one loop behind `hoi run` (runTracker)
-// and the workbench's live capture. The physics starts when the fused object is complete and
+// and the workbench's live capture. The physics starts when the fused object is complete, waits
+// while the tracker has lost the object or the hand (and for two frames after a lost object), and
 // follows the tracker's model; its refined pose initialises the tracker's next frame (the paper's
 // feedback; bl runs without).
 #include <memory>
@@ -38,6 +39,7 @@ class TrackingPipeline {
   std::shared_ptr<const ObjectShape> refiner_object_;  // declared before the refiner that refers to it
   std::unique_ptr<PhysicsRefiner> refiner_;
   KinematicEstimate estimate_;
+  int frames_since_object_lost_ = 1000;
 };
 
 }  // namespace hoi

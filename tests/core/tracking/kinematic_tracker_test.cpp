@@ -178,6 +178,37 @@ TEST(TrackingPipeline, FramesThatLostTheObjectOrTheHandSaySoInTheResults) {
   EXPECT_EQ(hand_marks, 5);
 }
 
+// The physics waits while the object or the hand is lost, and for two frames after the object
+// was: Eq. 4's finite differences would otherwise span the lost object's jump back. A hand and a
+// moving box beside it, one blank frame; the physics is on whenever it can be
+// (dynamics.activation_motion_m = 0).
+TEST(TrackingPipeline, ThePhysicsWaitsOutALostObject) {
+  MovingBoxScene scene;
+  HandPose theta = scene.hand.restPose();
+  const auto boxAt = [](int step) {
+    Eigen::Isometry3d W = MovingBoxScene::poseAt(step);
+    W.translation().x() -= 0.15;  // beside the hand
+    return W;
+  };
+  PipelineOptions options;
+  options.dynamics.activation_motion_m = 0.0;
+  TrackingPipeline pipeline(scene.hand, scene.rig, 30.0, options, RefinementMode::kFull, theta, boxAt(0));
+  pipeline.useKnownObject(scene.box);
+  std::vector<bool> active;
+  for (int step = 0; step < 9; ++step) {
+    Frame frame = scene.emptyFrame();
+    if (step != 4)
+      frame.depth = quantizeDepth(
+          test::renderTrackingScene(scene.rig.depth, &scene.hand, theta, *scene.box, boxAt(step), 0.0).depth_m,
+          kSr300DepthScaleM);
+    const FrameResult r = pipeline.process(frame, kSr300DepthScaleM);
+    EXPECT_EQ(r.object_lost, step == 4) << "step " << step;
+    EXPECT_EQ(r.hand_lost, step == 4) << "step " << step;
+    active.push_back(r.physics_active);
+  }
+  EXPECT_EQ(active, (std::vector<bool>{true, true, true, true, false, false, false, true, true}));
+}
+
 // A hand moving 3.6 mm a frame (its wrist error, mm, per frame), with four blank frames from
 // frame 10: a sensor dropout.
 std::vector<double> wristErrorsThroughADropout(const TrackerOptions& tracker_options) {
