@@ -1,8 +1,9 @@
 #pragma once
 // Timeline: first/last, step -10/-1/+1/+10, play/pause at a chosen speed, slider, frame box, and a
 // strip of markers under the slider (implausible frames, contact changes, prevented slides, frames
-// where the tracker lost the object) with jumps to the next and previous marker. Emits the frame the
-// user asks for; the owner decides whether that frame becomes current and calls setCurrentFrame back.
+// where the tracker lost the object or did not see the hand) with jumps to the next and previous
+// marker. Emits the frame the user asks for; the owner decides whether that frame becomes current
+// and calls setCurrentFrame back.
 #include <QColor>
 #include <QWidget>
 #include <vector>

@@ -69,24 +69,23 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const PerturbationOptions& o = options_;
   // Pose noise as a tracker makes it: an AR(1) process per component, stationary unit variance, with
-  // o.pose_noise_correlation from one frame to the next (0: white noise).
-  const double rho = o.pose_noise_correlation, innovation = std::sqrt(1.0 - rho * rho);
-  const auto correlated = [&](double* state) {
-    *state = noise_started_ ? rho * *state + innovation * gauss(rng_) : gauss(rng_);
+  // the correlation r from one frame to the next (0: white noise); `white` is this frame's draw.
+  const auto correlated = [this](double* state, double r, double white) {
+    *state = noise_started_ ? r * *state + std::sqrt(1.0 - r * r) * white : white;
     return *state;
   };
+  const double rho = o.pose_noise_correlation;
   // The wrist and palm are well seen: truth plus noise.
   HandPose t = truth.theta;
-  for (int i = 0; i < 3; ++i) t[i] += o.wrist_noise_m * correlated(&wrist_noise_[i]);
-  for (int i = 3; i < 6; ++i) t[i] += o.wrist_rotation_noise_rad * correlated(&wrist_noise_[i]);
-  for (int i = 6; i < 8; ++i) t[i] += o.joint_noise_rad * correlated(&wrist_noise_[i]);
+  for (int i = 0; i < 3; ++i) t[i] += o.wrist_noise_m * correlated(&wrist_noise_[i], rho, gauss(rng_));
+  for (int i = 3; i < 6; ++i) t[i] += o.wrist_rotation_noise_rad * correlated(&wrist_noise_[i], rho, gauss(rng_));
+  for (int i = 6; i < 8; ++i) t[i] += o.joint_noise_rad * correlated(&wrist_noise_[i], rho, gauss(rng_));
   // A seen finger joint's noise is correlated too (o.joint_noise_correlation), scaled so that its
   // error after the convergence below has the same variance as with white noise: with
   // e_t = (1 - c) e_{t-1} + s n_t and n AR(1) with correlation r, var e = s^2 (1 + (1-c) r) /
   // ((1 - (1-c)^2) (1 - (1-c) r)). A hidden joint's noise stays white: its estimate integrates it.
   const double keep = 1.0 - o.visible_convergence, rj = o.joint_noise_correlation;
   const double seen_noise_scale = std::sqrt((1.0 - keep * rj) / (1.0 + keep * rj));
-  const double joint_innovation = std::sqrt(1.0 - rj * rj);
   const HandPose start = previous_ ? *previous_ : truth.theta;
   for (int f = 0; f < kFingerCount; ++f) {
     const int d = fingerDofBase(f);
@@ -104,9 +103,8 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
         if (k <= 1) value += o.occluded_drift_rad * gauss(rng_);
       }
       const double white = gauss(rng_);
-      double& state = finger_noise_[i - fingerDofBase(0)];
-      state = noise_started_ ? rj * state + joint_innovation * white : white;
-      t[i] = value + o.joint_noise_rad * (seen[i] ? seen_noise_scale * state : white);
+      const double lingering = correlated(&finger_noise_[i - fingerDofBase(0)], rj, white);
+      t[i] = value + o.joint_noise_rad * (seen[i] ? seen_noise_scale * lingering : white);
     }
     if (unit(rng_) < o.jump_probability) {
       const double jump = (unit(rng_) < 0.5 ? -1.0 : 1.0) * o.jump_rad;
@@ -118,7 +116,7 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
   previous_ = *theta;
   Eigen::Isometry3d w;
   w.matrix() = truth.object_pose;
-  for (double& component : object_noise_) correlated(&component);
+  for (double& component : object_noise_) correlated(&component, rho, gauss(rng_));
   noise_started_ = true;
   const Eigen::Vector3d dr(object_noise_[0], object_noise_[1], object_noise_[2]);
   const Eigen::Vector3d dt(object_noise_[3], object_noise_[4], object_noise_[5]);

@@ -202,20 +202,21 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   if (estimate.hand_lost) {
     hand.theta = theta_;  // nothing to fit: the priors alone would only pull it about
     reacquire_left_ = options_.reacquire_frames;
-  } else if (reacquire_left_ > 0) {
-    // The hand moved on while it was not seen: the last estimate is no prior for where it is now.
-    HandIcpOptions reacquire = options_.hand_icp;
-    reacquire.temporal_weight = 0.0;
-    reacquire.max_iterations = std::max(reacquire.max_iterations, options_.reacquire_iterations);
-    hand = trackHand(hand_, predicted_theta, prior, input, reacquire);
-    --reacquire_left_;
   } else {
-    hand = trackHand(hand_, predicted_theta, prior, input, options_.hand_icp);
+    HandIcpOptions icp_options = options_.hand_icp;
+    if (reacquire_left_ > 0) {
+      // The hand moved on while it was not seen: the last estimate is no prior for where it is now.
+      icp_options.temporal_weight = 0.0;
+      icp_options.max_iterations = std::max(icp_options.max_iterations, options_.reacquire_iterations);
+      --reacquire_left_;
+    }
+    hand = trackHand(hand_, predicted_theta, prior, input, icp_options);
   }
   // Across a lost frame the step is not one frame's motion: the next prediction starts from rest.
-  wrist_step_ = estimate.hand_lost || hand_lost_previous_
-                    ? Eigen::Matrix<double, 6, 1>::Zero()
-                    : Eigen::Matrix<double, 6, 1>(hand.theta.head<6>() - theta_previous_.head<6>());
+  if (estimate.hand_lost || hand_lost_previous_)
+    wrist_step_.setZero();
+  else
+    wrist_step_ = hand.theta.head<6>() - theta_previous_.head<6>();
   hand_lost_previous_ = estimate.hand_lost;
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;

@@ -49,13 +49,14 @@ struct TrackerOptions {
   // previous estimate (true) or towards that start (false). With false the IK's corrections of
   // hidden fingers, which no data contradicts, accumulate frame after frame.
   bool temporal_prior_from_kinematics = true;
-  // A frame with fewer hand points than this did not see the hand (a sensor dropout, the hand out
-  // of view): the hand keeps its pose. The frames after it re-acquire the hand: their temporal term
-  // would pull towards that stale pose, so it is off, and the hand ICP runs reacquire_iterations.
-  int hand_lost_points = 30;
   // The hand's prediction moves the wrist (DOFs 0-5) on by its last frame's motion, as the object's
   // does at constant velocity; false: the hand starts where the last frame left it.
   bool hand_constant_velocity = true;
+  // A frame with fewer hand points than this did not see the hand (a sensor dropout, the hand out
+  // of view): the hand keeps its pose. The reacquire_frames frames after it re-acquire the hand:
+  // their temporal term would pull towards that stale pose, so it is off, and the hand ICP runs
+  // reacquire_iterations.
+  int hand_lost_points = 30;
   int reacquire_frames = 3;
   int reacquire_iterations = 60;
   void validate() const;
