@@ -20,6 +20,7 @@ add_library(hoi_core
   physics/physics_options.cpp
   physics/contact_status.cpp
   physics/contact_optimizer.cpp
+  physics/nonnegative_quadratic.cpp
   physics/slide_prevention.cpp
   pipeline/parameter_registry.cpp
   pipeline/pipeline_options.cpp

@@ -31,6 +31,7 @@ add_executable(hoi_core_tests
   core/synth/scenario_test.cpp
   core/physics/contact_optimizer_test.cpp
   core/physics/contact_status_test.cpp
+  core/physics/nonnegative_quadratic_test.cpp
   core/physics/slide_prevention_test.cpp
   core/physics/tip_ik_test.cpp
   core/pipeline/pipeline_test.cpp

@@ -3,7 +3,11 @@
 // distances d~_i >= 0 of the five fingertips, minimise
 //   w_f |sum A_i f_i + m g - m dv/dt|^2 + w_m |sum (p_i - c) x A_i f_i - tau|^2
 //   + w_reg sum |f_i|^2 + w_tac sum |d~_i f_i|^2 + w_smo sum (d~_i - d_i)^2
-// by Levenberg-Marquardt (Ceres, automatic derivatives, box bounds).
+// with each d~_i at its exact minimum for the f_i (a closed form in [0, d_i]), so over the f_i alone:
+// the best set of tips in contact, each set's forces the exact minimiser over f >= 0
+// (physics/nonnegative_quadratic.h); then alternations of the exact d~ and the exact forces until
+// the energy settles; then Levenberg-Marquardt (Ceres, analytic derivatives, bounds f >= 0) only
+// where they did not. docs/method.md ("Solving Eq. 5") says why.
 #include <array>
 
 #include "hand/hand_model.h"
@@ -32,7 +36,8 @@ struct ContactOptimizationResult {
   ContactEnergies energies;  // at the solution, weighted
   Eigen::Vector3d residual_force = Eigen::Vector3d::Zero();   // sum F - (m a - m g)
   Eigen::Vector3d residual_torque = Eigen::Vector3d::Zero();  // sum (p - c) x F - tau
-  int iterations = 0;
+  int alternations = 0;  // of the exact d~ and the exact forces
+  int iterations = 0;    // of Levenberg-Marquardt (0: the alternations settled)
 };
 
 ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,

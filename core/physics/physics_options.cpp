@@ -28,6 +28,7 @@ void ContactOptimizerOptions::validate() const {
   check(weight_smooth, 0.0, 1e6, "optimizer.weight_smooth");
   check(distance_unit_m, 1e-6, 1.0, "optimizer.distance_unit_m");
   check(max_candidate_distance_m, 0.0, 1.0, "optimizer.max_candidate_distance_m");
+  check(max_alternations, 1, 1000, "optimizer.max_alternations");
   check(max_iterations, 1, 1000, "optimizer.max_iterations");
 }
 void ConfidenceOptions::validate() const {

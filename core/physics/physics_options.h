@@ -41,7 +41,10 @@ struct ContactOptimizerOptions {
   // Tips farther than this from the surface take no part (f_i = 0, d~_i = d_i): a hand approaching
   // an object resting on a table is not pulled onto it from afar.
   double max_candidate_distance_m = 0.05;
-  int max_iterations = 15;
+  // The solve (docs/method.md): the best contact set, then alternations of the exact d~ and the exact
+  // forces until the energy settles, then Levenberg-Marquardt only if it did not.
+  int max_alternations = 50;
+  int max_iterations = 15;  // Levenberg-Marquardt
   void validate() const;
 };
 

@@ -64,7 +64,10 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("optimizer.distance_unit_m", &o.optimizer.distance_unit_m, 1e-6, 1.0, "unit of distances inside E_tac, E_smo (m)");
   r.addDouble("optimizer.max_candidate_distance_m", &o.optimizer.max_candidate_distance_m, 0.0, 1.0,
               "tips farther from the surface take no part in Eqs. 5-11 (m)");
-  r.addInt("optimizer.max_iterations", &o.optimizer.max_iterations, 1, 1000, "Levenberg-Marquardt iterations");
+  r.addInt("optimizer.max_alternations", &o.optimizer.max_alternations, 1, 1000,
+           "Eqs. 5-11: alternations of the exact d~ and the exact forces from the best contact set");
+  r.addInt("optimizer.max_iterations", &o.optimizer.max_iterations, 1, 1000,
+           "Eqs. 5-11: Levenberg-Marquardt iterations when the alternations did not settle");
   r.addInt("confidence.saturation_points", &o.confidence.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
   r.addDouble("confidence.surface_band_m", &o.confidence.surface_band_m, 1e-5, 0.1, "Eq. 12: band around the tip sphere (paper 3 mm)");
   r.addDouble("slide.alpha", &o.slide.alpha, 0.0, 100.0, "Eq. 14: loaded if F_N >= alpha G_o (paper 0.3)");

@@ -26,6 +26,22 @@ ObjectDynamics atRest(double mass = 0.2) {
   return d;
 }
 
+// Five tips on random faces of a box (half extents 40 x 35 x 35 mm), each 6-25 mm off the surface.
+std::array<TipContactCandidate, kFingerCount> randomBoxGrasp(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::array<TipContactCandidate, kFingerCount> c;
+  for (int f = 0; f < kFingerCount; ++f) {
+    const int axis = static_cast<int>(3.0 * (0.5 + 0.5 * unit(rng))) % 3;
+    Eigen::Vector3d p(0.04 * unit(rng), 0.035 * unit(rng), 0.035 * unit(rng));
+    const double side = unit(rng) < 0.0 ? -1.0 : 1.0;
+    p[axis] = side * 0.035;
+    Eigen::Vector3d push = Eigen::Vector3d::Zero();
+    push[axis] = -side;
+    c[f] = candidate(p, push, 0.025 * (0.5 + 0.5 * unit(rng)));
+  }
+  return c;
+}
+
 TEST(ContactOptimizer, TwoOppositeTipsHoldAnObjectAtRest) {
   std::array<TipContactCandidate, kFingerCount> c;
   c[0] = candidate({-0.04, 0, 0}, {1, 0, 0}, 0.0);   // thumb on the -x face pushes +x
@@ -76,16 +92,7 @@ TEST(ContactOptimizer, RefinedDistancesNeverExceedTheKinematicOnes) {
   const ContactOptimizerOptions options;
   int slack = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    std::array<TipContactCandidate, kFingerCount> c;
-    for (int f = 0; f < kFingerCount; ++f) {
-      const int axis = static_cast<int>(3.0 * (0.5 + 0.5 * unit(rng))) % 3;
-      Eigen::Vector3d p(0.04 * unit(rng), 0.035 * unit(rng), 0.035 * unit(rng));
-      const double side = unit(rng) < 0.0 ? -1.0 : 1.0;
-      p[axis] = side * 0.035;
-      Eigen::Vector3d push = Eigen::Vector3d::Zero();
-      push[axis] = -side;
-      c[f] = candidate(p, push, 0.025 * (0.5 + 0.5 * unit(rng)));
-    }
+    const std::array<TipContactCandidate, kFingerCount> c = randomBoxGrasp(rng);
     ObjectDynamics d = atRest();
     d.required_force += Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
     d.required_torque = 0.02 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
@@ -100,6 +107,87 @@ TEST(ContactOptimizer, RefinedDistancesNeverExceedTheKinematicOnes) {
     }
   }
   EXPECT_EQ(slack, 0);
+}
+
+// Box (half extents 40 x 35 x 35 mm) carried upwards: the thumb on the front face, the ring finger
+// on the back face, the pinky low on the back, the index finger 10 mm and the middle finger 26 mm
+// behind the back face (hidden fingers a tracker left off the box). movebox, perturbed-gt, frame 260,
+// in the box's frame.
+std::array<TipContactCandidate, kFingerCount> carriedBoxGrasp() {
+  std::array<TipContactCandidate, kFingerCount> c;
+  c[0] = candidate({-0.012, -0.005, -0.035}, {0, 0, 1}, 0.0025);
+  c[1] = candidate({-0.024, -0.004, 0.035}, {0, 0, -1}, 0.010);
+  c[2] = candidate({-0.004, -0.004, 0.035}, {0, 0, -1}, 0.026);
+  c[3] = candidate({0.016, -0.004, 0.035}, {0, 0, -1}, 0.0008);
+  c[4] = candidate({0.030, -0.022, 0.035}, {0, 0, -1}, 0.0001);
+  return c;
+}
+
+// Eq. 5 for given cone coefficients, each d~ at its minimum: what the optimiser minimises.
+double equationFiveEnergy(const std::array<TipContactCandidate, kFingerCount>& c, const ObjectDynamics& dynamics,
+                          const ContactOptimizerOptions& o, const std::array<Eigen::Vector4d, kFingerCount>& f) {
+  Eigen::Vector3d force = -dynamics.required_force, torque = -dynamics.required_torque;
+  double energy = 0.0;
+  for (int i = 0; i < kFingerCount; ++i) {
+    const Eigen::Vector3d F = frictionConeBasis(c[i].push_normal, o.friction_mu) * f[i];
+    force += F;
+    torque += (c[i].surface_point - dynamics.centre_of_mass).cross(F);
+    const double d = c[i].distance_m / o.distance_unit_m, s = f[i].squaredNorm();
+    const double d_tilde = o.weight_smooth * d / (o.weight_smooth + o.weight_tactile * s);
+    energy += o.weight_regularization * s + o.weight_tactile * d_tilde * d_tilde * s +
+              o.weight_smooth * (d_tilde - d) * (d_tilde - d);
+  }
+  return energy + o.weight_force * force.squaredNorm() + o.weight_torque * torque.squaredNorm();
+}
+
+// Eq. 5 is not convex: a tip comes into contact or pushes nothing. Thumb and ring finger alone cannot
+// hold the carried box: the index finger, 10 mm off, has to come in, and the middle finger, 26 mm
+// off, is not needed. The LM over f and d~ started from the kinematic distances had stopped with the
+// index finger out and 0.56 N of the weight unexplained (on movebox, perturbed-gt, full: a median of
+// 0.34 N over the held frames).
+TEST(ContactOptimizer, ANeededTipComesInEvenFromFarAndTheForcesBalance) {
+  ObjectDynamics lifted = atRest();
+  lifted.required_force.y() -= 0.2 * 0.5;  // accelerating upwards at 0.5 m/s^2
+  const ContactOptimizationResult r = optimizeContacts(carriedBoxGrasp(), lifted, ContactOptimizerOptions());
+  EXPECT_LT(r.residual_force.norm(), 0.05);
+  EXPECT_LT(r.contacts[1].distance_after_m, 0.001) << "the index finger comes in";
+  EXPECT_GT(r.contacts[1].normal_force_n, 0.1);
+  EXPECT_GT(r.contacts[2].distance_after_m, 0.02) << "the middle finger is not needed";
+}
+
+// The solution is a minimum of Eq. 5: no cone coefficient moved by +-1e-4 (within f >= 0) lowers the
+// energy, and the energy reported is Eq. 5's. Random grasps of a box, with a carried object's wrench.
+// With one alternation, Levenberg-Marquardt takes over and ends on a minimum too, to its function
+// tolerance (a move of 1e-4 then lowers the energy by up to 1e-5 of itself).
+TEST(ContactOptimizer, TheSolutionIsAMinimumOfEquationFive) {
+  ContactOptimizerOptions finished_by_lm;
+  finished_by_lm.max_alternations = 1;
+  finished_by_lm.max_iterations = 200;
+  for (const ContactOptimizerOptions& options : {ContactOptimizerOptions(), finished_by_lm}) {
+    const double tolerance = options.max_alternations == 1 ? 2e-5 : 1e-9;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    int not_minimal = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      const std::array<TipContactCandidate, kFingerCount> c = randomBoxGrasp(rng);
+      ObjectDynamics d = atRest();
+      d.required_force += 0.5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      d.required_torque = 0.01 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const ContactOptimizationResult r = optimizeContacts(c, d, options);
+      std::array<Eigen::Vector4d, kFingerCount> f;
+      for (int i = 0; i < kFingerCount; ++i) f[i] = r.contacts[i].cone_coefficients;
+      const double energy = equationFiveEnergy(c, d, options, f);
+      EXPECT_NEAR(energy, r.energies.total(), 1e-9 * (1.0 + energy)) << "trial " << trial;
+      for (int i = 0; i < kFingerCount; ++i)
+        for (int e = 0; e < 4; ++e)
+          for (double delta : {-1e-4, 1e-4}) {
+            auto moved = f;
+            moved[i][e] = std::max(0.0, moved[i][e] + delta);
+            if (equationFiveEnergy(c, d, options, moved) < energy - tolerance * (1.0 + energy)) ++not_minimal;
+          }
+    }
+    EXPECT_EQ(not_minimal, 0) << options.max_alternations << " alternations";
+  }
 }
 
 TEST(ContactOptimizer, DegenerateInputsGiveFiniteOutputOrAClearError) {
