@@ -14,6 +14,7 @@ namespace {
 
 constexpr int kCoefficientCount = 4 * kFingerCount;
 using CoefficientMatrix = Eigen::Matrix<double, kCoefficientCount, kCoefficientCount>;
+using CoefficientVector = Eigen::Matrix<double, kCoefficientCount, 1>;
 
 // E_f and E_m (Eqs. 6-8) are linear in the cone coefficients: the root of their weighted sum is
 // |J f - b|, column e of tip i being sqrt(w_f) x_e over sqrt(w_m) (p_i - c_o) x x_e.
@@ -45,32 +46,31 @@ double distanceAtMinimum(double kinematic_distance, double force_squared_norm, c
   return denominator > 0.0 ? o.weight_smooth * kinematic_distance / denominator : kinematic_distance;
 }
 
-// Eq. 5 for the cone coefficients f, each d~ at its minimum: E_tac + E_smo there is
-// d^2 w_smo w_tac |f|^2 / (w_smo + w_tac |f|^2).
+// Eq. 5 for the cone coefficients f, each d~ at its minimum.
 double reducedEnergy(const WrenchSystem& wrench, const Eigen::VectorXd& f, const std::array<double, kFingerCount>& d,
                      const ContactOptimizerOptions& o) {
   double energy = (wrench.J * f - wrench.b).squaredNorm();
   for (int i = 0; i < kFingerCount; ++i) {
     const double s = f.segment<4>(4 * i).squaredNorm();
-    const double denominator = o.weight_smooth + o.weight_tactile * s;
-    energy += o.weight_regularization * s;
-    if (denominator > 0.0) energy += d[i] * d[i] * o.weight_smooth * o.weight_tactile * s / denominator;
+    const double d_tilde = distanceAtMinimum(d[i], s, o);
+    energy += o.weight_regularization * s + o.weight_tactile * d_tilde * d_tilde * s +
+              o.weight_smooth * (d_tilde - d[i]) * (d_tilde - d[i]);
   }
   return energy;
 }
 
 // The exact minimiser over f >= 0 of E_f + E_m + sum_i ridge_i |f_i|^2, the tips outside `pushing`
-// held at f_i = 0.
-Eigen::VectorXd leastForces(const WrenchSystem& wrench, const CoefficientMatrix& JtJ,
+// held at f_i = 0. JtJ and Jtb: the wrench system's normal equations.
+Eigen::VectorXd leastForces(const CoefficientMatrix& JtJ, const CoefficientVector& Jtb,
                             const std::array<double, kFingerCount>& ridge, const std::array<bool, kFingerCount>& pushing) {
-  Eigen::MatrixXd H = JtJ;
+  CoefficientMatrix H = JtJ;
   std::vector<bool> free(kCoefficientCount);
   for (int i = 0; i < kFingerCount; ++i)
     for (int e = 0; e < 4; ++e) {
       H(4 * i + e, 4 * i + e) += ridge[i];
       free[4 * i + e] = pushing[i];
     }
-  return minimizeNonNegativeQuadratic(H, wrench.J.transpose() * wrench.b, free);
+  return minimizeNonNegativeQuadratic(H, Jtb, free);
 }
 
 // Ceres residuals of the same energy, for the Levenberg-Marquardt finish. WrenchResidual: Eqs. 6-8.
@@ -178,6 +178,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   }
   const WrenchSystem wrench = wrenchSystem(cones, levers, dynamics, options);
   const CoefficientMatrix JtJ = wrench.J.transpose() * wrench.J;
+  const CoefficientVector Jtb = wrench.J.transpose() * wrench.b;
 
   // 1. The best contact set. Eq. 5 is not convex: a tip either comes into contact (d~ near 0, at a
   // cost of up to w_smo d^2) or stays where it is and pushes nothing, and a local method keeps
@@ -197,7 +198,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   for (unsigned set = 0; set < (1u << off_surface.size()); ++set) {
     std::array<bool, kFingerCount> pushing = touching;
     for (std::size_t k = 0; k < off_surface.size(); ++k) pushing[off_surface[k]] = (set >> k) & 1u;
-    const Eigen::VectorXd forces = leastForces(wrench, JtJ, ridge, pushing);
+    const Eigen::VectorXd forces = leastForces(JtJ, Jtb, ridge, pushing);
     const double forces_energy = reducedEnergy(wrench, forces, d, options);
     if (forces_energy < energy) {
       energy = forces_energy;
@@ -216,7 +217,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
       const double distance = distanceAtMinimum(d[i], f.segment<4>(4 * i).squaredNorm(), options);
       ridge[i] = options.weight_regularization + options.weight_tactile * distance * distance;
     }
-    const Eigen::VectorXd next = leastForces(wrench, JtJ, ridge, eligible);
+    const Eigen::VectorXd next = leastForces(JtJ, Jtb, ridge, eligible);
     const double next_energy = reducedEnergy(wrench, next, d, options);
     settled = !(next_energy < energy - 1e-10 * (1.0 + energy));
     if (next_energy < energy) {

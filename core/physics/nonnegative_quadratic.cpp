@@ -15,7 +15,8 @@ using SmallMatrix =
 using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxNonNegativeUnknowns, 1>;
 
 // The unconstrained minimiser on the passive set P, the others at 0: H_PP s_P = c_P.
-SmallVector solveOnPassiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& c, const int* passive, int count) {
+SmallVector solveOnPassiveSet(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& c,
+                              const int* passive, int count) {
   SmallMatrix Hp(count, count);
   SmallVector cp(count);
   for (int a = 0; a < count; ++a) {
@@ -30,8 +31,8 @@ SmallVector solveOnPassiveSet(const Eigen::MatrixXd& H, const Eigen::VectorXd& c
 
 }  // namespace
 
-Eigen::VectorXd minimizeNonNegativeQuadratic(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
-                                             const std::vector<bool>& free) {
+Eigen::VectorXd minimizeNonNegativeQuadratic(const Eigen::Ref<const Eigen::MatrixXd>& H,
+                                             const Eigen::Ref<const Eigen::VectorXd>& c, const std::vector<bool>& free) {
   const int n = static_cast<int>(c.size());
   if (n > kMaxNonNegativeUnknowns || H.rows() != n || H.cols() != n || static_cast<int>(free.size()) != n)
     throw InputError("non-negative quadratic", "has " + std::to_string(n) + " unknowns or mismatched sizes",

@@ -11,7 +11,7 @@ namespace hoi {
 constexpr int kMaxNonNegativeUnknowns = 24;
 
 // At most kMaxNonNegativeUnknowns unknowns, else an InputError.
-Eigen::VectorXd minimizeNonNegativeQuadratic(const Eigen::MatrixXd& H, const Eigen::VectorXd& c,
-                                             const std::vector<bool>& free);
+Eigen::VectorXd minimizeNonNegativeQuadratic(const Eigen::Ref<const Eigen::MatrixXd>& H,
+                                             const Eigen::Ref<const Eigen::VectorXd>& c, const std::vector<bool>& free);
 
 }  // namespace hoi
