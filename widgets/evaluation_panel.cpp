@@ -42,8 +42,16 @@ EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(pa
     label->setMinimumSize(320, 200);
     label->setAlignment(Qt::AlignCenter);
   }
+  breakdown_ = new QTableWidget(0, 0, charts);
+  breakdown_->setObjectName("evaluation_breakdown");
+  breakdown_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  breakdown_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  breakdown_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  breakdown_->setToolTip(tr("Share of the mean pixel error (the bucket's own mean, px). The physics runs only "
+                            "while the object is held."));
   charts->addTab(chart_, tr("PCK"));
   charts->addTab(per_frame_chart_, tr("error per frame"));
+  charts->addTab(breakdown_, tr("where the error lies"));
   layout->addWidget(charts, 1);
   status_ = new QLabel(this);
   status_->setWordWrap(true);
@@ -70,6 +78,9 @@ void EvaluationPanel::refresh() {
   table_->setRowCount(0);
   chart_->clear();
   per_frame_chart_->clear();
+  breakdown_->clear();
+  breakdown_->setRowCount(0);
+  breakdown_->setColumnCount(0);
   const bool have_labels = !session_->labels().labels().frames.empty();
   const bool use_labels = reference_->currentIndex() == 0;
   if (session_->results().empty()) {
@@ -119,10 +130,27 @@ void EvaluationPanel::refresh() {
     };
     show(chart_, pckChart(metrics_, reference.name));
     show(per_frame_chart_, perFrameErrorChart(metrics_, reference.name));
+    showBreakdown();
   }
   const int frames = metrics_.empty() ? 0 : metrics_.front().frames;
   status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2%3").arg(frames).arg(reference_name_).arg(note)
                                       : problems.join("\n"));
+}
+
+void EvaluationPanel::showBreakdown() {
+  const std::vector<ErrorBucket> buckets = errorBuckets(metrics_);
+  breakdown_->setRowCount(static_cast<int>(buckets.size()));
+  breakdown_->setColumnCount(static_cast<int>(metrics_.size()));
+  QStringList modes, rows;
+  for (const ModeMetrics& m : metrics_) modes << QString::fromStdString(m.mode);
+  for (const auto& [phase, tip] : buckets) rows << QString::fromStdString(holdPhaseName(phase) + "\n" + tipStateName(tip));
+  breakdown_->setHorizontalHeaderLabels(modes);
+  breakdown_->setVerticalHeaderLabels(rows);
+  for (size_t row = 0; row < buckets.size(); ++row)
+    for (size_t column = 0; column < metrics_.size(); ++column)
+      if (const ErrorShare* share = findErrorShare(metrics_[column], buckets[row]))
+        breakdown_->setItem(static_cast<int>(row), static_cast<int>(column),
+                            new QTableWidgetItem(QString("%1 (%2)").arg(share->share_px, 0, 'f', 2).arg(share->mean_px, 0, 'f', 1)));
 }
 
 QString EvaluationPanel::statusText() const { return status_->text(); }

@@ -1,6 +1,7 @@
 #pragma once
 // The evaluation panel: the paper's Table 1 (pixel error per mode), Table 2 (implausible ratio) and
-// the PCK curve (Fig. 5) for the Session's results, against its labels or its ground truth. Updated
+// the PCK curve (Fig. 5) for the Session's results, against its labels or its ground truth, and where
+// the pixel error lies (before the hold, held, after it; touching or free, seen or hidden). Updated
 // whenever labels or results change; the numbers come from core/eval, as in `hoi eval`.
 #include <QWidget>
 #include <vector>
@@ -25,6 +26,7 @@ class EvaluationPanel : public QWidget {
   const std::vector<ModeMetrics>& metrics() const { return metrics_; }
   QString referenceName() const { return reference_name_; }
   QString statusText() const;
+  void showBreakdown();
   // Writes pck.{png,svg,csv} and per_frame_error.{png,svg,csv}; throws InputError.
   void exportPlots(const QString& folder) const;
 
@@ -37,6 +39,7 @@ class EvaluationPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   QLabel* chart_ = nullptr;            // PCK (Fig. 5)
   QLabel* per_frame_chart_ = nullptr;  // pixel error per frame
+  QTableWidget* breakdown_ = nullptr;  // where the error lies: a row per bucket, a column per mode
   QLabel* status_ = nullptr;
   std::vector<ModeMetrics> metrics_;
   QString reference_name_;

@@ -1,5 +1,6 @@
-// hoi eval --sequence SEQ --results R1.json [R2.json ...] [--labels LABELS] [--json OUT] [--plots DIR]:
-// the paper's Table 1 (pixel error), Fig. 5 (PCK) and Table 2 (implausible ratio) per mode.
+// hoi eval --sequence SEQ --results R1.json [R2.json ...] [--labels LABELS] [--json OUT] [--plots DIR]
+// [--breakdown]: the paper's Table 1 (pixel error), Fig. 5 (PCK) and Table 2 (implausible ratio) per
+// mode, and where the pixel error lies.
 #include <fmt/core.h>
 
 #include <filesystem>
@@ -27,6 +28,34 @@ std::string formatted(const std::optional<double>& value, const char* format, do
   return value ? fmt::format(fmt::runtime(format), scale * *value) : std::string("n/a");
 }
 
+nlohmann::json breakdownJson(const ModeMetrics& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const ErrorShare& b : m.px_error_breakdown)
+    rows.push_back({{"phase", holdPhaseName(b.phase)},
+                    {"tips", tipStateName(b.tip)},
+                    {"tip_frames", b.tips},
+                    {"share_px", b.share_px},
+                    {"mean_px", b.mean_px}});
+  return rows;
+}
+
+// One row per bucket any mode has, one column per mode: the bucket's share of the mean pixel error
+// and, in brackets, its own mean.
+void printBreakdown(const std::vector<ModeMetrics>& modes) {
+  fmt::print("\nwhere the pixel error lies: share of the mean px error (the bucket's own mean px)\n");
+  fmt::print("{:<35}", "phase / tips");
+  for (const ModeMetrics& m : modes) fmt::print(" {:>16}", m.mode);
+  fmt::print("\n");
+  for (const ErrorBucket& bucket : errorBuckets(modes)) {
+    fmt::print("{:<35}", holdPhaseName(bucket.first) + " / " + tipStateName(bucket.second));
+    for (const ModeMetrics& m : modes) {
+      const ErrorShare* share = findErrorShare(m, bucket);
+      fmt::print(" {:>16}", share ? fmt::format("{:.2f} ({:.1f})", share->share_px, share->mean_px) : std::string("-"));
+    }
+    fmt::print("\n");
+  }
+}
+
 }  // namespace
 
 CommandRunner registerEvalCommand(CLI::App& app) {
@@ -34,6 +63,7 @@ CommandRunner registerEvalCommand(CLI::App& app) {
     std::string sequence, json, labels, plots;
     std::vector<std::string> results;
     double contact_eps_m = 0.004;
+    bool breakdown = false;
   };
   auto args = std::make_shared<Arguments>();
   app.add_option("--sequence", args->sequence, "sequence folder (its ground_truth.json is the reference without --labels)")
@@ -45,6 +75,8 @@ CommandRunner registerEvalCommand(CLI::App& app) {
   app.add_option("--contact-eps", args->contact_eps_m, "a tip this close to the surface is in contact (m)")
       ->check(CLI::Range(0.0, 0.1))
       ->capture_default_str();
+  app.add_flag("--breakdown", args->breakdown,
+               "also print where the pixel error lies: before the hold, held, after it; touching or free, seen or hidden");
   return [args]() {
     const std::filesystem::path folder(args->sequence);
     const std::filesystem::path gt_path = folder / "ground_truth.json";
@@ -86,9 +118,11 @@ CommandRunner registerEvalCommand(CLI::App& app) {
                               {"held_frames", m.held_frames},
                               {"frames", m.frames},
                               {"tips", m.tips},
-                              {"median_physics_ms", physics_ms[k]}};
+                              {"median_physics_ms", physics_ms[k]},
+                              {"px_error_breakdown", breakdownJson(m)}};
     }
     fmt::print("paper (Table 1, px): bl 11.58, cso 10.22, cso+fri 11.20, full 9.67; (Table 2) implausible 54.7% -> 2.0%\n");
+    if (args->breakdown) printBreakdown(modes);
     if (!args->json.empty()) writeJsonFileAtomically(args->json, out);
     if (!args->plots.empty()) {
       writeEvaluationPlots(modes, reference.name, args->plots);

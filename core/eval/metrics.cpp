@@ -1,5 +1,6 @@
 #include "eval/metrics.h"
 
+#include <algorithm>
 #include <map>
 
 #include "io/error.h"
@@ -16,15 +17,18 @@ TipReference referenceFromGroundTruth(const GroundTruth& truth) {
     r.labelled.fill(true);
     r.tips_m = f.tips_m;
     r.held = f.held;
+    r.touching.emplace();
+    for (int t = 0; t < kFingerCount; ++t) (*r.touching)[t] = f.contacts[t].in_contact;
+    r.seen = f.tips_visible;
     reference.frames.push_back(r);
   }
   return reference;
 }
 
 TipReference referenceFromLabels(const FingertipLabels& labels, const std::string& name, const GroundTruth* truth) {
-  std::map<int, bool> held;
+  std::map<int, const GroundTruthFrame*> truth_frames;
   if (truth)
-    for (const auto& f : truth->frames) held[f.index] = f.held;
+    for (const auto& f : truth->frames) truth_frames[f.index] = &f;
   TipReference reference;
   reference.name = name;
   for (const auto& [index, tips] : labels.frames) {
@@ -34,11 +38,63 @@ TipReference referenceFromLabels(const FingertipLabels& labels, const std::strin
       r.tips_px[t] = Eigen::Vector2d(tips[t].x, tips[t].y);
       r.labelled[t] = tips[t].labelled();
     }
-    if (const auto it = held.find(index); it != held.end()) r.held = it->second;
+    if (const auto it = truth_frames.find(index); it != truth_frames.end()) {
+      r.held = it->second->held;
+      r.touching.emplace();
+      for (int t = 0; t < kFingerCount; ++t) (*r.touching)[t] = it->second->contacts[t].in_contact;
+      r.seen = it->second->tips_visible;
+    }
     reference.frames.push_back(r);
   }
   return reference;
 }
+
+std::string holdPhaseName(HoldPhase phase) {
+  switch (phase) {
+    case HoldPhase::kBeforeHold: return "before the hold";
+    case HoldPhase::kHeld: return "held";
+    case HoldPhase::kAfterHold: return "after a hold";
+    case HoldPhase::kUnknown: return "hold unknown";
+  }
+  return "hold unknown";
+}
+
+std::string tipStateName(TipState state) {
+  switch (state) {
+    case TipState::kTouchingSeen: return "touching, seen";
+    case TipState::kTouchingHidden: return "touching, hidden";
+    case TipState::kFreeSeen: return "free, seen";
+    case TipState::kFreeHidden: return "free, hidden";
+    case TipState::kAny: return "any tip";
+  }
+  return "any tip";
+}
+
+std::vector<ErrorBucket> errorBuckets(const std::vector<ModeMetrics>& modes) {
+  std::vector<ErrorBucket> buckets;
+  for (const ModeMetrics& m : modes)
+    for (const ErrorShare& b : m.px_error_breakdown) buckets.emplace_back(b.phase, b.tip);
+  std::sort(buckets.begin(), buckets.end());
+  buckets.erase(std::unique(buckets.begin(), buckets.end()), buckets.end());
+  return buckets;
+}
+
+const ErrorShare* findErrorShare(const ModeMetrics& mode, const ErrorBucket& bucket) {
+  for (const ErrorShare& b : mode.px_error_breakdown)
+    if (b.phase == bucket.first && b.tip == bucket.second) return &b;
+  return nullptr;
+}
+
+namespace {
+
+TipState tipState(const ReferenceFrame& ref, int tip) {
+  if (!ref.touching || !ref.seen) return TipState::kAny;
+  const bool touching = (*ref.touching)[tip], seen = (*ref.seen)[tip];
+  if (touching) return seen ? TipState::kTouchingSeen : TipState::kTouchingHidden;
+  return seen ? TipState::kFreeSeen : TipState::kFreeHidden;
+}
+
+}  // namespace
 
 ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& reference, double contact_eps_m) {
   std::map<int, const ReferenceFrame*> by_index;
@@ -49,10 +105,16 @@ ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& re
   int tips_with_3d = 0, implausible = 0;
   bool held_known = false;
   std::array<int, 51> within{};
+  std::map<std::pair<HoldPhase, TipState>, ErrorShare> buckets;
+  bool held_before = false;
   for (const auto& r : results.frames) {
     const auto it = by_index.find(r.index);
     if (it == by_index.end()) continue;
     const ReferenceFrame& ref = *it->second;
+    const std::optional<bool> held = ref.held ? ref.held : r.object_carried;
+    HoldPhase phase = HoldPhase::kUnknown;
+    if (held) phase = *held ? HoldPhase::kHeld : held_before ? HoldPhase::kAfterHold : HoldPhase::kBeforeHold;
+    held_before = held_before || held.value_or(false);
     double frame_px = 0.0;
     int frame_tips = 0;
     for (int t = 0; t < kFingerCount; ++t) {
@@ -61,6 +123,9 @@ ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& re
       frame_px += px;
       ++frame_tips;
       for (int tau = 0; tau <= 50; ++tau) within[tau] += px <= tau;
+      ErrorShare& bucket = buckets[{phase, tipState(ref, t)}];
+      ++bucket.tips;
+      bucket.share_px += px;  // a sum until the end
       if (ref.tips_m) {
         mm_sum += 1000.0 * (r.tips_m[t] - (*ref.tips_m)[t]).norm();
         ++tips_with_3d;
@@ -72,7 +137,6 @@ ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& re
     ++m.frames;
     m.frame_indices.push_back(r.index);
     m.per_frame_px_error.push_back(frame_px / frame_tips);
-    const std::optional<bool> held = ref.held ? ref.held : r.object_carried;
     if (held) held_known = true;
     if (held.value_or(false)) {
       ++m.held_frames;
@@ -92,6 +156,13 @@ ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& re
     auc += m.pck[tau] / 51.0;
   }
   m.pck_auc = auc;
+  for (auto& [key, bucket] : buckets) {
+    bucket.phase = key.first;
+    bucket.tip = key.second;
+    bucket.mean_px = bucket.share_px / bucket.tips;
+    bucket.share_px /= m.tips;
+    m.px_error_breakdown.push_back(bucket);
+  }
   if (held_known) m.implausible_ratio = m.held_frames > 0 ? static_cast<double>(implausible) / m.held_frames : 0.0;
   return m;
 }

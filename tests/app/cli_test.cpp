@@ -245,8 +245,13 @@ TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {
   EXPECT_NE(valid.out.find("12 frames, 60 fingertips"), std::string::npos) << valid.out;
 
   // The same numbers against the ground truth and against labels converted from it.
-  const CliResult gt = run("eval --sequence " + seq + " --results " + results + " --json " + (dir_ / "gt.json").string());
+  const CliResult gt =
+      run("eval --sequence " + seq + " --results " + results + " --json " + (dir_ / "gt.json").string() + " --breakdown");
   ASSERT_EQ(gt.exit_code, 0) << gt.err;
+  // Where the error lies: a row per bucket, both modes; the JSON has the same buckets.
+  EXPECT_NE(gt.out.find("where the pixel error lies"), std::string::npos) << gt.out;
+  EXPECT_NE(gt.out.find("before the hold / "), std::string::npos) << gt.out;
+  EXPECT_NE(slurp(dir_ / "gt.json").find("\"px_error_breakdown\""), std::string::npos);
   const CliResult lab = run("eval --sequence " + seq + " --results " + results + " --labels " + labels + " --json " +
                             (dir_ / "lab.json").string() + " --plots " + (dir_ / "plots").string());
   ASSERT_EQ(lab.exit_code, 0) << lab.err;

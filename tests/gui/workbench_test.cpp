@@ -431,6 +431,19 @@ class WorkbenchTest : public QObject {
     QCOMPARE(table->item(0, 0)->text(), QString("bl"));
     QCOMPARE(table->item(0, 1)->text(), QString("9.00"));
     QCOMPARE(table->item(1, 1)->text(), QString("3.00"));
+    // Where the error lies: one row per bucket of the ground truth, a column per mode; every tip of
+    // full is 3 px off, so each bucket's own mean reads 3.0.
+    auto* breakdown = window.findChild<QTableWidget*>("evaluation_breakdown");
+    QVERIFY(breakdown);
+    QCOMPARE(breakdown->columnCount(), 2);
+    QVERIFY(breakdown->rowCount() >= 1);
+    double share_sum = 0.0;
+    for (int row = 0; row < breakdown->rowCount(); ++row) {
+      QVERIFY(breakdown->item(row, 1));
+      QVERIFY(breakdown->item(row, 1)->text().endsWith("(3.0)"));
+      share_sum += breakdown->item(row, 1)->text().section(' ', 0, 0).toDouble();
+    }
+    QVERIFY(std::abs(share_sum - 3.0) < 0.01 * breakdown->rowCount());
     // Against labels: one label 4 px above full's thumb on frame 2.
     reference->setCurrentIndex(0);
     QCOMPARE(table->rowCount(), 2);  // nothing labelled yet: the ground truth stands in

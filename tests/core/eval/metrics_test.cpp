@@ -94,6 +94,53 @@ TEST(Metrics, OnlyLabelledTipsCountAndHeldComesFromTheResultsWithoutGroundTruth)
   EXPECT_EQ(*m.implausible_ratio, 0.0);  // two contacts
   results.frames[1].object_carried.reset();
   EXPECT_FALSE(evaluateResults(results, referenceFromLabels(labels, "labels"), 0.004).implausible_ratio);
+  // Without ground truth, what a tip does is unknown; the hold comes from the results too.
+  ASSERT_EQ(m.px_error_breakdown.size(), 1u);
+  EXPECT_EQ(m.px_error_breakdown[0].phase, HoldPhase::kHeld);
+  EXPECT_EQ(m.px_error_breakdown[0].tip, TipState::kAny);
+  EXPECT_NEAR(m.px_error_breakdown[0].share_px, 5.0, 1e-12);
+}
+
+TEST(Metrics, TheBreakdownSaysWhenAndOnWhichTipsThePixelErrorLiesAndAddsUpToTheMean) {
+  // Frame 0 before the hold, 1-2 held, 3 after it; tips 0-1 touch, tips 0, 2, 4 are seen. Every tip
+  // of a frame is off by the frame's shift: 3, 20, 0 and 5 px.
+  GroundTruth truth = truthFrames(4);
+  truth.frames[3].held = false;
+  for (auto& f : truth.frames) {
+    f.contacts[0].in_contact = f.contacts[1].in_contact = true;
+    f.tips_visible = {true, false, true, false, true};
+  }
+  ResultSummary results;
+  results.mode = "full";
+  results.frames = {resultFrame(0, 3.0), resultFrame(1, 20.0), resultFrame(2, 0.0), resultFrame(3, 5.0)};
+  const ModeMetrics m = evaluateResults(results, referenceFromGroundTruth(truth), 0.004);
+  ASSERT_EQ(m.px_error_breakdown.size(), 12u);  // 3 phases x 4 tip states
+  double sum = 0.0;
+  for (const ErrorShare& b : m.px_error_breakdown) sum += b.share_px;
+  EXPECT_NEAR(sum, m.mean_px_error, 1e-12);
+  const auto find = [&](HoldPhase phase, TipState tip) {
+    for (const ErrorShare& b : m.px_error_breakdown)
+      if (b.phase == phase && b.tip == tip) return b;
+    ADD_FAILURE() << holdPhaseName(phase) << " / " << tipStateName(tip) << " missing";
+    return ErrorShare{};
+  };
+  const ErrorShare held_free_seen = find(HoldPhase::kHeld, TipState::kFreeSeen);  // tips 2 and 4 of frames 1-2
+  EXPECT_EQ(held_free_seen.tips, 4);
+  EXPECT_NEAR(held_free_seen.mean_px, 10.0, 1e-12);
+  EXPECT_NEAR(held_free_seen.share_px, 40.0 / 20, 1e-12);
+  const ErrorShare before = find(HoldPhase::kBeforeHold, TipState::kTouchingHidden);  // tip 1 of frame 0
+  EXPECT_EQ(before.tips, 1);
+  EXPECT_NEAR(before.share_px, 3.0 / 20, 1e-12);
+  const ErrorShare after = find(HoldPhase::kAfterHold, TipState::kFreeHidden);  // tip 3 of frame 3
+  EXPECT_EQ(after.tips, 1);
+  EXPECT_NEAR(after.mean_px, 5.0, 1e-12);
+  EXPECT_EQ(m.px_error_breakdown.front().phase, HoldPhase::kBeforeHold);
+  EXPECT_EQ(m.px_error_breakdown.back().phase, HoldPhase::kAfterHold);
+  // Labels converted from the same truth, with the truth at hand, give the same buckets.
+  const ModeMetrics labelled =
+      evaluateResults(results, referenceFromLabels(labelsFromGroundTruth(truth, 640, 480), "labels", &truth), 0.004);
+  ASSERT_EQ(labelled.px_error_breakdown.size(), 12u);
+  EXPECT_NEAR(labelled.px_error_breakdown[5].share_px, m.px_error_breakdown[5].share_px, 1e-12);
 }
 
 TEST(Metrics, NoSharedFrameIsAClearError) {
