@@ -18,8 +18,8 @@ struct ObjectDynamicsOptions {
   //   resting, as the paper's do while the object is scanned); 0 disables this test; or
   // - the object moves: the mean centre of mass of the newer half of the last
   //   activation_window_frames differs by activation_motion_m from that of the older half (the
-  //   means keep the tracker's pose noise from switching the physics on), or the object turned
-  //   activation_rotation_rad across the window.
+  //   means keep the tracker's pose noise from switching the physics on), or the mean rotation of
+  //   the newer half differs by activation_rotation_rad from that of the older half.
   // activation_motion_m = 0 keeps the physics on in every frame.
   double activation_motion_m = 0.003;
   double activation_rotation_rad = 0.035;

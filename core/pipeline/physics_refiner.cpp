@@ -55,12 +55,24 @@ bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
     return true;  // lifted off its support: only the hand holds it
   const size_t n = activation_window_.size();
   if (n < 2) return false;
+  // The means of the window's older and newer halves: the centre of mass, and the rotation (the
+  // chordal mean, the summed rotation matrices projected onto SO(3)). Single poses would let the
+  // tracker's frame-to-frame jitter switch the physics on.
   const size_t half = n / 2;
   Eigen::Vector3d older = Eigen::Vector3d::Zero(), newer = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < half; ++k) older += activation_window_[k] * mass_.centre_of_mass / double(half);
-  for (size_t k = n - half; k < n; ++k) newer += activation_window_[k] * mass_.centre_of_mass / double(half);
+  Eigen::Isometry3d older_turn = Eigen::Isometry3d::Identity(), newer_turn = Eigen::Isometry3d::Identity();
+  older_turn.linear().setZero();
+  newer_turn.linear().setZero();
+  for (size_t k = 0; k < half; ++k) {
+    older += activation_window_[k] * mass_.centre_of_mass / double(half);
+    older_turn.linear() += activation_window_[k].linear();
+  }
+  for (size_t k = n - half; k < n; ++k) {
+    newer += activation_window_[k] * mass_.centre_of_mass / double(half);
+    newer_turn.linear() += activation_window_[k].linear();
+  }
   if ((newer - older).norm() >= o.activation_motion_m) return true;
-  return rotationAngleBetween(W, activation_window_.front()) >= o.activation_rotation_rad;
+  return rotationAngleBetween(orthonormalized(newer_turn), orthonormalized(older_turn)) >= o.activation_rotation_rad;
 }
 
 void PhysicsRefiner::setObjectModel(const ObjectShape& object) {

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "geometry/rigid_transform.h"
 #include "io/error.h"
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/physics_refiner.h"
@@ -240,6 +241,37 @@ TEST(PhysicsRefiner, ActivationFollowsSupportAndMotionNotPoseNoise) {
   int carried_in_air = 0;
   for (int k = 60; k < 80; ++k) carried_in_air += refiner.process(k, open, lifted, cv::Mat()).object_carried;
   EXPECT_EQ(carried_in_air, 20);
+}
+
+// A tracked object's rotation jitters too: about a symmetry axis the depth cannot see it turns by a
+// degree or two from frame to frame (rotatebottle, fused model: the physics switched on in single
+// frames before the hand held the bottle). Like the motion, the turn is measured between the means of
+// the window's halves, so jitter at rest leaves the physics off and a real turn still switches it on.
+TEST(PhysicsRefiner, RotationJitterAtRestLeavesThePhysicsOffAndARealTurnSwitchesItOn) {
+  const Scenario s = buildScenario("movebox", 5);
+  PipelineOptions options;
+  options.dynamics.support_tolerance_m = 0.0;  // the turn alone decides
+  PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, sr300CameraRig());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> jitter(0.0, 0.012);  // rad about each axis, 1.2 degrees in all
+  const Eigen::Isometry3d rest = s.frames[0].object_pose;
+  const HandPose open = s.frames[0].theta;
+  int carried_at_rest = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Isometry3d turn = rigidFromAxisAngle(Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng)), Eigen::Vector3d::Zero());
+    Eigen::Isometry3d W = rest;
+    W.linear() = turn.linear() * rest.linear();
+    carried_at_rest += refiner.process(k, open, W, cv::Mat()).object_carried;
+  }
+  EXPECT_LE(carried_at_rest, 2) << "rotation jitter switched the physics on";
+  // Turned about its vertical axis at 0.02 rad a frame (a hand turning a bottle): on within the window.
+  int carried_turning = 0;
+  for (int k = 0; k < 20; ++k) {
+    Eigen::Isometry3d W = rest;
+    W.linear() = rigidFromAxisAngle(Eigen::Vector3d(0, 0.02 * (k + 1), 0), Eigen::Vector3d::Zero()).linear() * rest.linear();
+    carried_turning += refiner.process(200 + k, open, W, cv::Mat()).object_carried;
+  }
+  EXPECT_GE(carried_turning, 14);
 }
 
 // A finger the optimiser cannot reach (beyond max_candidate_distance_m) keeps its kinematic joints.
