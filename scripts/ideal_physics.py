@@ -25,8 +25,13 @@ import sys
 
 
 def load(path):
-    with open(path) as f:
-        return json.load(f)
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        sys.exit(f'{path}: {e.strerror} (check the path)')
+    except json.JSONDecodeError as e:
+        sys.exit(f'{path}: not valid JSON ({e})')
 
 
 def main(argv):
@@ -48,10 +53,14 @@ def main(argv):
     by_index = {f['index']: f for f in truth}
     for path in argv[2:]:
         results = load(path)
+        if 'frames' not in results:
+            sys.exit(f'{path}: has no frames (is it a results.json of hoi run?)')
         total = ideal_a = ideal_b = 0.0
         count = 0
         frozen = [None] * 5  # tangential error in the object's frame, from the contact's first frame
         for frame in results['frames']:
+            if not all(key in frame for key in ('index', 'tips_m', 'tips_px')):
+                sys.exit(f'{path}: a frame lacks index, tips_m or tips_px (is it a results.json of hoi run?)')
             g = by_index.get(frame['index'])
             if g is None:
                 continue
