@@ -26,7 +26,6 @@ class EvaluationPanel : public QWidget {
   const std::vector<ModeMetrics>& metrics() const { return metrics_; }
   QString referenceName() const { return reference_name_; }
   QString statusText() const;
-  void showBreakdown();
   // Writes pck.{png,svg,csv} and per_frame_error.{png,svg,csv}; throws InputError.
   void exportPlots(const QString& folder) const;
 
@@ -34,6 +33,8 @@ class EvaluationPanel : public QWidget {
   void errorOccurred(const QString& message);
 
  private:
+  void showBreakdown();  // the "where the error lies" table of metrics_
+
   Session* session_;
   QComboBox* reference_ = nullptr;
   QTableWidget* table_ = nullptr;

@@ -6,6 +6,17 @@
 #include "io/error.h"
 
 namespace hoi {
+namespace {
+
+// What the ground truth says of a frame beyond its tips: held, and per tip touching and seen.
+void copyTruthFlags(const GroundTruthFrame& truth, ReferenceFrame* reference) {
+  reference->held = truth.held;
+  reference->touching.emplace();
+  for (int t = 0; t < kFingerCount; ++t) (*reference->touching)[t] = truth.contacts[t].in_contact;
+  reference->seen = truth.tips_visible;
+}
+
+}  // namespace
 
 TipReference referenceFromGroundTruth(const GroundTruth& truth) {
   TipReference reference;
@@ -16,10 +27,7 @@ TipReference referenceFromGroundTruth(const GroundTruth& truth) {
     r.tips_px = f.tips_px;
     r.labelled.fill(true);
     r.tips_m = f.tips_m;
-    r.held = f.held;
-    r.touching.emplace();
-    for (int t = 0; t < kFingerCount; ++t) (*r.touching)[t] = f.contacts[t].in_contact;
-    r.seen = f.tips_visible;
+    copyTruthFlags(f, &r);
     reference.frames.push_back(r);
   }
   return reference;
@@ -38,12 +46,7 @@ TipReference referenceFromLabels(const FingertipLabels& labels, const std::strin
       r.tips_px[t] = Eigen::Vector2d(tips[t].x, tips[t].y);
       r.labelled[t] = tips[t].labelled();
     }
-    if (const auto it = truth_frames.find(index); it != truth_frames.end()) {
-      r.held = it->second->held;
-      r.touching.emplace();
-      for (int t = 0; t < kFingerCount; ++t) (*r.touching)[t] = it->second->contacts[t].in_contact;
-      r.seen = it->second->tips_visible;
-    }
+    if (const auto it = truth_frames.find(index); it != truth_frames.end()) copyTruthFlags(*it->second, &r);
     reference.frames.push_back(r);
   }
   return reference;
@@ -105,7 +108,7 @@ ModeMetrics evaluateResults(const ResultSummary& results, const TipReference& re
   int tips_with_3d = 0, implausible = 0;
   bool held_known = false;
   std::array<int, 51> within{};
-  std::map<std::pair<HoldPhase, TipState>, ErrorShare> buckets;
+  std::map<ErrorBucket, ErrorShare> buckets;
   bool held_before = false;
   for (const auto& r : results.frames) {
     const auto it = by_index.find(r.index);

@@ -59,20 +59,20 @@ bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
   // chordal mean, the summed rotation matrices projected onto SO(3)). Single poses would let the
   // tracker's frame-to-frame jitter switch the physics on.
   const size_t half = n / 2;
-  Eigen::Vector3d older = Eigen::Vector3d::Zero(), newer = Eigen::Vector3d::Zero();
-  Eigen::Isometry3d older_turn = Eigen::Isometry3d::Identity(), newer_turn = Eigen::Isometry3d::Identity();
-  older_turn.linear().setZero();
-  newer_turn.linear().setZero();
-  for (size_t k = 0; k < half; ++k) {
-    older += activation_window_[k] * mass_.centre_of_mass / double(half);
-    older_turn.linear() += activation_window_[k].linear();
-  }
-  for (size_t k = n - half; k < n; ++k) {
-    newer += activation_window_[k] * mass_.centre_of_mass / double(half);
-    newer_turn.linear() += activation_window_[k].linear();
-  }
-  if ((newer - older).norm() >= o.activation_motion_m) return true;
-  return rotationAngleBetween(orthonormalized(newer_turn), orthonormalized(older_turn)) >= o.activation_rotation_rad;
+  // The mean pose of frames [first, first + half): the centre of mass as translation.
+  const auto meanPose = [&](size_t first) {
+    Eigen::Isometry3d mean = Eigen::Isometry3d::Identity();
+    mean.linear().setZero();
+    mean.translation().setZero();
+    for (size_t k = first; k < first + half; ++k) {
+      mean.linear() += activation_window_[k].linear();
+      mean.translation() += activation_window_[k] * mass_.centre_of_mass / double(half);
+    }
+    return orthonormalized(mean);
+  };
+  const Eigen::Isometry3d older = meanPose(0), newer = meanPose(n - half);
+  if (translationDistance(newer, older) >= o.activation_motion_m) return true;
+  return rotationAngleBetween(newer, older) >= o.activation_rotation_rad;
 }
 
 void PhysicsRefiner::setObjectModel(const ObjectShape& object) {
