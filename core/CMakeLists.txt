@@ -30,6 +30,7 @@ add_library(hoi_core
   pipeline/sequence_run.cpp
   pipeline/tracking_pipeline.cpp
   eval/metrics.cpp
+  eval/physical_metrics.cpp
   eval/fingertip_labels.cpp
   eval/label_editor.cpp
   eval/coco_keypoints.cpp

@@ -33,20 +33,13 @@ for seq in movebox rotatebottle handletoy; do
       [ "$tag" = known ] && known=(--object-model "$folder/object.ply")
       "$hoi" run "$folder" --kinematics tracker --mode "$mode" "${known[@]}" "${run_args[@]}" --out "$out" > /dev/null
       "$hoi" eval --sequence "$folder" --results "$out" --json "$evaluation" > /dev/null
-      python3 - "$folder/ground_truth.json" "$out" "$evaluation" "$mode" >> "$rows" <<'PY'
-import json, math, sys
-truth = {f['index']: f for f in json.load(open(sys.argv[1]))['frames']}
-run = json.load(open(sys.argv[2]))['frames']
-m = json.load(open(sys.argv[3]))['modes'][sys.argv[4]]
-mm = deg = 0.0
-for f in run:
-    W, G = f['object_pose'], truth[f['index']]['object_pose']
-    mm += 1000 * math.sqrt(sum((W[i][3] - G[i][3]) ** 2 for i in range(3)))
-    trace = sum(W[k][i] * G[k][i] for i in range(3) for k in range(3))
-    deg += math.degrees(math.acos(max(-1.0, min(1.0, (trace - 1) / 2))))
+      python3 - "$out" "$evaluation" "$mode" >> "$rows" <<'PY'
+import json, sys
+run = json.load(open(sys.argv[1]))['frames']
+m = json.load(open(sys.argv[2]))['modes'][sys.argv[3]]
 kin = sorted(f['timings_ms']['kinematic'] for f in run)
-print(m['mean_px_error'], m['mean_tip_error_mm'], m['pck_auc'], m['implausible_ratio'], mm / len(run), deg / len(run),
-      kin[len(kin) // 2])
+print(m['mean_px_error'], m['mean_tip_error_mm'], m['pck_auc'], m['implausible_ratio'], m['object_translation_error_mm'],
+      m['object_rotation_error_deg'], kin[len(kin) // 2])
 PY
     done
     python3 - "$rows" "$seq" "$mode" <<'PY'

@@ -14,6 +14,7 @@ add_executable(hoi_core_tests
   core/eval/label_editor_test.cpp
   core/eval/coco_keypoints_test.cpp
   core/eval/metrics_test.cpp
+  core/eval/physical_metrics_test.cpp
   core/eval/metric_plots_test.cpp
   core/eval/frame_events_test.cpp
   core/hand/hand_model_test.cpp

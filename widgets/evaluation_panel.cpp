@@ -14,6 +14,19 @@
 #include "widgets/session.h"
 
 namespace hoi {
+namespace {
+
+// A read-only table with a row per quantity and a column per mode, sized to its contents.
+QTableWidget* makeModeTable(const char* object_name, QWidget* parent) {
+  auto* table = new QTableWidget(0, 0, parent);
+  table->setObjectName(object_name);
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  return table;
+}
+
+}  // namespace
 
 EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(parent), session_(session) {
   auto* layout = new QVBoxLayout(this);
@@ -42,16 +55,18 @@ EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(pa
     label->setMinimumSize(320, 200);
     label->setAlignment(Qt::AlignCenter);
   }
-  breakdown_ = new QTableWidget(0, 0, charts);
-  breakdown_->setObjectName("evaluation_breakdown");
-  breakdown_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  breakdown_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  breakdown_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  breakdown_ = makeModeTable("evaluation_breakdown", charts);
   breakdown_->setToolTip(tr("Share of the mean pixel error (the bucket's own mean, px). The physics runs only "
                             "while the object is held."));
+  physical_ = makeModeTable("evaluation_physical", charts);
+  physical_->setToolTip(tr("Against the ground truth. Object: mean error of W. Residual: median force and torque the "
+                           "contacts leave unexplained, over the physics frames. Penetration: the deepest hand sphere "
+                           "inside the true object, mean over frames (max). Loaded slide: mm a frame a tip moves over "
+                           "the object while the ground truth loads it."));
   charts->addTab(chart_, tr("PCK"));
   charts->addTab(per_frame_chart_, tr("error per frame"));
   charts->addTab(breakdown_, tr("where the error lies"));
+  charts->addTab(physical_, tr("physical accuracy"));
   layout->addWidget(charts, 1);
   status_ = new QLabel(this);
   status_->setWordWrap(true);
@@ -81,6 +96,10 @@ void EvaluationPanel::refresh() {
   breakdown_->clear();
   breakdown_->setRowCount(0);
   breakdown_->setColumnCount(0);
+  physical_metrics_.clear();
+  physical_->clear();
+  physical_->setRowCount(0);
+  physical_->setColumnCount(0);
   const bool have_labels = !session_->labels().labels().frames.empty();
   const bool use_labels = reference_->currentIndex() == 0;
   if (session_->results().empty()) {
@@ -107,6 +126,10 @@ void EvaluationPanel::refresh() {
   for (const auto& results : session_->results()) {
     try {
       metrics_.push_back(evaluateResults(results, reference, session_->options().eval.contact_eps_m));
+      if (truth) {
+        const auto& hand = session_->handModel();
+        physical_metrics_.push_back(evaluatePhysicalAccuracy(results, *truth, session_->sequenceObject(), hand ? &*hand : nullptr));
+      }
     } catch (const InputError& e) {
       problems << QString::fromStdString(e.what());
     }
@@ -132,6 +155,11 @@ void EvaluationPanel::refresh() {
     show(per_frame_chart_, perFrameErrorChart(metrics_, reference.name));
     showBreakdown();
   }
+  if (truth && !physical_metrics_.empty()) {
+    const auto& hand = session_->handModel();
+    physical_metrics_.push_back(groundTruthPhysicalAccuracy(*truth, session_->sequenceObject(), hand ? &*hand : nullptr));
+    showPhysical();
+  }
   const int frames = metrics_.empty() ? 0 : metrics_.front().frames;
   status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2%3").arg(frames).arg(reference_name_).arg(note)
                                       : problems.join("\n"));
@@ -151,6 +179,31 @@ void EvaluationPanel::showBreakdown() {
       if (const ErrorShare* share = findErrorShare(metrics_[column], buckets[row]))
         breakdown_->setItem(static_cast<int>(row), static_cast<int>(column),
                             new QTableWidgetItem(QString("%1 (%2)").arg(share->share_px, 0, 'f', 2).arg(share->mean_px, 0, 'f', 1)));
+}
+
+void EvaluationPanel::showPhysical() {
+  // A row per metric and a column per mode, as in "where the error lies": narrow enough for the dock.
+  const QStringList rows = {tr("object mm"), tr("object deg"), tr("residual N"), tr("residual N m"),
+                            tr("penetration mm (max)"), tr("loaded slide mm")};
+  physical_->setRowCount(static_cast<int>(rows.size()));
+  physical_->setColumnCount(static_cast<int>(physical_metrics_.size()));
+  physical_->setVerticalHeaderLabels(rows);
+  QStringList modes;
+  for (const PhysicalMetrics& p : physical_metrics_) modes << QString::fromStdString(p.mode);
+  physical_->setHorizontalHeaderLabels(modes);
+  const auto number = [this](const std::optional<double>& value, int decimals) {
+    return value ? QString::number(*value, 'f', decimals) : tr("n/a");
+  };
+  for (size_t column = 0; column < physical_metrics_.size(); ++column) {
+    const PhysicalMetrics& p = physical_metrics_[column];
+    const QString penetration = p.mean_penetration_mm ? QString("%1 (%2)").arg(*p.mean_penetration_mm, 0, 'f', 2).arg(*p.max_penetration_mm, 0, 'f', 1)
+                                                      : tr("n/a");
+    const QStringList cells = {number(p.object_translation_error_mm, 2), number(p.object_rotation_error_deg, 2),
+                               number(p.median_residual_force_n, 3), number(p.median_residual_torque_nm, 4), penetration,
+                               number(p.mean_loaded_slide_mm, 2)};
+    for (int row = 0; row < cells.size(); ++row)
+      physical_->setItem(row, static_cast<int>(column), new QTableWidgetItem(cells[row]));
+  }
 }
 
 QString EvaluationPanel::statusText() const { return status_->text(); }

@@ -68,6 +68,9 @@ class Session : public QObject {
   const GroundTruthFrame* groundTruthFrame(int index) const;
   const std::optional<HandModel>& handModel() const { return hand_model_; }
   const TriangleMesh& objectMesh() const { return object_mesh_; }
+  // The sequence's own object (the ground truth's), whatever model a run used: what the physical
+  // metrics measure the hand's penetration against. Null without a ground truth.
+  const ObjectShape* sequenceObject() const { return physics_object_.get(); }
   // Problems met while loading the optional ground truth (shown, not fatal).
   const QString& groundTruthWarning() const { return ground_truth_warning_; }
 

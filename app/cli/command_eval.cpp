@@ -11,9 +11,11 @@
 #include "eval/fingertip_labels.h"
 #include "eval/metric_plots.h"
 #include "eval/metrics.h"
+#include "eval/physical_metrics.h"
 #include "io/error.h"
 #include "io/json_io.h"
 #include "io/sequence_folder.h"
+#include "pipeline/sequence_run.h"
 #include "synth/ground_truth.h"
 
 namespace hoi::cli {
@@ -56,6 +58,35 @@ void printBreakdown(const std::vector<ModeMetrics>& modes) {
   }
 }
 
+// The physical metrics' fields, for a mode's JSON object.
+void addPhysicalJson(const PhysicalMetrics& p, nlohmann::json* out) {
+  (*out)["object_translation_error_mm"] = optionalNumber(p.object_translation_error_mm);
+  (*out)["object_rotation_error_deg"] = optionalNumber(p.object_rotation_error_deg);
+  (*out)["physics_frames"] = p.physics_frames;
+  (*out)["median_residual_force_n"] = optionalNumber(p.median_residual_force_n);
+  (*out)["median_residual_torque_nm"] = optionalNumber(p.median_residual_torque_nm);
+  (*out)["mean_penetration_mm"] = optionalNumber(p.mean_penetration_mm);
+  (*out)["max_penetration_mm"] = optionalNumber(p.max_penetration_mm);
+  (*out)["loaded_tip_frames"] = p.loaded_tip_frames;
+  (*out)["mean_loaded_slide_mm"] = optionalNumber(p.mean_loaded_slide_mm);
+}
+
+void printPhysical(const std::vector<PhysicalMetrics>& rows, const std::string& note) {
+  fmt::print("\nphysical accuracy against the ground truth{}\n", note);
+  fmt::print("{:<13} {:>9} {:>10} {:>10} {:>12} {:>20} {:>15}\n", "mode", "object mm", "object deg", "residual N",
+             "residual N m", "penetration mm (max)", "loaded slide mm");
+  for (const PhysicalMetrics& p : rows) {
+    const std::string penetration =
+        p.mean_penetration_mm ? fmt::format("{:.2f} ({:.1f})", *p.mean_penetration_mm, *p.max_penetration_mm) : "n/a";
+    fmt::print("{:<13} {:>9} {:>10} {:>10} {:>12} {:>20} {:>15}\n", p.mode, formatted(p.object_translation_error_mm, "{:.2f}"),
+               formatted(p.object_rotation_error_deg, "{:.2f}"), formatted(p.median_residual_force_n, "{:.3f}"),
+               formatted(p.median_residual_torque_nm, "{:.4f}"), penetration, formatted(p.mean_loaded_slide_mm, "{:.2f}"));
+  }
+  fmt::print("(object: mean error of W; residual: median |unexplained force| and torque over the physics frames; "
+             "penetration: the deepest hand sphere in the true object, mean over frames; loaded slide: mm a frame a tip "
+             "moves over the object while the truth loads it)\n");
+}
+
 }  // namespace
 
 CommandRunner registerEvalCommand(CLI::App& app) {
@@ -93,11 +124,27 @@ CommandRunner registerEvalCommand(CLI::App& app) {
     } else {
       reference = referenceFromGroundTruth(*truth);
     }
+    // The metrics beyond the tips need the true object and the hand its theta poses; without them
+    // the penetration is left out.
+    std::unique_ptr<ObjectShape> true_object;
+    std::optional<HandModel> hand;
+    std::string physical_note;
+    if (truth) {
+      try {
+        true_object = loadObjectModel(folder, *truth);
+        if (!truth->hand_model_file.empty()) hand = HandModel::load(folder / truth->hand_model_file);
+      } catch (const InputError& e) {
+        physical_note = fmt::format(" (no penetration: {})", e.what());
+      }
+      if (!hand && physical_note.empty()) physical_note = " (no penetration: ground_truth.json names no hand model)";
+    }
     std::vector<ModeMetrics> modes;
+    std::vector<PhysicalMetrics> physical;
     std::vector<double> physics_ms;
     for (const auto& path : args->results) {
       const ResultSummary results = readResults(path);
       modes.push_back(evaluateResults(results, reference, args->contact_eps_m));
+      if (truth) physical.push_back(evaluatePhysicalAccuracy(results, *truth, true_object.get(), hand ? &*hand : nullptr));
       physics_ms.push_back(results.median_physics_ms);
     }
 
@@ -120,8 +167,18 @@ CommandRunner registerEvalCommand(CLI::App& app) {
                               {"tips", m.tips},
                               {"median_physics_ms", physics_ms[k]},
                               {"px_error_breakdown", breakdownJson(m)}};
+      if (truth) addPhysicalJson(physical[k], &out["modes"][m.mode]);
     }
     fmt::print("paper (Table 1, px): bl 11.58, cso 10.22, cso+fri 11.20, full 9.67; (Table 2) implausible 54.7% -> 2.0%\n");
+    if (truth) {
+      const PhysicalMetrics own = groundTruthPhysicalAccuracy(*truth, true_object.get(), hand ? &*hand : nullptr);
+      physical.push_back(own);
+      printPhysical(physical, physical_note);
+      out["ground_truth"] = {{"mean_penetration_mm", optionalNumber(own.mean_penetration_mm)},
+                             {"max_penetration_mm", optionalNumber(own.max_penetration_mm)},
+                             {"loaded_tip_frames", own.loaded_tip_frames},
+                             {"mean_loaded_slide_mm", optionalNumber(own.mean_loaded_slide_mm)}};
+    }
     if (args->breakdown) printBreakdown(modes);
     if (!args->json.empty()) writeJsonFileAtomically(args->json, out);
     if (!args->plots.empty()) {

@@ -199,6 +199,11 @@ ResultFrameSummary summarizeFrame(const FrameResult& r, bool object_carried_know
   f.tips_px = r.tips_px;
   for (int t = 0; t < kFingerCount; ++t) f.final_distance_m[t] = r.tips[t].final_distance_m;
   if (object_carried_known) f.object_carried = r.object_carried;
+  f.theta = r.theta;
+  f.object_pose = r.object_pose;
+  f.physics_active = r.physics_active;
+  f.residual_force_n = r.residual_force_n;
+  f.residual_torque_nm = r.residual_torque_nm;
   return f;
 }
 

@@ -35,6 +35,13 @@ struct ResultFrameSummary {
   std::array<Eigen::Vector2d, kFingerCount> tips_px;
   std::array<double, kFingerCount> final_distance_m{};
   std::optional<bool> object_carried;  // absent in files of older versions
+  // For the metrics beyond the tips (eval/physical_metrics): the refined pose, W^t, and what the
+  // contacts left unexplained of the object's motion (Eqs. 6-8) where the physics ran.
+  HandPose theta = HandPose::Zero();
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
+  bool physics_active = false;
+  Eigen::Vector3d residual_force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d residual_torque_nm = Eigen::Vector3d::Zero();
 };
 struct ResultSummary {
   std::string sequence, mode, kinematics;

@@ -252,6 +252,12 @@ TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {
   EXPECT_NE(gt.out.find("where the pixel error lies"), std::string::npos) << gt.out;
   EXPECT_NE(gt.out.find("before the hold / "), std::string::npos) << gt.out;
   EXPECT_NE(slurp(dir_ / "gt.json").find("\"px_error_breakdown\""), std::string::npos);
+  // The physical accuracy: a row per mode and the ground truth's own; the same fields in the JSON.
+  EXPECT_NE(gt.out.find("physical accuracy against the ground truth"), std::string::npos) << gt.out;
+  EXPECT_NE(gt.out.find("ground truth "), std::string::npos) << gt.out;
+  for (const char* key : {"\"object_translation_error_mm\"", "\"median_residual_force_n\"", "\"mean_penetration_mm\"",
+                          "\"mean_loaded_slide_mm\"", "\"ground_truth\""})
+    EXPECT_NE(slurp(dir_ / "gt.json").find(key), std::string::npos) << key;
   const CliResult lab = run("eval --sequence " + seq + " --results " + results + " --labels " + labels + " --json " +
                             (dir_ / "lab.json").string() + " --plots " + (dir_ / "plots").string());
   ASSERT_EQ(lab.exit_code, 0) << lab.err;

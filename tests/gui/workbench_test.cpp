@@ -410,6 +410,8 @@ class WorkbenchTest : public QObject {
           r.tips_m[t] = f.tips_m[t];
           r.tips_px[t] = f.tips_px[t] + Eigen::Vector2d(shift, 0);
         }
+        r.theta = f.theta;
+        if (mode == "full") r.object_pose = Eigen::Isometry3d(f.object_pose);  // bl's W stays at the camera
         frames.push_back(r);
       }
       const QString path = dir.filePath(QString::fromStdString(mode) + ".json");
@@ -444,6 +446,18 @@ class WorkbenchTest : public QObject {
       share_sum += breakdown->item(row, 1)->text().section(' ', 0, 0).toDouble();
     }
     QVERIFY(std::abs(share_sum - 3.0) < 0.01 * breakdown->rowCount());
+    // Physical accuracy: a row per metric, a column per mode and one for the ground truth. full's W
+    // is the truth's; the hands are the truth's, so they sink into the object as deep as its own.
+    auto* physical = window.findChild<QTableWidget*>("evaluation_physical");
+    QVERIFY(physical);
+    QCOMPARE(physical->columnCount(), 3);
+    QCOMPARE(physical->horizontalHeaderItem(2)->text(), QString("ground truth"));
+    QCOMPARE(physical->verticalHeaderItem(0)->text(), QString("object mm"));
+    QCOMPARE(physical->item(0, 1)->text(), QString("0.00"));
+    QVERIFY(physical->item(0, 0)->text().toDouble() > 100.0);  // the object is ~0.4 m from the camera
+    QCOMPARE(physical->item(4, 1)->text(), physical->item(4, 2)->text());
+    QVERIFY(physical->item(4, 2)->text() != QString("n/a"));
+    QCOMPARE(physical->item(2, 0)->text(), QString("n/a"));  // no physics frame
     // Against labels: one label 4 px above full's thumb on frame 2.
     reference->setCurrentIndex(0);
     QCOMPARE(table->rowCount(), 2);  // nothing labelled yet: the ground truth stands in
