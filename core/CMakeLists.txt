@@ -46,6 +46,7 @@ add_library(hoi_core
   synth/sr300_cameras.cpp
   synth/demo_scenario.cpp
   synth/mesh_renderer.cpp
+  synth/sphere_mesh_fit.cpp
   synth/scenario.cpp
   synth/ground_truth.cpp
   synth/ijcv16_import.cpp

@@ -38,6 +38,7 @@ add_executable(hoi_core_tests
   core/pipeline/pipeline_test.cpp
   core/synth/mesh_renderer_test.cpp
   core/synth/ijcv16_import_test.cpp
+  core/synth/sphere_mesh_fit_test.cpp
 )
 target_include_directories(hoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Reference data beside the project (absent in a plain clone: the tests that need it skip).

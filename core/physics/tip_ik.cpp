@@ -135,4 +135,27 @@ TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const Han
   return result;
 }
 
+HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen::Vector3d, kFingerCount>& tips_m) {
+  for (const auto& t : tips_m)
+    if (!t.allFinite()) throw InputError("ground truth fingertips", "hold NaN or infinity", "pass --init-pose POSE.json (hoi-pose/1)");
+  HandPose theta = hand.restPose();
+  const PosedHand rest = hand.pose(theta);
+  Eigen::Vector3d rest_centre = Eigen::Vector3d::Zero(), tips_centre = Eigen::Vector3d::Zero();
+  for (int f = 0; f < kFingerCount; ++f) {
+    rest_centre += rest.centres[hand.fingertipSphere(f)] / kFingerCount;
+    tips_centre += tips_m[f] / kFingerCount;
+  }
+  theta.head<3>() += tips_centre - rest_centre;
+  std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+  for (int f = 0; f < kFingerCount; ++f) targets[f] = tips_m[f];
+  TipIkOptions free_wrist;
+  free_wrist.regularization_trans_weight = 1e-6;
+  free_wrist.regularization_wrist_rad_weight = 1e-6;
+  free_wrist.regularization_abduction_rad_weight = free_wrist.regularization_rad_weight;
+  free_wrist.max_iterations = 100;
+  free_wrist.hold_wrist = false;
+  for (int round = 0; round < 3; ++round) theta = solveTipIk(hand, theta, theta, targets, free_wrist).theta;
+  return theta;
+}
+
 }  // namespace hoi

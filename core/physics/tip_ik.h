@@ -51,4 +51,9 @@ TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const Han
                        const TipIkOptions& options = {},
                        const std::array<double, kHandDofCount>* dof_confidence = nullptr);
 
+// A hand pose whose fingertip sphere centres reach tips_m: the rest pose moved onto their centroid,
+// then the tip IK with the wrist free (a start for sequences whose ground truth has fingertips but no
+// theta, and for fitting the hand to a recorded one). Throws InputError for NaN in tips_m.
+HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen::Vector3d, kFingerCount>& tips_m);
+
 }  // namespace hoi

@@ -38,10 +38,6 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
                                                  const std::function<void(int, int)>& progress = {},
                                                  const std::atomic<bool>* cancel = nullptr);
 
-// A hand pose whose fingertip sphere centres reach tips_m: the rest pose moved onto their centroid,
-// then the tip IK with the wrist free (sequences whose ground truth has fingertips but no theta).
-HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen::Vector3d, kFingerCount>& tips_m);
-
 // Everything a tracker run needs: frames, the hand model, the initial poses and where they came from.
 struct TrackerInputs {
   std::unique_ptr<SequenceFolderSource> source;

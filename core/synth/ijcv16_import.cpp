@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "geometry/rigid_transform.h"
 #include "io/error.h"
 #include "io/sequence_folder.h"
 #include "object/object_shape.h"
@@ -12,6 +13,7 @@
 #include "synth/ground_truth.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sensor_noise.h"
+#include "synth/sphere_mesh_fit.h"
 #include "synth/sr300_cameras.h"
 
 namespace hoi {
@@ -180,7 +182,9 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
   const std::vector<Eigen::Vector3d> object_normals = object.rest_mesh.vertexNormals();
   SensorNoiseOptions noise;
   const Eigen::Isometry3d color_camera_pose = info.cameras.depth_to_color.inverse();
-  auto objectPose = [&](int model_frame) { return object.motion[0][model_frame] * object.motion[0][0].inverse(); };
+  // The recorded rotations are written with float precision (orthonormal to ~1e-6): projected onto
+  // SO(3), so that the ground truth's W passes the pipeline's rigidity check (perturbed-gt uses it).
+  auto objectPose = [&](int model_frame) { return orthonormalized(object.motion[0][model_frame] * object.motion[0][0].inverse()); };
 
   // Each fingertip's pad: the rest-pose vertices within 12 mm of its tip vertex. Contact is decided
   // on the pad, since the tip vertex itself sits at the very end of the finger.
@@ -190,6 +194,17 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
       if ((hand.rest_mesh.vertices[v] - hand.rest_mesh.vertices[tip_vertices[f]]).norm() < 0.012)
         pads[f].push_back(static_cast<int>(v));
   const double object_radius = object_shape->boundingRadius();
+
+  // The hand's surface without the forearm (the sphere-mesh ends at the wrist): what the sphere-mesh
+  // hand is fitted to.
+  std::vector<int> hand_surface;
+  for (size_t v = 0; v < hand.weights.size(); ++v) {
+    double forearm = 0.0;
+    for (const auto& [bone, w] : hand.weights[v])
+      if (bone == 0) forearm += w;
+    if (forearm <= 0.5) hand_surface.push_back(static_cast<int>(v));
+  }
+  std::optional<SphereMeshFit> fit;
 
   GroundTruth truth;
   truth.sequence = info.name;
@@ -220,6 +235,22 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
     GroundTruthFrame gt;
     gt.index = i;
     gt.object_pose = W.matrix();
+    if (options.fit_hand) {
+      std::vector<Eigen::Vector3f> surface;
+      surface.reserve(hand_surface.size());
+      for (int v : hand_surface) surface.push_back(hand_mesh.vertices[v].cast<float>());
+      if (!fit) {
+        std::array<Eigen::Vector3d, kFingerCount> ends;
+        for (int f = 0; f < 5; ++f) ends[f] = hand_mesh.vertices[tip_vertices[f]];
+        fit = fitSphereMeshHand(surface, ends);
+        fit->hand.save(out / "hand.json");
+        truth.hand_model_file = "hand.json";
+      } else {
+        fit = refitSphereMeshHand(fit->hand, fit->theta, surface);
+      }
+      gt.has_theta = true;
+      gt.theta = fit->theta;
+    }
     int contacts = 0;
     for (int f = 0; f < 5; ++f) {
       const Eigen::Vector3d tip = hand_mesh.vertices[tip_vertices[f]];

@@ -2,7 +2,8 @@
 // Importer of the real recorded hand-object motion of Tzionas et al. (IJCV 2016), as laid out in
 // ../shared/data/ijcv16 (see its README): meshes (.OFF, mm), linear-blend-skinning weights (.SKIN),
 // per-bone motion (.MOTION, frame 0 = rest pose) and fingertip vertices (.VOI). The motion is
-// rendered with the SR300 cameras into a sequence folder with exact ground truth.
+// rendered with the SR300 cameras into a sequence folder with exact ground truth, and the project's
+// sphere-mesh hand is fitted to the recorded one (its size, and theta per frame).
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <functional>
@@ -34,6 +35,11 @@ struct Ijcv16ImportOptions {
   std::string noise = "sr300";
   bool overwrite = false;
   double contact_distance_m = 0.005;  // a fingertip vertex this close to the object is in contact
+  // Fit the project's sphere-mesh hand to the recorded hand (synth/sphere_mesh_fit): its size once,
+  // written as hand.json, and theta in every frame of the ground truth, so that the tracker starts
+  // from the recorded pose and perturbed-gt runs on the sequence. The fingertips (tips_m) stay the
+  // recorded ones. About 0.25 s a frame.
+  bool fit_hand = true;
 };
 
 // Writes the sequence folder; returns the number of frames written.

@@ -23,6 +23,7 @@ void HandIcpOptions::validate() const {
 }
 
 NearestMaskPixel::NearestMaskPixel(const cv::Mat& mask) {
+  if (mask.empty()) return;  // no mask (a fit to points alone): no silhouette term
   // distanceTransform measures to the nearest zero pixel: hand pixels become the zeros. With
   // DIST_LABEL_PIXEL every zero pixel gets its own label, in raster order from 1.
   cv::Mat source = mask == 0;

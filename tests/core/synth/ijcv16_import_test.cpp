@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"
+#include "geometry/rigid_transform.h"
+#include "hand/hand_model.h"
 #include "io/error.h"
 #include "io/sequence_folder.h"
 #include "synth/ground_truth.h"
@@ -37,6 +39,7 @@ TEST(Ijcv16Import, RendersASequenceWithContactsAndGroundTruth) {
   Ijcv16ImportOptions options;
   options.frame_count = 0;
   options.noise = "none";
+  options.fit_hand = false;  // the fit has its own test below
   const int frames = importIjcv16Sequence(ijcv16Dir(), options, dir / "seq");
   EXPECT_EQ(frames, 186);
   SequenceFolderSource source(dir / "seq");
@@ -57,6 +60,29 @@ TEST(Ijcv16Import, RendersASequenceWithContactsAndGroundTruth) {
     const Eigen::Vector2d px = source.info().cameras.depth.project(gt.tips_m[t]);
     const double z = frame.depth.at<uint16_t>(std::lround(px.y()), std::lround(px.x())) * source.info().depth_scale_m;
     EXPECT_NEAR(z, gt.tips_m[t].z(), 0.006) << "tip " << t;
+  }
+}
+
+TEST(Ijcv16Import, FitsTheSphereMeshHandToTheRecordedOne) {
+  if (!fs::exists(ijcv16Dir() / "Models" / "20")) GTEST_SKIP() << "reference data not found at " << ijcv16Dir();
+  test::TempDir dir;
+  Ijcv16ImportOptions options;
+  options.frame_count = 4;
+  options.noise = "none";
+  ASSERT_EQ(importIjcv16Sequence(ijcv16Dir(), options, dir / "seq"), 4);
+  const GroundTruth truth = readGroundTruth(dir / "seq" / "ground_truth.json");
+  ASSERT_EQ(truth.hand_model_file, "hand.json");
+  const HandModel hand = HandModel::load(dir / "seq" / "hand.json");
+  for (const auto& f : truth.frames) {
+    // W is a rotation to the pipeline's tolerance (the recorded ones are written in float precision).
+    EXPECT_NO_THROW(validateRigid(Eigen::Isometry3d(f.object_pose), "W")) << "frame " << f.index;
+    ASSERT_TRUE(f.has_theta);
+    // The fitted fingertip spheres end where the recorded fingers do: their centres about one
+    // radius (4-6 mm) inside the recorded fingertip points (measured: 6.6 mm on average).
+    const PosedHand posed = hand.pose(f.theta);
+    double mean = 0.0;
+    for (int t = 0; t < kFingerCount; ++t) mean += (posed.centres[hand.fingertipSphere(t)] - f.tips_m[t]).norm() / kFingerCount;
+    EXPECT_LT(mean, 0.010) << "frame " << f.index;
   }
 }
 

@@ -9,6 +9,7 @@
 #include "eval/frame_events.h"
 #include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
+#include "physics/tip_ik.h"
 #include "pipeline/tracking_pipeline.h"
 #include "synth/ground_truth.h"
 #include "synth/scenario_writer.h"
