@@ -86,6 +86,9 @@ EvaluationPanel::EvaluationPanel(Session* session, QWidget* parent) : QWidget(pa
   connect(session_, &Session::labelsChanged, this, &EvaluationPanel::refresh);
   connect(session_, &Session::resultsChanged, this, &EvaluationPanel::refresh);
   connect(session_, &Session::sequenceOpened, this, &EvaluationPanel::refresh);
+  // The physical accuracy depends on the results and the ground truth only, not on the labels.
+  connect(session_, &Session::resultsChanged, this, &EvaluationPanel::refreshPhysical);
+  connect(session_, &Session::sequenceOpened, this, &EvaluationPanel::refreshPhysical);
 }
 
 void EvaluationPanel::refresh() {
@@ -96,10 +99,6 @@ void EvaluationPanel::refresh() {
   breakdown_->clear();
   breakdown_->setRowCount(0);
   breakdown_->setColumnCount(0);
-  physical_metrics_.clear();
-  physical_->clear();
-  physical_->setRowCount(0);
-  physical_->setColumnCount(0);
   const bool have_labels = !session_->labels().labels().frames.empty();
   const bool use_labels = reference_->currentIndex() == 0;
   if (session_->results().empty()) {
@@ -126,10 +125,6 @@ void EvaluationPanel::refresh() {
   for (const auto& results : session_->results()) {
     try {
       metrics_.push_back(evaluateResults(results, reference, session_->options().eval.contact_eps_m));
-      if (truth) {
-        const auto& hand = session_->handModel();
-        physical_metrics_.push_back(evaluatePhysicalAccuracy(results, *truth, session_->sequenceObject(), hand ? &*hand : nullptr));
-      }
     } catch (const InputError& e) {
       problems << QString::fromStdString(e.what());
     }
@@ -155,11 +150,6 @@ void EvaluationPanel::refresh() {
     show(per_frame_chart_, perFrameErrorChart(metrics_, reference.name));
     showBreakdown();
   }
-  if (truth && !physical_metrics_.empty()) {
-    const auto& hand = session_->handModel();
-    physical_metrics_.push_back(groundTruthPhysicalAccuracy(*truth, session_->sequenceObject(), hand ? &*hand : nullptr));
-    showPhysical();
-  }
   const int frames = metrics_.empty() ? 0 : metrics_.front().frames;
   status_->setText(problems.isEmpty() ? tr("%1 frames evaluated against %2%3").arg(frames).arg(reference_name_).arg(note)
                                       : problems.join("\n"));
@@ -179,6 +169,27 @@ void EvaluationPanel::showBreakdown() {
       if (const ErrorShare* share = findErrorShare(metrics_[column], buckets[row]))
         breakdown_->setItem(static_cast<int>(row), static_cast<int>(column),
                             new QTableWidgetItem(QString("%1 (%2)").arg(share->share_px, 0, 'f', 2).arg(share->mean_px, 0, 'f', 1)));
+}
+
+void EvaluationPanel::refreshPhysical() {
+  physical_metrics_.clear();
+  physical_->clear();
+  physical_->setRowCount(0);
+  physical_->setColumnCount(0);
+  const GroundTruth* truth = session_->groundTruth();
+  if (!truth) return;
+  const auto& hand = session_->handModel();
+  const HandModel* hand_model = hand ? &*hand : nullptr;
+  for (const auto& results : session_->results()) {
+    try {
+      physical_metrics_.push_back(evaluatePhysicalAccuracy(results, *truth, session_->sequenceObject(), hand_model));
+    } catch (const InputError&) {
+      // Results of another sequence: refresh() reports it in the status line.
+    }
+  }
+  if (physical_metrics_.empty()) return;
+  physical_metrics_.push_back(groundTruthPhysicalAccuracy(*truth, session_->sequenceObject(), hand_model));
+  showPhysical();
 }
 
 void EvaluationPanel::showPhysical() {

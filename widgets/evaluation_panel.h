@@ -39,6 +39,8 @@ class EvaluationPanel : public QWidget {
 
  private:
   void showBreakdown();  // the "where the error lies" table of metrics_
+  // physical_metrics_ from the results and the ground truth (the labels do not enter), and its table.
+  void refreshPhysical();
   void showPhysical();   // the "physical accuracy" table of physical_metrics_
 
   Session* session_;

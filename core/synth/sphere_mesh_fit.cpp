@@ -50,6 +50,7 @@ SphereMeshFit fitSphereMeshHand(const std::vector<Eigen::Vector3f>& surface,
   double best_score = std::numeric_limits<double>::infinity();
   double length = 0.18, palm = 0.085;
   const auto tryHand = [&](double l, double p) {
+    if (best_score < std::numeric_limits<double>::infinity() && l == length && p == palm) return;  // tried already
     const HandModel hand = HandModel::makeDefaultRightHand(l, p);
     SphereMeshFit fit = fitFrom(hand, initialPoseFromFingertips(hand, fingertips), surface, 60, 0.0);
     fit = fitFrom(hand, fit.theta, surface, 60, 0.0);  // a second round from the settled pose
