@@ -12,6 +12,7 @@ add_library(hoi_core
   hand/hand_mesh.cpp
   object/triangle_mesh.cpp
   object/object_shape.cpp
+  object/triangle_mesh_distance.cpp
   object/tsdf_volume.cpp
   object/fused_object_shape.cpp
   physics/friction_cone.cpp

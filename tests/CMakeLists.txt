@@ -19,6 +19,7 @@ add_executable(hoi_core_tests
   core/eval/frame_events_test.cpp
   core/hand/hand_model_test.cpp
   core/object/object_shape_test.cpp
+  core/object/triangle_mesh_distance_test.cpp
   core/tracking/depth_preprocessing_test.cpp
   core/tracking/model_segmentation_test.cpp
   core/tracking/tracking_scene.cpp

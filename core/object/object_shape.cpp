@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "io/error.h"
+#include "object/triangle_mesh_distance.h"
 
 namespace hoi {
 namespace {
@@ -247,56 +248,19 @@ class ToyShape : public ObjectShape {
   TriangleMesh mesh_;
 };
 
-// Closest point on a triangle (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-// Brute-force distance over all triangles; sign from the generalised winding number (robust for
-// closed meshes). O(triangles) a query: meant for object-sized meshes of a few thousand faces.
+// A triangle mesh: the exact distance through a hierarchy of its faces (object/triangle_mesh_distance).
 class MeshShape : public ObjectShape {
  public:
-  MeshShape(TriangleMesh mesh, std::string name) : mesh_(std::move(mesh)), name_(std::move(name)) {
-    mesh_.validate(name_);
-  }
+  MeshShape(TriangleMesh mesh, std::string name)
+      : mesh_(std::move(mesh)), name_(std::move(name)), distance_(mesh_, name_) {}
   std::string name() const override { return name_; }
-  double signedDistance(const Vec3& p) const override {
-    double best = std::numeric_limits<double>::infinity();
-    double winding = 0.0;
-    for (const auto& f : mesh_.faces) {
-      const Vec3 &a = mesh_.vertices[f[0]], &b = mesh_.vertices[f[1]], &c = mesh_.vertices[f[2]];
-      best = std::min(best, (p - closestOnTriangle(p, a, b, c)).squaredNorm());
-      // Solid angle of the triangle seen from p (Van Oosterom and Strackee).
-      const Vec3 ra = a - p, rb = b - p, rc = c - p;
-      const double la = ra.norm(), lb = rb.norm(), lc = rc.norm();
-      const double numerator = ra.dot(rb.cross(rc));
-      const double denominator = la * lb * lc + ra.dot(rb) * lc + rb.dot(rc) * la + rc.dot(ra) * lb;
-      winding += 2.0 * std::atan2(numerator, denominator);
-    }
-    const double d = std::sqrt(best);
-    return winding / (4.0 * M_PI) > 0.5 ? -d : d;
-  }
+  double signedDistance(const Vec3& p) const override { return distance_.signedDistance(p); }
   const TriangleMesh& mesh() const override { return mesh_; }
 
  private:
   TriangleMesh mesh_;
   std::string name_;
+  TriangleMeshDistance distance_;
 };
 
 }  // namespace

@@ -37,7 +37,9 @@ std::unique_ptr<ObjectShape> makeBottle(double body_radius_m = 0.035, double bod
                                         double neck_radius_m = 0.014, double neck_height_m = 0.045);
 // Toy: a non-convex composite (a body sphere, a head sphere and a ring handle).
 std::unique_ptr<ObjectShape> makeToy(double scale = 1.0);
-// A triangle mesh (e.g. from loadTriangleMesh). The mesh must be closed for a correct sign.
+// A triangle mesh (e.g. from loadTriangleMesh), its exact distance in O(log faces) a query. The sign
+// is exact for a closed, consistently wound mesh; other meshes take the winding number (O(faces)).
+// Throws InputError naming `name` for NaN vertices or bad indices.
 std::unique_ptr<ObjectShape> makeMeshShape(TriangleMesh mesh, std::string name);
 // By name: "box", "bottle", "toy". Throws InputError for others.
 std::unique_ptr<ObjectShape> makeObjectByName(const std::string& name);

@@ -17,6 +17,8 @@
 #include "pipeline/sequence_run.h"
 #include "synth/scenario_writer.h"
 #include "io/sequence_folder.h"
+#include "object/object_shape.h"
+#include "object/triangle_mesh_distance.h"
 
 #include <filesystem>
 #include <opencv2/rgbd/volume.hpp>
@@ -133,7 +135,7 @@ BENCHMARK(BM_ModelSegmentation320x240)->Unit(benchmark::kMillisecond);
 // Stages II+III with IK for one frame of five fingertips (the paper: 8 ms on a Ryzen 5700G):
 // perturbed-gt kinematics on movebox, frames of the carry phase, mode full, one thread, each frame
 // with its rendered depth (the confidences of Eq. 12 count real points).
-void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options) {
+void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options, bool object_as_mesh = false) {
   static const Scenario scenario = buildScenario("movebox", 480);
   constexpr int kFirst = 130, kLast = 300;
   const RgbdCameraRig rig = sr300CameraRig();
@@ -165,7 +167,9 @@ void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options) {
     thetas.push_back(theta);
     poses.push_back(pose);
   }
-  PhysicsRefiner refiner(scenario.hand, *scenario.object, options, RefinementMode::kFull, 30.0, rig);
+  static const std::unique_ptr<ObjectShape> mesh_object = makeMeshShape(scenario.object->mesh(), "box mesh");
+  PhysicsRefiner refiner(scenario.hand, object_as_mesh ? *mesh_object : *scenario.object, options,
+                         RefinementMode::kFull, 30.0, rig);
   int i = kFirst + 10;
   for (int warm = kFirst; warm < i; ++warm) refiner.process(warm, thetas[warm], poses[warm], depths[warm]);
   for (auto _ : state) {
@@ -186,6 +190,28 @@ void BM_PhysicsFrameWithoutJointConfidences(benchmark::State& state) {
   runPhysicsFrames(state, options);
 }
 BENCHMARK(BM_PhysicsFrameWithoutJointConfidences)->Unit(benchmark::kMillisecond);
+// The same with the box given as its triangle mesh (as a recorded object is): every distance query
+// goes through the face hierarchy of object/triangle_mesh_distance.
+void BM_PhysicsFrameMeshObject(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions(), true); }
+BENCHMARK(BM_PhysicsFrameMeshObject)->Unit(benchmark::kMillisecond);
+
+// One signed distance to a triangle mesh (the generated box's, 2 mm from its surface), through the
+// face hierarchy (range(0) = 0), and the pass over every face that the winding number makes, which
+// the sign of a mesh without a closed surface costs (range(0) = 1; the brute-force distance before
+// the hierarchy cost about as much).
+void BM_MeshSignedDistance(benchmark::State& state) {
+  const std::unique_ptr<ObjectShape> box = makeObjectByName("box");
+  const TriangleMeshDistance distance(box->mesh(), "box");
+  std::vector<Eigen::Vector3d> queries;
+  for (const Eigen::Vector3d& p : box->sampleSurface(256, 5)) queries.push_back(p + 0.002 * box->normal(p));
+  size_t k = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d& p = queries[k++ % queries.size()];
+    benchmark::DoNotOptimize(state.range(0) == 0 ? distance.signedDistance(p) : distance.windingNumber(p));
+  }
+  state.counters["faces"] = static_cast<double>(box->mesh().faces.size());
+}
+BENCHMARK(BM_MeshSignedDistance)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The first 60 frames of movebox as `hoi synth` writes them (SR300 noise), once per run.
 const std::filesystem::path& benchSequence() {
