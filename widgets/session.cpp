@@ -6,7 +6,6 @@
 #include "io/open_frame_source.h"
 #include "io/json_io.h"
 #include "io/sequence_folder.h"
-#include "object/fused_object_shape.h"
 #include "pipeline/sequence_run.h"
 #include "tracking/depth_preprocessing.h"
 #include <QTimer>
@@ -460,10 +459,7 @@ void Session::loadResults(const QString& path) {
   if (hasSequence() && !loaded.sequence.empty() && !info().name.empty() && loaded.sequence != info().name)
     throw InputError(path.toStdString(), "holds results of sequence \"" + loaded.sequence + "\", not \"" + info().name + "\"",
                      "load the results of this sequence");
-  std::shared_ptr<const ObjectShape> object;
-  if (!loaded.object_model_path.empty())  // throws InputError naming the PLY
-    object = makeFusedObjectShape(loadTriangleMesh(loaded.object_model_path), loaded.object_model_spacing_m,
-                                  loaded.object_model_path.filename().string());
+  std::shared_ptr<const ObjectShape> object = loadRunObjectModel(loaded);  // throws InputError naming the PLY
   setResults(std::move(loaded), std::move(object));
 }
 

@@ -78,6 +78,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     auto previous = std::signal(SIGINT, onInterrupt);
     std::vector<FrameResult> results;
     std::string name, object_model;
+    bool object_model_exact = false;
     try {
       if (args->kinematics == "tracker") {
         TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
@@ -97,6 +98,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                                                   ? out.parent_path() / (out.stem().string() + ".object.ply")
                                                   : std::filesystem::path(args->save_model);
           saveTriangleMeshPly(fused->mesh(), model);
+          object_model_exact = fused->distanceIsExact();
           object_model = model.parent_path() == out.parent_path() ? model.filename().string()
                                                                     : std::filesystem::absolute(model).string();
         }
@@ -113,7 +115,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
-    writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model);
+    writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model,
+                 object_model_exact);
     auto median = [&](auto field) {
       std::vector<double> values;
       for (const auto& r : results) values.push_back(field(r));

@@ -190,7 +190,8 @@ void MainWindow::buildMenus() {
     try {
       const LoadedResults& run = session_->loadedResults(static_cast<size_t>(mode));
       writeResults(path.toStdString(), run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json),
-                   run.frames, run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string());
+                   run.frames, run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string(),
+                   run.object_model_exact);
     } catch (const std::exception& e) {
       reportError(tr("Cannot save results"), QString::fromStdString(e.what()));
     }

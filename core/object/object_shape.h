@@ -18,6 +18,10 @@ class ObjectShape {
   virtual double signedDistance(const Eigen::Vector3d& p) const = 0;
   // A closed triangle mesh of the surface (for rendering, sampling and Eq. 4).
   virtual const TriangleMesh& mesh() const = 0;
+  // True when signedDistance is the exact distance to the shape; false for the fused model's
+  // nearest-vertex approximation (object/fused_object_shape.h). Results files record it, so that a
+  // run's frames are re-solved against the same distance.
+  virtual bool distanceIsExact() const { return true; }
 
   // Outward unit normal: the normalised gradient of the distance (central differences).
   Eigen::Vector3d normal(const Eigen::Vector3d& p) const;

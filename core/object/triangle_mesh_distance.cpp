@@ -57,6 +57,17 @@ bool connectedPartsMayOverlap(const std::vector<Vec3>& vertices, const std::vect
 
 }  // namespace
 
+bool hasClosedConsistentSurface(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> directed_uses;
+  for (const auto& face : mesh.faces)
+    for (int k = 0; k < 3; ++k) ++directed_uses[{face[k], face[(k + 1) % 3]}];
+  for (const auto& [edge, uses] : directed_uses) {
+    const auto reverse = directed_uses.find({edge.second, edge.first});
+    if (uses != 1 || reverse == directed_uses.end() || reverse->second != 1) return false;
+  }
+  return !connectedPartsMayOverlap(mesh.vertices, mesh.faces);
+}
+
 TrianglePoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
@@ -89,7 +100,6 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh, const std::
   face_edges_.resize(face_count);
   vertex_normals_.assign(vertices_.size(), Vec3::Zero());
   std::map<std::pair<int, int>, int> edge_index;
-  std::map<std::pair<int, int>, int> directed_uses;
   for (int f = 0; f < face_count; ++f) {
     const auto& face = faces_[f];
     const Vec3 &a = vertices_[face[0]], &b = vertices_[face[1]], &c = vertices_[face[2]];
@@ -101,7 +111,6 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh, const std::
     vertex_normals_[face[2]] += cornerAngle(c, a, b) * face_normals_[f];
     for (int k = 0; k < 3; ++k) {
       const int u = face[k], w = face[(k + 1) % 3];
-      ++directed_uses[{u, w}];
       const auto key = std::minmax(u, w);
       const auto [it, inserted] = edge_index.try_emplace(key, static_cast<int>(edge_normals_.size()));
       if (inserted) edge_normals_.push_back(Vec3::Zero());
@@ -109,15 +118,7 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh, const std::
       face_edges_[f][k] = it->second;
     }
   }
-  pseudo_normal_sign_ = true;
-  for (const auto& [edge, uses] : directed_uses) {
-    const auto reverse = directed_uses.find({edge.second, edge.first});
-    if (uses != 1 || reverse == directed_uses.end() || reverse->second != 1) {
-      pseudo_normal_sign_ = false;
-      break;
-    }
-  }
-  if (pseudo_normal_sign_) pseudo_normal_sign_ = !connectedPartsMayOverlap(vertices_, faces_);
+  pseudo_normal_sign_ = hasClosedConsistentSurface(mesh);
 
   std::vector<Vec3> centroids(face_count);
   for (int f = 0; f < face_count; ++f)

@@ -27,6 +27,11 @@ struct TrianglePoint {
 TrianglePoint closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                      const Eigen::Vector3d& c);
 
+// True when every edge joins exactly two faces that traverse it in opposite directions and the
+// mesh's connected parts have disjoint bounding boxes: the meshes whose sign the pseudo-normals give.
+// The mesh must be valid (TriangleMesh::validate).
+bool hasClosedConsistentSurface(const TriangleMesh& mesh);
+
 class TriangleMeshDistance {
  public:
   // Copies what it needs of the mesh; throws InputError naming `source` for an invalid mesh.
@@ -41,9 +46,7 @@ class TriangleMeshDistance {
   Nearest nearest(const Eigen::Vector3d& p) const;
   // Negative inside.
   double signedDistance(const Eigen::Vector3d& p) const;
-  // True when every edge joins exactly two faces that traverse it in opposite directions and the
-  // mesh's connected parts have disjoint bounding boxes: then the sign is the pseudo-normal's, else
-  // the winding number's.
+  // hasClosedConsistentSurface: the sign is the pseudo-normal's, else the winding number's.
   bool signFromPseudoNormals() const { return pseudo_normal_sign_; }
   // The generalised winding number of p (1 inside a closed outward mesh, 0 outside), O(faces).
   double windingNumber(const Eigen::Vector3d& p) const;

@@ -61,7 +61,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
 
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
-                  const std::string& object_model) {
+                  const std::string& object_model, bool object_model_exact) {
   nlohmann::json j;
   j["format"] = kResultsFormatTag;
   j["sequence"] = sequence;
@@ -69,7 +69,10 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
   j["kinematics"] = kinematics;
   j["fingertips"] = fingerNames();
   j["parameters"] = parameters;
-  if (!object_model.empty()) j["object_model"] = object_model;
+  if (!object_model.empty()) {
+    j["object_model"] = object_model;
+    j["object_model_distance"] = object_model_exact ? "exact" : "nearest_vertex";
+  }
   j["frames"] = nlohmann::json::array();
   for (const auto& f : frames) j["frames"].push_back(frameResultToJson(f));
   writeJsonFileAtomically(path, j);
@@ -176,6 +179,10 @@ LoadedResults readLoadedResults(const std::filesystem::path& path) {
       const std::string model = requireString(j, "object_model", source);
       const std::filesystem::path model_path(model);
       loaded.object_model_path = model_path.is_absolute() ? model_path : path.parent_path() / model_path;
+      const std::string distance = j.value("object_model_distance", std::string("nearest_vertex"));  // older files
+      if (distance != "exact" && distance != "nearest_vertex")
+        throw InputError(source + ": object_model_distance", "is \"" + distance + "\"", "use exact or nearest_vertex");
+      loaded.object_model_exact = distance == "exact";
     }
     const auto& frames = requireField(j, "frames", source);
     if (!frames.is_array()) throw InputError(source + ": frames", "must be a list");

@@ -23,10 +23,11 @@ struct RunResults {
 nlohmann::json frameResultToJson(const FrameResult& frame);
 // Writes atomically. `parameters` is the registry's JSON. object_model: the object surface the
 // physics used when it is not the sequence's own (the tracker's fused model, a PLY), as a path
-// relative to the results file's folder (or absolute); empty: none.
+// relative to the results file's folder (or absolute); empty: none. object_model_exact: the physics
+// queried it exactly (a known, closed model) rather than through the fused model's nearest vertex.
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
-                  const std::string& object_model = {});
+                  const std::string& object_model = {}, bool object_model_exact = false);
 
 // What evaluation needs from a results file.
 struct ResultFrameSummary {
@@ -61,6 +62,7 @@ struct LoadedResults {
   bool object_carried_known = true;  // files of older versions lack object_carried
   std::filesystem::path object_model_path;  // the run's own object surface (resolved), empty: the sequence's
   double object_model_spacing_m = 0.3 / 128;  // its mesh spacing (the run's TSDF voxel)
+  bool object_model_exact = false;  // queried exactly (object_model_distance "exact"), else by nearest vertex
   std::vector<FrameResult> frames;
 };
 // Throws InputError naming the file, the frame and the field.

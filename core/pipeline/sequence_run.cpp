@@ -6,6 +6,7 @@
 #include "io/error.h"
 #include "io/json_io.h"
 #include "object/fused_object_shape.h"
+#include "object/triangle_mesh_distance.h"
 #include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/tracking_pipeline.h"
@@ -120,7 +121,18 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
 std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m) {
   TriangleMesh mesh = subdivideToEdgeLength(loadTriangleMesh(path), spacing_m);
   mesh.validate(path.string());
+  // A closed surface takes the exact distance; an open scan the fused model's k-d tree (a winding
+  // number over every face would cost milliseconds a query).
+  if (hasClosedConsistentSurface(mesh)) return makeMeshShape(std::move(mesh), path.stem().string());
   return makeFusedObjectShape(std::move(mesh), spacing_m, path.stem().string());
+}
+
+std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) {
+  if (run.object_model_path.empty()) return nullptr;
+  TriangleMesh mesh = loadTriangleMesh(run.object_model_path);  // validated
+  const std::string name = run.object_model_path.filename().string();
+  if (run.object_model_exact && hasClosedConsistentSurface(mesh)) return makeMeshShape(std::move(mesh), name);
+  return makeFusedObjectShape(std::move(mesh), run.object_model_spacing_m, name);
 }
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,

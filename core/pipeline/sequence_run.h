@@ -51,11 +51,15 @@ struct TrackerInputs {
 
 // A known object model for the tracker (`hoi run --object-model FILE`): a closed mesh (PLY or OBJ,
 // metres) in the object's canonical frame, whose origin is what the initial object pose places.
-// Its faces are split until no edge is longer than spacing_m and it is queried as a fused model of
-// that spacing is (nearest vertex through a k-d tree, tangent plane near the surface); the CLI
-// passes the TSDF voxel, the spacing the workbench assumes when it re-solves a run's frames.
+// Its faces are split until no edge is longer than spacing_m (the CLI passes the TSDF voxel). A
+// closed, consistently wound mesh is queried exactly (object/triangle_mesh_distance.h); another as
+// a fused model of that spacing is (nearest vertex through a k-d tree, tangent plane near the surface).
 // Throws InputError naming the file.
 std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m);
+// The object surface a run's physics used (LoadedResults::object_model_path), queried as the run
+// queried it (exactly, or by nearest vertex at the run's spacing); nullptr when the run names none
+// (the sequence's own model). Throws InputError naming the PLY.
+std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run);
 
 // The hand: hand_file, else the one the ground truth names, else SEQ/hand.json, else the default
 // right hand. The initial pose: pose_file (`hoi-pose/1`: "frame", "theta" (28 numbers),

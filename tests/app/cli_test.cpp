@@ -205,6 +205,7 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   // Without --save-model the fused model goes beside the results.
   ASSERT_EQ(run("run " + seq + " --mode bl --frames 3 --out " + (dir_ / "b.json").string()).exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "b.object.ply"));
+  EXPECT_NE(slurp(dir_ / "b.json").find("\"object_model_distance\": \"nearest_vertex\""), std::string::npos);
   // A pose file that is not one: exit 2, naming the file.
   const std::string bad = (dir_ / "pose.json").string();
   { std::ofstream(bad) << R"({"format": "hoi-pose/1", "theta": [0]})"; }
@@ -218,6 +219,8 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   ASSERT_EQ(known.exit_code, 0) << known.err;
   EXPECT_NE(known.out.find("known object model"), std::string::npos) << known.out;
   EXPECT_NE(slurp(dir_ / "k.json").find("\"object_model\": \"k.object.ply\""), std::string::npos);
+  // The box's mesh is closed: the run queried it exactly, and says so for the re-solve.
+  EXPECT_NE(slurp(dir_ / "k.json").find("\"object_model_distance\": \"exact\""), std::string::npos);
   const CliResult missing = run("run " + seq + " --object-model " + (dir_ / "nothing.ply").string() + " --out " +
                                 (dir_ / "y.json").string());
   EXPECT_EQ(missing.exit_code, 2);

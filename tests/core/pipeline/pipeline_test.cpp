@@ -330,6 +330,8 @@ TEST(PhysicsRefiner, SeenFingerJointsMoveLessInTheIk) {
 }  // namespace hoi
 
 #include "pipeline/sequence_run.h"
+#include "core/test_support.h"
+#include "object/object_shape.h"
 
 namespace hoi {
 namespace {
@@ -376,6 +378,58 @@ TEST(SequenceRun, ResolvingAFrameFromResultsReproducesTheRun) {
   }
   EXPECT_GE(compared, 2);
   EXPECT_THROW(resolveFrame(run, 5000, s.hand, *s.object, options, 30.0, sr300CameraRig(), cv::Mat()), InputError);
+}
+
+// A known model from a closed mesh (a 12-face CAD cube) takes the exact distance, right at its
+// sharp edges; the same cube with a face missing (as a scan may be) the fused model's k-d tree,
+// which still gives the inside and the outside.
+TEST(SequenceRun, KnownObjectModelsAreExactWhenTheirSurfaceIsClosed) {
+  const test::TempDir dir;
+  TriangleMesh cube;
+  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1 ? 0.02 : -0.02, i & 2 ? 0.02 : -0.02, i & 4 ? 0.02 : -0.02);
+  cube.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  saveTriangleMeshPly(cube, dir / "closed.ply");
+  TriangleMesh open = cube;
+  open.faces.pop_back();
+  saveTriangleMeshPly(open, dir / "open.ply");
+  const auto box = makeBox(Eigen::Vector3d(0.02, 0.02, 0.02), 0.0);
+  const auto closed_model = loadKnownObjectModel(dir / "closed.ply", 0.003);
+  const auto open_model = loadKnownObjectModel(dir / "open.ply", 0.003);
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.0215, 0.0212, 0.0), Eigen::Vector3d(0.019, 0.0195, 0.005),
+                                   Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.03, 0.0, 0.01)}) {
+    EXPECT_NEAR(closed_model->signedDistance(p), box->signedDistance(p), 1e-6) << p.transpose();
+    EXPECT_EQ(open_model->signedDistance(p) < 0, box->signedDistance(p) < 0) << p.transpose();
+  }
+  // The k-d tree reads the distance to the nearest vertex's tangent plane: off by a millimetre or
+  // so beside an edge, where the exact model is exact.
+  EXPECT_GT(std::abs(open_model->signedDistance(Eigen::Vector3d(0.0215, 0.0212, 0.0)) -
+                     box->signedDistance(Eigen::Vector3d(0.0215, 0.0212, 0.0))), 1e-4);
+  EXPECT_TRUE(closed_model->distanceIsExact());
+  EXPECT_FALSE(open_model->distanceIsExact());
+
+  // A run's results name the model and how it was queried; the re-solve queries it the same way.
+  const Eigen::Vector3d beside_edge(0.0215, 0.0212, 0.0);
+  for (const bool exact : {true, false}) {
+    saveTriangleMeshPly(closed_model->mesh(), dir / "run.object.ply");
+    writeResults(dir / "run.json", "cube", "full", "tracker", nlohmann::json::object(), {}, "run.object.ply", exact);
+    const LoadedResults run = readLoadedResults(dir / "run.json");
+    EXPECT_EQ(run.object_model_exact, exact);
+    const auto model = loadRunObjectModel(run);
+    ASSERT_NE(model, nullptr);
+    EXPECT_EQ(model->distanceIsExact(), exact);
+    if (exact) {
+      EXPECT_NEAR(model->signedDistance(beside_edge), box->signedDistance(beside_edge), 1e-6);
+    }
+  }
+  test::writeTextFile(dir / "bad.json", R"({"format": "hoi-results/1", "mode": "full", "object_model": "run.object.ply",
+      "object_model_distance": "approximate", "frames": []})");
+  try {
+    readLoadedResults(dir / "bad.json");
+    FAIL() << "an unknown object_model_distance was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("object_model_distance"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
