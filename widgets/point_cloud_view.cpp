@@ -110,6 +110,12 @@ namespace {
 bool labelAnchorOnScreen(const QPointF& px) { return std::abs(px.x()) < 1e5 && std::abs(px.y()) < 1e5; }
 }  // namespace
 
+double labelCentreInView(double anchor_x, double width_px, double view_width_px) {
+  const double half = 0.5 * width_px + 4.0;
+  if (2.0 * half >= view_width_px) return 0.5 * view_width_px;
+  return std::clamp(anchor_x, half, view_width_px - half);
+}
+
 std::vector<double> stackedLabelOffsets(const std::vector<QPointF>& anchors_px, const std::vector<double>& widths_px,
                                         double row_px) {
   struct Placed {
@@ -157,8 +163,12 @@ void PointCloudView::Impl::layoutLabels() {
     renderer->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
     renderer->WorldToDisplay();
     renderer->GetDisplayPoint(display);
+    const double width = kCharPx * static_cast<double>(std::strlen(labels[f]->GetInput() ? labels[f]->GetInput() : ""));
+    // A contact near the view's edge keeps its label inside the view (the rows below see it there).
+    if (labelAnchorOnScreen(QPointF(display[0], display[1])))
+      display[0] = labelCentreInView(display[0], width, renderer->GetSize()[0]);
     anchors.emplace_back(display[0], display[1]);
-    widths.push_back(kCharPx * static_cast<double>(std::strlen(labels[f]->GetInput() ? labels[f]->GetInput() : "")));
+    widths.push_back(width);
     fingers.push_back(f);
   }
   const std::vector<double> offsets = stackedLabelOffsets(anchors, widths, kRowPx);

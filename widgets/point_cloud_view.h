@@ -55,6 +55,9 @@ struct PhysicsLayers {
 // placed moves up a row (row_px) until it covers none. Returns each label's vertical offset (>= 0).
 std::vector<double> stackedLabelOffsets(const std::vector<QPointF>& anchors_px, const std::vector<double>& widths_px,
                                         double row_px);
+// The x of a centred label `width_px` wide at anchor_x, moved inwards so that the whole label lies in
+// a view `view_width_px` wide (4 px margins); a label wider than the view is centred in it.
+double labelCentreInView(double anchor_x, double width_px, double view_width_px);
 
 class PointCloudView : public QWidget {
   Q_OBJECT

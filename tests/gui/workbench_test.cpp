@@ -502,6 +502,11 @@ class WorkbenchTest : public QObject {
     for (int k = 0; k < 4; ++k) QCOMPARE(far_offsets[k], 0.0);
     QCOMPARE(far_offsets[4], 0.0);
     QCOMPARE(far_offsets[5], 17.0);  // above the label at y 0
+    // A label at the view's left or right edge moves inwards until it fits; one inside stays.
+    QCOMPARE(labelCentreInView(20.0, 300.0, 640.0), 154.0);
+    QCOMPARE(labelCentreInView(630.0, 300.0, 640.0), 486.0);
+    QCOMPARE(labelCentreInView(320.0, 300.0, 640.0), 320.0);
+    QCOMPARE(labelCentreInView(20.0, 700.0, 640.0), 320.0);
   }
 
   void physicsLayersMarkersAndInspector() {
