@@ -197,6 +197,7 @@ TriangleMeshDistance::Nearest TriangleMeshDistance::nearest(const Vec3& p) const
 
 double TriangleMeshDistance::signedDistance(const Vec3& p) const {
   const Nearest n = nearest(p);
+  if (n.face < 0) return n.distance;  // p not finite: no face is nearer than infinity
   if (n.distance == 0.0) return 0.0;
   if (!pseudo_normal_sign_) return windingNumber(p) > 0.5 ? -n.distance : n.distance;
   const auto& face = faces_[n.face];

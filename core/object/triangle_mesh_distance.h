@@ -43,8 +43,9 @@ class TriangleMeshDistance {
     int face = -1;
     TriangleFeature feature = TriangleFeature::kInterior;  // of that face
   };
+  // For a p that is not finite: face -1 and an infinite distance.
   Nearest nearest(const Eigen::Vector3d& p) const;
-  // Negative inside.
+  // Negative inside; infinite for a p that is not finite.
   double signedDistance(const Eigen::Vector3d& p) const;
   // hasClosedConsistentSurface: the sign is the pseudo-normal's, else the winding number's.
   bool signFromPseudoNormals() const { return pseudo_normal_sign_; }

@@ -97,6 +97,9 @@ TEST(TriangleMeshDistance, EdgesAndCornersTakeTheSignOfTheirPseudoNormals) {
                         Vec3(-0.021, 0.0205, -0.0201)})
     EXPECT_NEAR(distance.signedDistance(p), box->signedDistance(p), 1e-12) << p.transpose();
   EXPECT_EQ(distance.signedDistance(Vec3(0.02, 0.0, 0.0)), 0.0);
+  // A NaN query finds no face: an infinite distance, never a read past the faces.
+  EXPECT_EQ(distance.nearest(Vec3(std::nan(""), 0.0, 0.0)).face, -1);
+  EXPECT_FALSE(std::isfinite(distance.signedDistance(Vec3(std::nan(""), 0.0, 0.0))));
 }
 
 // A regular tetrahedron: its faces meet at 70.5 degrees, so just outside an edge, a step along one
