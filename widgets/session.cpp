@@ -443,6 +443,22 @@ const FrameResult* Session::fullResultFrame(size_t mode_index, int index) const 
   return it == lookup.end() ? nullptr : &loaded_[mode_index].frames[it->second];
 }
 
+void Session::saveResults(size_t mode_index, const std::filesystem::path& path) const {
+  if (mode_index >= loaded_.size()) throw InputError("save results", "no results of that mode are loaded");
+  const LoadedResults& run = loaded_[mode_index];
+  std::string model_file = run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string();
+  bool model_exact = run.object_model_exact;
+  const ObjectShape* own = mode_index < mode_objects_.size() ? mode_objects_[mode_index].get() : nullptr;
+  if (model_file.empty() && own && !own->mesh().empty()) {
+    const std::filesystem::path model = path.parent_path() / (path.stem().string() + ".object.ply");
+    saveTriangleMeshPly(own->mesh(), model);
+    model_file = model.filename().string();
+    model_exact = own->distanceIsExact();
+  }
+  writeResults(path, run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json), run.frames,
+               model_file, model_exact);
+}
+
 const ObjectShape* Session::physicsObject() const {
   if (inspected_mode_ >= 0 && static_cast<size_t>(inspected_mode_) < mode_objects_.size() && mode_objects_[inspected_mode_])
     return mode_objects_[inspected_mode_].get();

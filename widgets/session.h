@@ -80,6 +80,10 @@ class Session : public QObject {
   const std::vector<ResultSummary>& results() const { return results_; }
   // Everything the run of `mode_index` holds (contacts, forces, energies, parameters).
   const LoadedResults& loadedResults(size_t mode_index) const { return loaded_[mode_index]; }
+  // Writes a mode's results to `path` (atomically), naming the object model its physics used. A run
+  // made here (Apply to the sequence, a live capture) has its model in memory only: it is written
+  // beside the results as STEM.object.ply, as `hoi run` does. Throws InputError naming the file.
+  void saveResults(size_t mode_index, const std::filesystem::path& path) const;
   // The frame of results `mode_index`, null when that run does not cover it.
   const ResultFrameSummary* resultFrame(size_t mode_index, int index) const;
   const FrameResult* fullResultFrame(size_t mode_index, int index) const;

@@ -188,10 +188,7 @@ void MainWindow::buildMenus() {
     const QString path = QFileDialog::getSaveFileName(this, tr("Save results"), QString(), tr("Results (*.json)"));
     if (path.isEmpty()) return;
     try {
-      const LoadedResults& run = session_->loadedResults(static_cast<size_t>(mode));
-      writeResults(path.toStdString(), run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json),
-                   run.frames, run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string(),
-                   run.object_model_exact);
+      session_->saveResults(static_cast<size_t>(mode), path.toStdString());
     } catch (const std::exception& e) {
       reportError(tr("Cannot save results"), QString::fromStdString(e.what()));
     }

@@ -741,6 +741,16 @@ class WorkbenchTest : public QObject {
     QVERIFY(session.physicsObject() != nullptr);
     QCOMPARE(session.physicsObject()->mesh().vertices.size(),
              loadKnownObjectModel(mesh, 0.3 / 128)->mesh().vertices.size());
+    // Saved, the capture's results carry the model beside them, and loaded again the re-solve
+    // queries it as the capture did (exactly: the box's mesh is closed).
+    QTemporaryDir out;
+    const std::filesystem::path saved = QDir(out.path()).filePath("live.json").toStdString();
+    session.saveResults(0, saved);
+    QVERIFY(std::filesystem::exists(saved.parent_path() / "live.object.ply"));
+    const LoadedResults reread = readLoadedResults(saved);
+    QVERIFY(reread.object_model_exact);
+    QCOMPARE(reread.frames.size(), session.loadedResults(0).frames.size());
+    QVERIFY(loadRunObjectModel(reread)->distanceIsExact());
     session.setKnownObjectModel("");
     QVERIFY(session.knownObjectModelPath().empty());
   }
