@@ -251,8 +251,8 @@ class ToyShape : public ObjectShape {
 // A triangle mesh: the exact distance through a hierarchy of its faces (object/triangle_mesh_distance).
 class MeshShape : public ObjectShape {
  public:
-  MeshShape(TriangleMesh mesh, std::string name)
-      : mesh_(std::move(mesh)), name_(std::move(name)), distance_(mesh_, name_) {}
+  MeshShape(TriangleMesh mesh, std::string name, std::optional<bool> closed_surface = std::nullopt)
+      : mesh_(std::move(mesh)), name_(std::move(name)), distance_(mesh_, name_, closed_surface) {}
   std::string name() const override { return name_; }
   double signedDistance(const Vec3& p) const override { return distance_.signedDistance(p); }
   const TriangleMesh& mesh() const override { return mesh_; }
@@ -320,6 +320,11 @@ std::unique_ptr<ObjectShape> makeBottle(double R, double H, double rn, double hn
 std::unique_ptr<ObjectShape> makeToy(double scale) { return std::make_unique<ToyShape>(scale); }
 std::unique_ptr<ObjectShape> makeMeshShape(TriangleMesh mesh, std::string name) {
   return std::make_unique<MeshShape>(std::move(mesh), std::move(name));
+}
+std::unique_ptr<ObjectShape> makeClosedMeshShape(TriangleMesh& mesh, const std::string& name) {
+  mesh.validate(name);
+  if (!hasClosedConsistentSurface(mesh)) return nullptr;
+  return std::make_unique<MeshShape>(std::move(mesh), name, true);
 }
 std::unique_ptr<ObjectShape> makeObjectByName(const std::string& name) {
   if (name == "box") return makeBox(Vec3(0.04, 0.035, 0.035));

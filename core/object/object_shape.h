@@ -45,6 +45,9 @@ std::unique_ptr<ObjectShape> makeToy(double scale = 1.0);
 // is exact for a closed, consistently wound mesh; other meshes take the winding number (O(faces)).
 // Throws InputError naming `name` for NaN vertices or bad indices.
 std::unique_ptr<ObjectShape> makeMeshShape(TriangleMesh mesh, std::string name);
+// The same only for a mesh whose surface is closed and consistently wound (hasClosedConsistentSurface,
+// checked once), whose queries are all O(log faces); nullptr for another, and `mesh` left as it was.
+std::unique_ptr<ObjectShape> makeClosedMeshShape(TriangleMesh& mesh, const std::string& name);
 // By name: "box", "bottle", "toy". Throws InputError for others.
 std::unique_ptr<ObjectShape> makeObjectByName(const std::string& name);
 

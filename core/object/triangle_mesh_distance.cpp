@@ -89,7 +89,8 @@ TrianglePoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b
   return {a + ab * (vb * denom) + ac * (vc * denom), TriangleFeature::kInterior};
 }
 
-TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh, const std::string& source)
+TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh, const std::string& source,
+                                           std::optional<bool> closed_surface)
     : vertices_(mesh.vertices), faces_(mesh.faces) {
   mesh.validate(source);
   const int face_count = static_cast<int>(faces_.size());
@@ -118,7 +119,7 @@ TriangleMeshDistance::TriangleMeshDistance(const TriangleMesh& mesh, const std::
       face_edges_[f][k] = it->second;
     }
   }
-  pseudo_normal_sign_ = hasClosedConsistentSurface(mesh);
+  pseudo_normal_sign_ = closed_surface ? *closed_surface : hasClosedConsistentSurface(mesh);
 
   std::vector<Vec3> centroids(face_count);
   for (int f = 0; f < face_count; ++f)

@@ -9,6 +9,7 @@
 // the generalised winding number, summed over all faces (O(faces) a query).
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,10 @@ bool hasClosedConsistentSurface(const TriangleMesh& mesh);
 class TriangleMeshDistance {
  public:
   // Copies what it needs of the mesh; throws InputError naming `source` for an invalid mesh.
-  TriangleMeshDistance(const TriangleMesh& mesh, const std::string& source);
+  // closed_surface: hasClosedConsistentSurface(mesh) when the caller has checked it already (the
+  // check is a third of the build's time), else it is checked here.
+  TriangleMeshDistance(const TriangleMesh& mesh, const std::string& source,
+                       std::optional<bool> closed_surface = std::nullopt);
 
   struct Nearest {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();  // on the surface

@@ -6,7 +6,6 @@
 #include "io/error.h"
 #include "io/json_io.h"
 #include "object/fused_object_shape.h"
-#include "object/triangle_mesh_distance.h"
 #include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/tracking_pipeline.h"
@@ -118,21 +117,30 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
   return inputs;
 }
 
+namespace {
+
+// An object model's mesh as the physics queries it: exactly when asked and its surface is closed,
+// else by nearest vertex at spacing_m (for an open scan a winding number over every face would cost
+// milliseconds a query).
+std::shared_ptr<const ObjectShape> objectModelShape(TriangleMesh mesh, double spacing_m, const std::string& name,
+                                                    bool exact_if_closed) {
+  if (exact_if_closed)
+    if (std::shared_ptr<const ObjectShape> exact = makeClosedMeshShape(mesh, name)) return exact;
+  return makeFusedObjectShape(std::move(mesh), spacing_m, name);
+}
+
+}  // namespace
+
 std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m) {
   TriangleMesh mesh = subdivideToEdgeLength(loadTriangleMesh(path), spacing_m);
   mesh.validate(path.string());
-  // A closed surface takes the exact distance; an open scan the fused model's k-d tree (a winding
-  // number over every face would cost milliseconds a query).
-  if (hasClosedConsistentSurface(mesh)) return makeMeshShape(std::move(mesh), path.stem().string());
-  return makeFusedObjectShape(std::move(mesh), spacing_m, path.stem().string());
+  return objectModelShape(std::move(mesh), spacing_m, path.stem().string(), true);
 }
 
 std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) {
   if (run.object_model_path.empty()) return nullptr;
-  TriangleMesh mesh = loadTriangleMesh(run.object_model_path);  // validated
-  const std::string name = run.object_model_path.filename().string();
-  if (run.object_model_exact && hasClosedConsistentSurface(mesh)) return makeMeshShape(std::move(mesh), name);
-  return makeFusedObjectShape(std::move(mesh), run.object_model_spacing_m, name);
+  return objectModelShape(loadTriangleMesh(run.object_model_path), run.object_model_spacing_m,
+                          run.object_model_path.filename().string(), run.object_model_exact);
 }
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
