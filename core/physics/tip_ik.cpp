@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "io/error.h"
+#include "object/object_shape.h"
 
 namespace hoi {
 namespace {
@@ -14,14 +15,15 @@ constexpr int kFingerDofs = kHandDofCount - kWristDofs;  // four a finger
 
 // Residuals: for each active finger, (centre_f(theta) - target_f); then the weighted departure
 // from the reference, sqrt(w) (theta - theta_ref), one per DOF (w by kind: wrist translation, wrist
-// rotation and joints, finger abduction, finger flexion). Two parameter blocks, theta[0..7]
+// rotation and joints, finger abduction, finger flexion); with a SphereClearance, one hinge residual a
+// sphere for its penetration into the object. Two parameter blocks, theta[0..7]
 // (the wrist) and theta[8..27] (the fingers), so the wrist can be held.
 class TipIkCost : public ceres::CostFunction {
  public:
   TipIkCost(const HandModel& hand, const HandPose& reference,
             const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets, const TipIkOptions& options,
-            const std::array<double, kHandDofCount>* dof_confidence)
-      : hand_(hand), reference_(reference), targets_(targets) {
+            const std::array<double, kHandDofCount>* dof_confidence, const SphereClearance* clearance)
+      : hand_(hand), reference_(reference), targets_(targets), clearance_(clearance) {
     for (int f = 0; f < kFingerCount; ++f)
       if (targets[f]) active_.push_back(f);
     for (int i = 0; i < kHandDofCount; ++i) {
@@ -32,7 +34,9 @@ class TipIkCost : public ceres::CostFunction {
       const double seen = dof_confidence && i >= kWristDofs ? options.seen_joint_rad_weight * (*dof_confidence)[i] : 0.0;
       sqrt_weight_[i] = std::sqrt(weight + seen);
     }
-    set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount);
+    const int clearance_rows = clearance ? static_cast<int>(hand.spheres().size()) : 0;
+    if (clearance) clearance_sqrt_weight_ = std::sqrt(clearance->weight);
+    set_num_residuals(static_cast<int>(3 * active_.size()) + kHandDofCount + clearance_rows);
     mutable_parameter_block_sizes()->push_back(kWristDofs);
     mutable_parameter_block_sizes()->push_back(kFingerDofs);
   }
@@ -59,6 +63,18 @@ class TipIkCost : public ceres::CostFunction {
       residuals[base + i] = sqrt_weight_[i] * (theta[i] - reference_[i]);
       if (want_jacobians) J(base + i, i) = sqrt_weight_[i];
     }
+    if (clearance_) {
+      const int first = base + kHandDofCount;
+      for (size_t k = 0; k < posed.centres.size(); ++k) {
+        const Eigen::Vector3d& c = posed.centres[k];
+        const HandSphere& sphere = hand_.spheres()[k];
+        const double depth = sphere.radius - clearance_->object->signedDistance(c);
+        residuals[first + k] = depth > 0.0 ? clearance_sqrt_weight_ * depth : 0.0;
+        if (want_jacobians && depth > 0.0)  // d(r - sd(c)) = -n(c)^T dc
+          J.row(first + k) = -clearance_sqrt_weight_ * clearance_->object->normal(c).transpose() *
+                             hand_.pointJacobian(posed, sphere.joint, c);
+      }
+    }
     using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
     if (jacobians && jacobians[0])
       Eigen::Map<RowMajor>(jacobians[0], rows, kWristDofs) = J.leftCols<kWristDofs>();
@@ -73,6 +89,8 @@ class TipIkCost : public ceres::CostFunction {
   std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets_;
   std::vector<int> active_;
   double sqrt_weight_[kHandDofCount];
+  const SphereClearance* clearance_;
+  double clearance_sqrt_weight_ = 0.0;
 };
 
 }  // namespace
@@ -93,12 +111,15 @@ void TipIkOptions::validate() const {
 
 TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
                        const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
-                       const TipIkOptions& options, const std::array<double, kHandDofCount>* dof_confidence) {
+                       const TipIkOptions& options, const std::array<double, kHandDofCount>* dof_confidence,
+                       const SphereClearance* clearance) {
   if (!initial.allFinite()) throw InputError("ik initial theta", "contains NaN or infinity");
   if (!reference.allFinite()) throw InputError("ik reference theta", "contains NaN or infinity");
   for (int f = 0; f < kFingerCount; ++f)
     if (targets[f] && !targets[f]->allFinite())
       throw InputError("ik target of " + fingerNames()[f], "contains NaN or infinity");
+  if (clearance && (!clearance->object || !(clearance->weight >= 0) || !std::isfinite(clearance->weight)))
+    throw InputError("ik sphere clearance", "needs an object and a finite weight >= 0");
   TipIkResult result;
   result.theta = hand.limits().clamp(initial);
   ceres::Problem::Options problem_options;
@@ -106,7 +127,7 @@ TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const Han
   ceres::Problem problem(problem_options);
   double* wrist = result.theta.data();
   double* fingers = result.theta.data() + kWristDofs;
-  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options, dof_confidence), nullptr, wrist, fingers);
+  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options, dof_confidence, clearance), nullptr, wrist, fingers);
   for (int i = 0; i < kHandDofCount; ++i) {
     double* block = i < kWristDofs ? wrist : fingers;
     const int at = i < kWristDofs ? i : i - kWristDofs;

@@ -10,6 +10,8 @@
 
 namespace hoi {
 
+class ObjectShape;
+
 struct TipIkOptions {
   double regularization_rad_weight = 1e-4;    // m^2 per rad^2 of departure from the reference pose
   double regularization_trans_weight = 1e-2;  // m^2 per m^2 of wrist translation departure
@@ -42,6 +44,15 @@ struct TipIkResult {
   bool converged = false;
 };
 
+// Keeps every hand sphere outside an object whose frame is the IK's frame: one residual per sphere,
+// sqrt(weight) max(0, r_s - sd(c_s)), in metres of penetration against the tip residuals' metres of
+// target error. The scenario generator's grasps use it (synth/scenario.cpp); the paper's IK (Sec. 4.3)
+// has no such term, and the physics does not pass one.
+struct SphereClearance {
+  const ObjectShape* object = nullptr;
+  double weight = 100.0;
+};
+
 // targets[f]: the world position the centre of fingertip sphere f must reach, or nullopt for a
 // finger left free (held near the reference). The solve starts from `initial`. dof_confidence
 // (optional, 0..1 per DOF, fingerJointConfidences): each finger DOF's pull towards the reference
@@ -49,7 +60,8 @@ struct TipIkResult {
 TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,
                        const std::array<std::optional<Eigen::Vector3d>, kFingerCount>& targets,
                        const TipIkOptions& options = {},
-                       const std::array<double, kHandDofCount>* dof_confidence = nullptr);
+                       const std::array<double, kHandDofCount>* dof_confidence = nullptr,
+                       const SphereClearance* clearance = nullptr);
 
 // A hand pose whose fingertip sphere centres reach tips_m: the rest pose moved onto their centroid,
 // then the tip IK with the wrist free (a start for sequences whose ground truth has fingertips but no

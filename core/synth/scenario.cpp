@@ -88,15 +88,6 @@ void setWrist(HandPose& theta, const Iso& wrist, const HandPose& previous) {
 }
 
 // Finger joints opened by `amount` (0 closed as given .. 1 fully open).
-void openFingers(const HandModel& hand, HandPose& theta, double amount, int only_finger = -1) {
-  for (int f = 0; f < kFingerCount; ++f) {
-    if (only_finger >= 0 && f != only_finger) continue;
-    const int d = fingerDofBase(f);
-    for (int k = 1; k <= 3; ++k) theta[d + k] = (1.0 - amount) * theta[d + k] + amount * (f == 0 ? 0.0 : 0.05);
-  }
-  theta = hand.limits().clamp(theta);
-}
-
 Script makeScript(const std::string& name) {
   Script s;
   s.name = name;
@@ -118,7 +109,7 @@ Script makeScript(const std::string& name) {
     s.tau_open_end = 0.94;
     // Box frame = camera frame at rest (y down, z away): thumb on the front face, three fingers on
     // the back face, the hand over the top.
-    s.targets[0] = Vec3(-0.012, -0.005, -0.035);
+    s.targets[0] = Vec3(-0.012, 0.012, -0.035);
     s.targets[1] = Vec3(-0.024, -0.004, 0.035);
     s.targets[2] = Vec3(-0.004, -0.004, 0.035);
     s.targets[3] = Vec3(0.016, -0.004, 0.035);
@@ -205,6 +196,66 @@ std::array<std::optional<Vec3>, kFingerCount> centreTargets(const ObjectShape& o
   return out;
 }
 
+// The hand open before a grasp and after it: each fingertip the grasp places lies kPreGraspOffsetM
+// off its contact along the contact normal, the wrist where the grasp has it and every sphere
+// outside the object (the IK's best where a finger cannot reach that far). Closing the fingers
+// from it moves the tips onto the object from outside, as a hand closes on what it grasps.
+constexpr double kPreGraspOffsetM = 0.025;
+
+HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const HandPose& grasp,
+                      const std::array<std::optional<Vec3>, kFingerCount>& surface_targets,
+                      const SphereClearance& clearance) {
+  std::array<std::optional<Vec3>, kFingerCount> targets;
+  for (int f = 0; f < kFingerCount; ++f)
+    if (surface_targets[f])
+      targets[f] = centreTarget(object, hand, f, *surface_targets[f]) + kPreGraspOffsetM * object.normal(*surface_targets[f]);
+  TipIkOptions fingers_only;
+  fingers_only.regularization_rad_weight = 1e-6;
+  fingers_only.regularization_abduction_rad_weight = 1e-6;
+  fingers_only.max_iterations = 100;
+  fingers_only.hold_wrist = true;
+  return solveTipIk(hand, grasp, grasp, targets, fingers_only, nullptr, &clearance).theta;
+}
+
+// `pose` with its finger joints a fraction `amount` of the way to those of `open`.
+HandPose withFingersBetween(const HandPose& pose, const HandPose& open, double amount) {
+  constexpr int kFirstFingerDof = fingerDofBase(0);
+  HandPose out = pose;
+  out.tail<kHandDofCount - kFirstFingerDof>() =
+      (1.0 - amount) * pose.tail<kHandDofCount - kFirstFingerDof>() + amount * open.tail<kHandDofCount - kFirstFingerDof>();
+  return out;
+}
+
+// The free hand (approach, closing, release, opening) and a lifted finger move by script, not by the
+// grasp IK. Where the scripted pose puts a sphere into the object, the finger joints keep it out,
+// as near the script as they can (the wrist stays where the script put it). The solve starts from
+// the previous frame's fingers, so that a finger the script sweeps through the object stays on the
+// side it came from. object_pose: the object in the pose's frame.
+HandPose keptOutside(const HandModel& hand, const ObjectShape& object, const Iso& object_pose, const HandPose& pose,
+                     const HandPose& previous) {
+  const Iso to_object = object_pose.inverse();
+  const PosedHand posed = hand.pose(pose);
+  double deepest = 0.0;
+  for (size_t k = 0; k < posed.centres.size(); ++k)
+    deepest = std::max(deepest, hand.spheres()[k].radius - object.signedDistance(to_object * posed.centres[k]));
+  if (deepest < 1e-5) return pose;
+  HandPose local = pose;
+  setWrist(local, to_object * wristTransform(pose), pose);
+  HandPose start = local;
+  start.tail<kHandDofCount - 6>() = previous.tail<kHandDofCount - 6>();
+  TipIkOptions fingers_only;
+  fingers_only.regularization_rad_weight = 1e-6;
+  fingers_only.regularization_abduction_rad_weight = 1e-6;
+  fingers_only.max_iterations = 50;
+  fingers_only.hold_wrist = true;
+  SphereClearance clearance;
+  clearance.object = &object;
+  const HandPose out = solveTipIk(hand, start, local, {}, fingers_only, nullptr, &clearance).theta;
+  HandPose result = pose;
+  result.tail<kHandDofCount - fingerDofBase(0)>() = out.tail<kHandDofCount - fingerDofBase(0)>();
+  return result;
+}
+
 // Object kinematics by central differences of the continuous trajectory (h = 0.1 ms).
 void objectKinematics(const Script& s, double tau, double duration_s, Vec3* accel, Vec3* omega, Vec3* alpha) {
   const double h = 1e-4;
@@ -253,16 +304,31 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   loose.regularization_abduction_rad_weight = loose.regularization_rad_weight;
   loose.max_iterations = 200;
   loose.hold_wrist = false;  // the grasp places the whole hand
+  // Every grasp keeps the hand's spheres outside the object: the tips reach their targets on the
+  // surface, and the other phalanges and the palm rest on or off it.
+  SphereClearance clearance;
+  clearance.object = &object;
   std::array<std::optional<Vec3>, kFingerCount> surface_targets = script.targets;
   TipIkResult grasp = solveTipIk(hand, guess, guess, centreTargets(object, hand, surface_targets), loose);
-  // A second pass from the first solution, to settle.
-  grasp = solveTipIk(hand, grasp.theta, grasp.theta, centreTargets(object, hand, surface_targets), loose);
+  // A second pass from the first solution, to settle, with the clearance.
+  grasp = solveTipIk(hand, grasp.theta, grasp.theta, centreTargets(object, hand, surface_targets), loose, nullptr,
+                     &clearance);
+  // Where a scripted target cannot be reached with the hand outside (the thumb's interphalangeal
+  // sphere would sink in), the contact moves to the surface point under the tip the hand reaches.
+  for (int round = 0; round < 3 && grasp.max_target_error_m > 1e-5; ++round) {
+    const PosedHand reached = hand.pose(grasp.theta);
+    for (int f = 0; f < kFingerCount; ++f)
+      if (surface_targets[f]) surface_targets[f] = object.closestPoint(reached.centres[hand.fingertipSphere(f)]);
+    grasp = solveTipIk(hand, grasp.theta, grasp.theta, centreTargets(object, hand, surface_targets), loose, nullptr,
+                       &clearance);
+  }
+
+
   if (grasp.max_target_error_m > 5e-4)
     throw InputError("scenario " + name, "the grasp cannot be reached (tip error " +
                                              std::to_string(grasp.max_target_error_m * 1000.0) + " mm)");
   const Iso wrist_in_object = wristTransform(grasp.theta);
-  HandPose open_theta = grasp.theta;
-  openFingers(hand, open_theta, 0.75);
+  const HandPose grasp_open = preGraspPose(hand, object, grasp.theta, surface_targets, clearance);
 
   TipIkOptions tight;  // per-frame IK: stay near the previous frame
   tight.regularization_rad_weight = 1e-6;
@@ -273,6 +339,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   tight.hold_wrist = false;
 
   HandPose theta_object = grasp.theta;  // hand in the object frame, evolving with regrasps
+  std::optional<HandPose> release_open;  // the fingers open from the last grasp, solved at the release
   HandPose previous_world = hand.restPose();
   std::vector<bool> event_started(script.events.size(), false);
   std::vector<HandPose> event_start_pose(script.events.size()), event_end_pose(script.events.size());
@@ -299,7 +366,9 @@ Scenario buildScenario(const std::string& name, int frame_count) {
           event_start_pose[e] = theta_object;
           auto after = surface_targets;
           after[ev.finger] = ev.new_target;
-          event_end_pose[e] = solveTipIk(hand, theta_object, theta_object, centreTargets(object, hand, after), tight).theta;
+          event_end_pose[e] =
+              solveTipIk(hand, theta_object, theta_object, centreTargets(object, hand, after), tight, nullptr, &clearance)
+                  .theta;
         }
         if (tau >= ev.tau1) {
           if (surface_targets[ev.finger] != std::optional<Vec3>(ev.new_target)) surface_targets[ev.finger] = ev.new_target;
@@ -315,7 +384,9 @@ Scenario buildScenario(const std::string& name, int frame_count) {
           lifted[ev.finger] = true;
         }
       }
-      theta_local = solveTipIk(hand, theta_object, theta_object, centreTargets(object, hand, targets), tight).theta;
+      theta_local =
+          solveTipIk(hand, theta_object, theta_object, centreTargets(object, hand, targets), tight, nullptr, &clearance)
+              .theta;
       for (size_t e = 0; e < script.events.size(); ++e) {
         const FingerEvent& ev = script.events[e];
         if (ev.kind != FingerEvent::Kind::kLift || tau < ev.tau0 || tau >= ev.tau1) continue;
@@ -351,18 +422,20 @@ Scenario buildScenario(const std::string& name, int frame_count) {
         wrist.translation() += objectPoseAt(script, 0.0).linear() * (approach * script.approach_offset);
         setWrist(pose, wrist, previous_world);
         const double open = 1.0 - smooth((tau - script.tau_close_start) / (script.tau_attach - script.tau_close_start));
-        openFingers(hand, pose, 0.75 * open);
+        pose = withFingersBetween(pose, grasp_open, open);
       } else {
         pose = theta_object;
         const double leave = smooth((tau - script.tau_release) / (1.0 - script.tau_release));
         Iso wrist = objectPoseAt(script, script.tau_release) * wristTransform(theta_object);
         wrist.translation() += objectPoseAt(script, 1.0).linear() * (leave * script.approach_offset);
         setWrist(pose, wrist, previous_world);
+        if (!release_open) release_open = preGraspPose(hand, object, theta_object, surface_targets, clearance);
         const double open = smooth((tau - script.tau_release) / (script.tau_open_end - script.tau_release));
-        openFingers(hand, pose, 0.75 * open);
+        pose = withFingersBetween(pose, *release_open, open);
       }
       frame.theta = pose;
     }
+    frame.theta = keptOutside(hand, object, W, frame.theta, i > 0 ? previous_world : frame.theta);
     previous_world = frame.theta;
 
     // Held: the object's lowest point is above the table.

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "io/error.h"
+#include "object/object_shape.h"
 
 namespace hoi {
 namespace {
@@ -151,6 +152,50 @@ TEST(TipIk, UnreachableTargetStopsAtTheLimit) {
   const TipIkResult r = solveTipIk(hand, start, start, targets, TipIkOptions());
   EXPECT_TRUE(hand.limits().contains(r.theta, 1e-9));
   EXPECT_TRUE(r.theta.allFinite());
+}
+
+// Deepest sphere of `pose` inside `object` (m; <= 0 when the hand is outside).
+double deepestSphere(const HandModel& hand, const HandPose& pose, const ObjectShape& object) {
+  const PosedHand posed = hand.pose(pose);
+  double deepest = -1.0;
+  for (size_t k = 0; k < posed.centres.size(); ++k)
+    deepest = std::max(deepest, hand.spheres()[k].radius - object.signedDistance(posed.centres[k]));
+  return deepest;
+}
+
+// The generator's grasps keep the hand outside the object (SphereClearance): a box cut 4 mm into
+// the index finger's middle phalanx is left by moving the fingers, the wrist held, and the tips that
+// have targets still reach them.
+TEST(TipIk, SphereClearanceMovesTheFingersOutOfTheObject) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  std::mt19937 rng(5);
+  const HandPose pose = randomFingerPose(hand, rng);
+  const PosedHand posed = hand.pose(pose);
+  const int index_tip = hand.fingertipSphere(1), index_pip = index_tip - 2, index_mcp = index_tip - 3;
+  const Eigen::Vector3d along = posed.centres[index_tip] - posed.centres[index_mcp];
+  const Eigen::Vector3d across = posed.centres[hand.fingertipSphere(4) - 3] - posed.centres[index_mcp];
+  const Eigen::Vector3d palm_side = along.cross(across).normalized();
+  const double half = 0.012, radius = hand.spheres()[index_pip].radius;
+  auto box = makeBox(Eigen::Vector3d::Constant(half), 0.002);
+  // The box's frame is the IK's: shift the hand instead of the box.
+  HandPose start = pose;
+  start.head<3>() -= posed.centres[index_pip] + (half + radius - 0.004) * palm_side;
+  ASSERT_GT(deepestSphere(hand, start, *box), 0.0035);
+
+  std::array<std::optional<Eigen::Vector3d>, kFingerCount> targets;
+  targets[0] = hand.pose(start).centres[hand.fingertipSphere(0)];  // the thumb stays where it is
+  SphereClearance clearance;
+  clearance.object = box.get();
+  const TipIkResult without = solveTipIk(hand, start, start, targets, TipIkOptions());
+  EXPECT_GT(deepestSphere(hand, without.theta, *box), 0.0035) << "nothing else moves the finger out";
+  const TipIkResult with = solveTipIk(hand, start, start, targets, TipIkOptions(), nullptr, &clearance);
+  EXPECT_LT(deepestSphere(hand, with.theta, *box), 1e-4);
+  EXPECT_LT(with.max_target_error_m, 1e-4);
+  EXPECT_EQ(with.theta.head<fingerDofBase(0)>(), start.head<fingerDofBase(0)>()) << "the wrist is held";
+  EXPECT_TRUE(hand.limits().contains(with.theta, 1e-9));
+
+  SphereClearance no_object;
+  EXPECT_THROW(solveTipIk(hand, start, start, targets, TipIkOptions(), nullptr, &no_object), InputError);
 }
 
 TEST(TipIk, NaNInputIsAClearError) {

@@ -94,6 +94,27 @@ TEST_P(ScenarioTest, LoadedContactsDoNotSlide) {
   }
 }
 
+// The hand stays outside its object: no sphere of the ground-truth hand sinks in, in any frame
+// (before, the grasps put the thumb's interphalangeal sphere 10 mm inside the box and the bottle).
+TEST_P(ScenarioTest, HandSpheresStayOutsideTheObject) {
+  const Scenario& s = scenarioFor(GetParam());
+  double deepest = 0.0;
+  int deepest_frame = -1, deepest_sphere = -1;
+  for (const auto& f : s.frames) {
+    const PosedHand posed = s.hand.pose(f.theta);
+    for (size_t k = 0; k < posed.centres.size(); ++k) {
+      const double depth = s.hand.spheres()[k].radius - s.object->signedDistance(f.object_pose.inverse() * posed.centres[k]);
+      if (depth > deepest) {
+        deepest = depth;
+        deepest_frame = f.index;
+        deepest_sphere = static_cast<int>(k);
+      }
+    }
+  }
+  EXPECT_LT(deepest, 1e-4) << "sphere " << deepest_sphere << " is " << 1000.0 * deepest << " mm inside at frame "
+                           << deepest_frame;
+}
+
 TEST_P(ScenarioTest, MotionIsSmooth) {
   const Scenario& s = scenarioFor(GetParam());
   for (size_t i = 1; i < s.frames.size(); ++i) {
