@@ -127,7 +127,8 @@ TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const Han
   ceres::Problem problem(problem_options);
   double* wrist = result.theta.data();
   double* fingers = result.theta.data() + kWristDofs;
-  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options, dof_confidence, clearance), nullptr, wrist, fingers);
+  problem.AddResidualBlock(new TipIkCost(hand, reference, targets, options, dof_confidence, clearance), nullptr, wrist,
+                           fingers);
   for (int i = 0; i < kHandDofCount; ++i) {
     double* block = i < kWristDofs ? wrist : fingers;
     const int at = i < kWristDofs ? i : i - kWristDofs;

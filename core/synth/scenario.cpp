@@ -208,7 +208,8 @@ HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const Ha
   std::array<std::optional<Vec3>, kFingerCount> targets;
   for (int f = 0; f < kFingerCount; ++f)
     if (surface_targets[f])
-      targets[f] = centreTarget(object, hand, f, *surface_targets[f]) + kPreGraspOffsetM * object.normal(*surface_targets[f]);
+      targets[f] = centreTarget(object, hand, f, *surface_targets[f]) +
+                   kPreGraspOffsetM * object.normal(*surface_targets[f]);
   TipIkOptions fingers_only;
   fingers_only.regularization_rad_weight = 1e-6;
   fingers_only.regularization_abduction_rad_weight = 1e-6;
@@ -221,8 +222,8 @@ HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const Ha
 HandPose withFingersBetween(const HandPose& pose, const HandPose& open, double amount) {
   constexpr int kFirstFingerDof = fingerDofBase(0);
   HandPose out = pose;
-  out.tail<kHandDofCount - kFirstFingerDof>() =
-      (1.0 - amount) * pose.tail<kHandDofCount - kFirstFingerDof>() + amount * open.tail<kHandDofCount - kFirstFingerDof>();
+  constexpr int kFingerDofs = kHandDofCount - kFirstFingerDof;
+  out.tail<kFingerDofs>() = (1.0 - amount) * pose.tail<kFingerDofs>() + amount * open.tail<kFingerDofs>();
   return out;
 }
 
@@ -366,9 +367,9 @@ Scenario buildScenario(const std::string& name, int frame_count) {
           event_start_pose[e] = theta_object;
           auto after = surface_targets;
           after[ev.finger] = ev.new_target;
-          event_end_pose[e] =
-              solveTipIk(hand, theta_object, theta_object, centreTargets(object, hand, after), tight, nullptr, &clearance)
-                  .theta;
+          event_end_pose[e] = solveTipIk(hand, theta_object, theta_object, centreTargets(object, hand, after), tight,
+                                         nullptr, &clearance)
+                                  .theta;
         }
         if (tau >= ev.tau1) {
           if (surface_targets[ev.finger] != std::optional<Vec3>(ev.new_target)) surface_targets[ev.finger] = ev.new_target;

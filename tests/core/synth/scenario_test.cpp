@@ -103,7 +103,8 @@ TEST_P(ScenarioTest, HandSpheresStayOutsideTheObject) {
   for (const auto& f : s.frames) {
     const PosedHand posed = s.hand.pose(f.theta);
     for (size_t k = 0; k < posed.centres.size(); ++k) {
-      const double depth = s.hand.spheres()[k].radius - s.object->signedDistance(f.object_pose.inverse() * posed.centres[k]);
+      const Eigen::Vector3d centre = f.object_pose.inverse() * posed.centres[k];
+      const double depth = s.hand.spheres()[k].radius - s.object->signedDistance(centre);
       if (depth > deepest) {
         deepest = depth;
         deepest_frame = f.index;
