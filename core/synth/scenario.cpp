@@ -109,7 +109,7 @@ Script makeScript(const std::string& name) {
     s.tau_open_end = 0.94;
     // Box frame = camera frame at rest (y down, z away): thumb on the front face, three fingers on
     // the back face, the hand over the top.
-    s.targets[0] = Vec3(-0.012, 0.012, -0.035);
+    s.targets[0] = Vec3(-0.012, 0.005, -0.035);
     s.targets[1] = Vec3(-0.024, -0.004, 0.035);
     s.targets[2] = Vec3(-0.004, -0.004, 0.035);
     s.targets[3] = Vec3(0.016, -0.004, 0.035);

@@ -4,7 +4,9 @@
 //   rotatebottle (390): the bottle turns in the hand, fingers regrasp, a lightly loaded tip slides;
 //   handletoy (550): regrasps, and stretches where loaded fingers are hidden behind the toy.
 // The hand is the project's sphere-mesh hand; grasps come from tip IK onto surface targets, so
-// loaded contacts are exactly on the surface and do not slide over it. Contact forces are the
+// loaded contacts are exactly on the surface and do not slide over it, and no sphere of the hand
+// sinks into the object (the IK's SphereClearance; the hand opens and closes along the contact
+// normals). Contact forces are the
 // minimum-norm forces inside the friction cones that explain the object's motion under gravity.
 #include <array>
 #include <memory>
