@@ -108,8 +108,11 @@ Script makeScript(const std::string& name) {
     s.tau_release = 0.88;
     s.tau_open_end = 0.94;
     // Box frame = camera frame at rest (y down, z away): thumb on the front face, three fingers on
-    // the back face, the hand over the top.
-    s.targets[0] = Vec3(-0.012, 0.005, -0.035);
+    // the back face, the hand over the top. The thumb's contact is 3 mm below where it was first
+    // scripted (y -0.005): the nearest point, in 1 mm steps, where the grasp reaches every contact with
+    // the hand outside the box and no joint at its limit (the solve changes abruptly with the point:
+    // at y 0.005 the thumb's distal joint is at its limit, at 0.003 the thumb falls 1.6 mm short).
+    s.targets[0] = Vec3(-0.012, -0.002, -0.035);
     s.targets[1] = Vec3(-0.024, -0.004, 0.035);
     s.targets[2] = Vec3(-0.004, -0.004, 0.035);
     s.targets[3] = Vec3(0.016, -0.004, 0.035);
