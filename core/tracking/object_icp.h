@@ -22,9 +22,11 @@ struct ObjectIcpOptions {
   double motion_prior_weight = 0.02;
   double max_motion_m = 0.05;        // a result farther than this from the prediction is refused (lost)
   // A result that explains fewer points than this fraction of those the prediction explained has
-  // diverged and is refused; the prediction is kept (on the generated benchmark a good frame keeps at
-  // least 0.87 of them; the divergence of movebox seed 3, frame 210, kept 0.61).
-  double min_inlier_retention = 0.75;
+  // diverged and is refused; the prediction is kept. On the generated benchmark (fused models, bl,
+  // three seeds of each sequence) a frame whose object stays on track keeps at least 0.89 of them;
+  // the first steps of the divergences kept 0.78-0.81 (movebox seeds 2 and 3, frames 219 and 221,
+  // with grasps that rest the fingers on the box) and 0.61 (seed 3, frame 210, before them).
+  double min_inlier_retention = 0.85;
   // Directions of motion the points do not constrain (a bottle's turn about its axis) keep the
   // previous frame's pose instead of the constant-velocity prediction, which would carry a spurious
   // turn on frame after frame: those whose information is below this fraction of the best
