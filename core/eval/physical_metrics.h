@@ -37,8 +37,8 @@ struct PhysicalMetrics {
 // none is shared.
 PhysicalMetrics evaluatePhysicalAccuracy(const ResultSummary& results, const GroundTruth& truth,
                                          const ObjectShape* object, const HandModel* hand);
-// The ground truth's own penetration and slide, for scale (a generated hand may sink into its object
-// by a few millimetres; its loaded contacts should not slide).
+// The ground truth's own penetration and slide, for scale (a recorded hand may sink into its object;
+// the generated scenarios keep theirs outside, and their loaded contacts do not slide).
 PhysicalMetrics groundTruthPhysicalAccuracy(const GroundTruth& truth, const ObjectShape* object, const HandModel* hand);
 
 }  // namespace hoi

@@ -12,8 +12,8 @@
 //  E_collision   spheres of different fingers may not overlap (mm);
 //  E_penetration hand spheres may not enter the fused object deeper than a tolerance (mm, the TSDF at
 //                the sphere centre; the fused model is a few mm off, and a hard term pushed fingers
-//                resting on the box 10-15 mm off it on movebox, where the generated hand itself
-//                sinks up to 11 mm into the box).
+//                resting on the box 10-15 mm off it on movebox, when the generated hand itself
+//                sank up to 11 mm into the box; the tolerance was not chosen again since).
 // Each term is normalised by its count, so that the weights are comparable.
 #include <vector>
 #include <Eigen/Core>
