@@ -87,7 +87,6 @@ void setWrist(HandPose& theta, const Iso& wrist, const HandPose& previous) {
   }
 }
 
-// Finger joints opened by `amount` (0 closed as given .. 1 fully open).
 Script makeScript(const std::string& name) {
   Script s;
   s.name = name;
@@ -204,6 +203,17 @@ std::array<std::optional<Vec3>, kFingerCount> centreTargets(const ObjectShape& o
 // outside the object (the IK's best where a finger cannot reach that far). Closing the fingers
 // from it moves the tips onto the object from outside, as a hand closes on what it grasps.
 constexpr double kPreGraspOffsetM = 0.025;
+constexpr int kFingerDofCount = kHandDofCount - fingerDofBase(0);  // theta's finger joints, its tail
+
+// The IK of the free hand's fingers: the wrist held, every finger joint nearly free.
+TipIkOptions fingersOnlyIk(int max_iterations) {
+  TipIkOptions options;
+  options.regularization_rad_weight = 1e-6;
+  options.regularization_abduction_rad_weight = 1e-6;
+  options.max_iterations = max_iterations;
+  options.hold_wrist = true;
+  return options;
+}
 
 HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const HandPose& grasp,
                       const std::array<std::optional<Vec3>, kFingerCount>& surface_targets,
@@ -213,20 +223,13 @@ HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const Ha
     if (surface_targets[f])
       targets[f] = centreTarget(object, hand, f, *surface_targets[f]) +
                    kPreGraspOffsetM * object.normal(*surface_targets[f]);
-  TipIkOptions fingers_only;
-  fingers_only.regularization_rad_weight = 1e-6;
-  fingers_only.regularization_abduction_rad_weight = 1e-6;
-  fingers_only.max_iterations = 100;
-  fingers_only.hold_wrist = true;
-  return solveTipIk(hand, grasp, grasp, targets, fingers_only, nullptr, &clearance).theta;
+  return solveTipIk(hand, grasp, grasp, targets, fingersOnlyIk(100), nullptr, &clearance).theta;
 }
 
 // `pose` with its finger joints a fraction `amount` of the way to those of `open`.
 HandPose withFingersBetween(const HandPose& pose, const HandPose& open, double amount) {
-  constexpr int kFirstFingerDof = fingerDofBase(0);
   HandPose out = pose;
-  constexpr int kFingerDofs = kHandDofCount - kFirstFingerDof;
-  out.tail<kFingerDofs>() = (1.0 - amount) * pose.tail<kFingerDofs>() + amount * open.tail<kFingerDofs>();
+  out.tail<kFingerDofCount>() = (1.0 - amount) * pose.tail<kFingerDofCount>() + amount * open.tail<kFingerDofCount>();
   return out;
 }
 
@@ -246,17 +249,12 @@ HandPose keptOutside(const HandModel& hand, const ObjectShape& object, const Iso
   HandPose local = pose;
   setWrist(local, to_object * wristTransform(pose), pose);
   HandPose start = local;
-  start.tail<kHandDofCount - 6>() = previous.tail<kHandDofCount - 6>();
-  TipIkOptions fingers_only;
-  fingers_only.regularization_rad_weight = 1e-6;
-  fingers_only.regularization_abduction_rad_weight = 1e-6;
-  fingers_only.max_iterations = 50;
-  fingers_only.hold_wrist = true;
+  start.tail<kHandDofCount - 6>() = previous.tail<kHandDofCount - 6>();  // its wrist joints too
   SphereClearance clearance;
   clearance.object = &object;
-  const HandPose out = solveTipIk(hand, start, local, {}, fingers_only, nullptr, &clearance).theta;
+  const HandPose out = solveTipIk(hand, start, local, {}, fingersOnlyIk(50), nullptr, &clearance).theta;
   HandPose result = pose;
-  result.tail<kHandDofCount - fingerDofBase(0)>() = out.tail<kHandDofCount - fingerDofBase(0)>();
+  result.tail<kFingerDofCount>() = out.tail<kFingerDofCount>();
   return result;
 }
 
