@@ -446,7 +446,8 @@ const FrameResult* Session::fullResultFrame(size_t mode_index, int index) const 
 void Session::saveResults(size_t mode_index, const std::filesystem::path& path) const {
   if (mode_index >= loaded_.size()) throw InputError("save results", "no results of that mode are loaded");
   const LoadedResults& run = loaded_[mode_index];
-  std::string model_file = run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string();
+  std::string model_file =
+      run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string();
   bool model_exact = run.object_model_exact;
   const ObjectShape* own = mode_index < mode_objects_.size() ? mode_objects_[mode_index].get() : nullptr;
   if (model_file.empty() && own && !own->mesh().empty()) {
