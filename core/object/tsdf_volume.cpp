@@ -142,13 +142,22 @@ bool TsdfVolume::distance(const Eigen::Vector3f& p, float* d) const { return int
 bool TsdfVolume::hullDistance(const Eigen::Vector3f& p, float* d) const { return interpolate(p, false, d); }
 
 bool TsdfVolume::distanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const {
-  if (!distance(p, d)) return false;
+  return interpolateWithGradient(p, true, d, gradient);
+}
+
+bool TsdfVolume::hullDistanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const {
+  return interpolateWithGradient(p, false, d, gradient);
+}
+
+bool TsdfVolume::interpolateWithGradient(const Eigen::Vector3f& p, bool observed_only, float* d,
+                                         Eigen::Vector3f* gradient) const {
+  if (!interpolate(p, observed_only, d)) return false;
   const float h = 0.5f * static_cast<float>(voxel_size_);
   for (int a = 0; a < 3; ++a) {
     Eigen::Vector3f e = Eigen::Vector3f::Zero();
     e[a] = h;
     float plus, minus;
-    if (!distance(p + e, &plus) || !distance(p - e, &minus)) return false;
+    if (!interpolate(p + e, observed_only, &plus) || !interpolate(p - e, observed_only, &minus)) return false;
     (*gradient)[a] = (plus - minus) / (2.0f * h);
   }
   return true;

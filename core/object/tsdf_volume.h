@@ -62,6 +62,8 @@ class TsdfVolume {
   bool hullDistance(const Eigen::Vector3f& p, float* d) const;
   // Distance and its gradient (central differences of the trilinear field, metres per metre).
   bool distanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const;
+  // The same of hullDistance: defined wherever the volume is, steep at the hull's unseen faces.
+  bool hullDistanceAndGradient(const Eigen::Vector3f& p, float* d, Eigen::Vector3f* gradient) const;
 
   // The zero level set (Eq. 1) as a closed triangle mesh in the canonical frame, wound outwards.
   // Voxels no view has reached count as inside where they were hidden behind the object (within
@@ -89,6 +91,8 @@ class TsdfVolume {
   // Trilinear interpolation of the fused distances (observed_only: false next to unobserved voxels)
   // or of the extraction values.
   bool interpolate(const Eigen::Vector3f& p, bool observed_only, float* d) const;
+  // interpolate and its central differences (half a voxel either side).
+  bool interpolateWithGradient(const Eigen::Vector3f& p, bool observed_only, float* d, Eigen::Vector3f* gradient) const;
   // Value used for extraction: the fused distance, or -truncation where unobserved.
   float extractionValue(size_t i) const;
 

@@ -192,7 +192,10 @@ class HandEnergy {
     for (size_t s = 0; s < hand_.spheres().size(); ++s) {
       float d;
       Eigen::Vector3f gradient;
-      if (!input_.object->distanceAndGradient((to_object * posed.centres[s]).cast<float>(), &d, &gradient) || d > band) continue;
+      const Eigen::Vector3f centre = (to_object * posed.centres[s]).cast<float>();
+      const bool found = options_.penetration_in_hull ? input_.object->hullDistanceAndGradient(centre, &d, &gradient)
+                                                      : input_.object->distanceAndGradient(centre, &d, &gradient);
+      if (!found || d > band) continue;
       const double depth = hand_.spheres()[s].radius - d - 0.001 * options_.penetration_tolerance_mm;
       if (depth <= 0.0 || gradient.squaredNorm() < 0.25f) continue;
       const Eigen::Vector3d n = rotation * gradient.cast<double>().normalized();

@@ -13,7 +13,11 @@
 //  E_penetration hand spheres may not enter the fused object deeper than a tolerance (mm, the TSDF at
 //                the sphere centre; the fused model is a few mm off, and a hard term pushed fingers
 //                resting on the box 10-15 mm off it on movebox, when the generated hand itself
-//                sank up to 11 mm into the box; the tolerance was not chosen again since).
+//                sank up to 11 mm into the box; the tolerance was not chosen again since). With
+//                penetration_in_hull the TSDF is the closed hull (unseen space behind the object
+//                counts as inside): its unseen faces are a one-voxel step, a barrier to spheres
+//                coming from outside, while deep inside it is flat and pushes nothing. Asking only
+//                the voxels a view reached, the term never acted on the hidden fingers.
 // Each term is normalised by its count, so that the weights are comparable.
 #include <vector>
 #include <Eigen/Core>
@@ -37,6 +41,7 @@ struct HandIcpOptions {
   double collision_weight = 1.0;
   double penetration_weight = 0.05;
   double penetration_tolerance_mm = 3.0;  // the fused model's own error: shallower overlaps are free
+  bool penetration_in_hull = true;  // ask the fused hull (TsdfVolume::hullDistance), not only the voxels a view reached
   double initial_damping = 1e-3;     // LM lambda, relative to the diagonal
   void validate() const;  // throws InputError naming "hand_icp.<field>"
 };

@@ -63,6 +63,29 @@ TEST(TsdfVolume, OneViewGivesTheSeenSurfaceAndDistancesInFrontOfIt) {
   EXPECT_FALSE(volume.distance((on_face + Eigen::Vector3d(0, 0, 0.03)).cast<float>(), &d));
 }
 
+// Behind the seen face no view has reached: the observed distance is undefined there, the hull's
+// (what the segmentation and the hand's non-penetration may ask) is inside, and at the hull's back,
+// hidden_depth_m behind the face, it rises away from the camera.
+TEST(TsdfVolume, TheHullHasADistanceWhereNoViewReached) {
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const auto box = makeObjectByName("box");
+  TsdfOptions options;
+  options.hidden_depth_m = 0.02;
+  TsdfVolume volume(options, Eigen::Vector3d::Zero());
+  test::fuseTurningObject(volume, camera, *box, objectAt(0.5), 1);  // one view
+  const Eigen::Vector3d on_face = box->closestPoint(Eigen::Vector3d(0.0, 0.0, -0.5));
+  float d = 0;
+  Eigen::Vector3f gradient;
+  const Eigen::Vector3f inside = (on_face + Eigen::Vector3d(0, 0, 0.012)).cast<float>();
+  EXPECT_FALSE(volume.distanceAndGradient(inside, &d, &gradient));
+  ASSERT_TRUE(volume.hullDistanceAndGradient(inside, &d, &gradient));
+  EXPECT_LT(d, -0.5f * static_cast<float>(options.truncation_m));
+  const Eigen::Vector3f back = (on_face + Eigen::Vector3d(0, 0, options.hidden_depth_m)).cast<float>();
+  ASSERT_TRUE(volume.hullDistanceAndGradient(back, &d, &gradient));
+  EXPECT_GT(gradient.normalized().dot(Eigen::Vector3f(0, 0, 1)), 0.95f);
+  EXPECT_FALSE(volume.hullDistanceAndGradient(Eigen::Vector3f(1.0f, 0.0f, 0.0f), &d, &gradient));  // outside the volume
+}
+
 TEST(TsdfVolume, FusedTurningObjectIsClosedAndMatchesTheShape) {
   const PinholeIntrinsics camera = sr300CameraRig().depth;
   const auto box = makeObjectByName("box");

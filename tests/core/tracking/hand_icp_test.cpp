@@ -72,6 +72,60 @@ TEST(HandIcp, NoDataKeepsThePoseAndNaNIsRejected) {
   EXPECT_THROW(trackHand(hand, bad, rest, input, HandIcpOptions{}), InputError);
 }
 
+// A box fused from one view is a hull behind its seen face (tsdf.hidden_depth_m deep), whose unseen
+// faces are a step of the hull distance from -truncation to +truncation within a voxel. A hidden
+// fingertip that sinks into that step is pushed back out when the non-penetration term asks the hull
+// (a barrier at the hull's faces: deeper inside, the hull distance is flat and pushes nothing), and
+// the term does not see it when it asks only the voxels a view reached.
+TEST(HandIcp, PenetrationInTheHullPushesAHiddenHandOut) {
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const auto box = makeObjectByName("box");
+  Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
+  W.translation() = Eigen::Vector3d(0.0, 0.0, 0.5);
+  TsdfOptions tsdf;
+  tsdf.hidden_depth_m = 0.02;
+  TsdfVolume volume(tsdf, Eigen::Vector3d::Zero());
+  test::fuseTurningObject(volume, camera, *box, W, 1);  // one view
+
+  // The index tip's centre in the inner half of the step at the hull's back (no hand points: the
+  // hand is hidden).
+  const int tip = hand.fingertipSphere(1);
+  const Eigen::Vector3d front = box->closestPoint(Eigen::Vector3d(0.0, 0.0, -0.5));
+  Eigen::Vector3d inside = front + Eigen::Vector3d(0.0, 0.0, 0.5 * tsdf.hidden_depth_m);
+  float step = -1.0f;
+  while (step < -0.5f * static_cast<float>(tsdf.truncation_m) && inside.z() < front.z() + 2.0 * tsdf.hidden_depth_m) {
+    inside.z() += 0.0002;
+    ASSERT_TRUE(volume.hullDistance(inside.cast<float>(), &step));
+  }
+  const Eigen::Vector3d target = W * inside;
+  HandPose start = hand.restPose();
+  start.head<3>() += target - hand.pose(start).centres[tip];
+  HandIcpInput input;
+  input.intrinsics = camera;
+  input.hand_mask = cv::Mat(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  input.depth_m = cv::Mat(camera.height, camera.width, CV_32FC1, cv::Scalar(0.0f));
+  input.object = &volume;
+  input.camera_from_object = W;
+  HandIcpOptions options;
+  options.max_iterations = 20;
+  options.temporal_weight = 0.0;
+  options.penetration_weight = 1.0;
+  auto hullDistance = [&](const HandPose& theta) {
+    float d = 0.0f;
+    EXPECT_TRUE(volume.hullDistance((W.inverse() * hand.pose(theta).centres[tip]).cast<float>(), &d));
+    return d;
+  };
+  options.penetration_in_hull = false;
+  const HandPose observed_only = trackHand(hand, start, start, input, options).theta;
+  EXPECT_LT((observed_only - start).norm(), 1e-9);
+  options.penetration_in_hull = true;
+  const HandPose in_hull = trackHand(hand, start, start, input, options).theta;
+  EXPECT_LT(hullDistance(start), -0.002f);
+  EXPECT_GT(hullDistance(in_hull), 0.0f);
+  EXPECT_GT(hand.pose(in_hull).centres[tip].z(), target.z());  // out through the back, away from the camera
+}
+
 TEST(NearestMaskPixel, FindsTheNearestMaskPixel) {
   cv::Mat mask(20, 30, CV_8UC1, cv::Scalar(0));
   mask.at<std::uint8_t>(2, 3) = 255;
