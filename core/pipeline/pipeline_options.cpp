@@ -123,7 +123,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("hand_icp.collision_weight", &t.hand_icp.collision_weight, 0.0, 1e6, "Stage I: weight of the finger-finger collision term");
   r.addDouble("hand_icp.penetration_weight", &t.hand_icp.penetration_weight, 0.0, 1e6, "Stage I: weight of the hand-object non-penetration term");
   r.addBool("hand_icp.penetration_in_hull", &t.hand_icp.penetration_in_hull,
-            "Stage I: the non-penetration term also inside the fused model's unseen hull, not only where a view reached");
+            "Stage I: the non-penetration term asks the fused model's closed hull (unseen space behind it counts as inside), not only the voxels a view reached");
   r.addDouble("hand_icp.penetration_tolerance_mm", &t.hand_icp.penetration_tolerance_mm, 0.0, 100.0, "Stage I: overlap with the fused object that costs nothing (mm)");
   r.addInt("tsdf.resolution", &t.tsdf.resolution, 8, 512, "Stage I: TSDF voxels along a side");
   r.addDouble("tsdf.volume_size_m", &t.tsdf.volume_size_m, 0.02, 2.0, "Stage I: TSDF cube side (m)");
