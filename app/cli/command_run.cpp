@@ -27,6 +27,18 @@ namespace {
 std::atomic<bool> g_interrupted{false};  // set by SIGINT: stop after the current frame
 void onInterrupt(int) { g_interrupted = true; }
 
+// How much of the fused model no view saw, and what to do when that is much: the physics puts the
+// contacts of the fingers there (docs/tracker.md, failure modes).
+std::string unseenSurfaceReport(double fraction, double hidden_depth_m) {
+  std::string report = fmt::format("tracker: {:.0f} % of the fused object's surface was never seen", 100.0 * fraction);
+  if (fraction < 0.3) return report;  // a box turned all round in front of the camera: 19 %
+  return report + fmt::format(
+                      " (its back is a guess, {:.0f} mm deep by tsdf.hidden_depth_m): the hidden fingers' contacts lie "
+                      "on it; give the object's mesh with --object-model, or turn the object in front of the camera "
+                      "before the grasp",
+                      1000.0 * hidden_depth_m);
+}
+
 struct RunArguments {
   std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model, object_model;
   std::vector<std::string> assignments;
@@ -77,7 +89,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     g_interrupted = false;
     auto previous = std::signal(SIGINT, onInterrupt);
     std::vector<FrameResult> results;
-    std::string name, object_model;
+    std::string name, object_model, object_report;
     bool object_model_exact = false;
     try {
       if (args->kinematics == "tracker") {
@@ -90,7 +102,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
                      inputs.known_object->mesh().vertices.size());
         }
         std::shared_ptr<const ObjectShape> fused;
-        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused);
+        double unseen = 0.0;
+        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen);
+        if (!inputs.known_object && fused && !fused->mesh().empty())
+          object_report = unseenSurfaceReport(unseen, options.tracker.tsdf.hidden_depth_m);
         // The fused model goes beside the results (the workbench re-solves frames against it).
         if (fused && !fused->mesh().empty()) {
           const std::filesystem::path out(args->out);
@@ -132,6 +147,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                lost ? fmt::format("; the object was lost in {} frames and kept its last pose", lost) : std::string(),
                unseen ? fmt::format("; the hand was not seen in {} frames and kept its last pose", unseen) : std::string(),
                g_interrupted ? " [interrupted]" : "");
+    if (!object_report.empty()) fmt::print("{}\n", object_report);
     return g_interrupted ? 130 : kExitOk;
   };
 }

@@ -163,6 +163,14 @@ bool TsdfVolume::interpolateWithGradient(const Eigen::Vector3f& p, bool observed
   return true;
 }
 
+double TsdfVolume::unseenSurfaceFraction(const TriangleMesh& mesh) const {
+  if (mesh.vertices.empty()) return 0.0;
+  float d;
+  const auto unseen = std::count_if(mesh.vertices.begin(), mesh.vertices.end(),
+                                    [&](const Eigen::Vector3d& v) { return !distance(v.cast<float>(), &d); });
+  return static_cast<double>(unseen) / static_cast<double>(mesh.vertices.size());
+}
+
 float TsdfVolume::extractionValue(size_t i) const {
   if (weight_[i] > 0.0f) return tsdf_[i];
   return hidden_[i] ? -static_cast<float>(options_.truncation_m) : static_cast<float>(options_.truncation_m);

@@ -73,6 +73,11 @@ class TsdfVolume {
   // family without a case table and without its ambiguous faces, so the mesh is watertight.
   TriangleMesh extractSurface() const;
 
+  // The share of `mesh`'s vertices (a surface extracted from this volume) next to a voxel no view
+  // reached: the hull's guessed faces, where tsdf.hidden_depth_m and not the depth put the surface.
+  // 0 for an empty mesh.
+  double unseenSurfaceFraction(const TriangleMesh& mesh) const;
+
   // Voxels observed inside the object (d < 0 with weight > 0): what the completion rule watches.
   int observedInsideVoxelCount() const;
   int observedVoxelCount() const;

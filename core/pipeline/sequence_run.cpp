@@ -145,7 +145,8 @@ std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) 
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress,
-                                    const std::atomic<bool>* cancel, std::shared_ptr<const ObjectShape>* fused_model) {
+                                    const std::atomic<bool>* cancel, std::shared_ptr<const ObjectShape>* fused_model,
+                                    double* unseen_surface_fraction) {
   SequenceFolderSource& source = *inputs.source;
   const SequenceInfo& info = source.info();
   TrackingPipeline pipeline(*inputs.hand, info.cameras, info.fps, options, mode, inputs.initial_theta,
@@ -161,6 +162,7 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
     if (progress) progress(k + 1, total);
   }
   if (fused_model) *fused_model = pipeline.objectModel();
+  if (unseen_surface_fraction) *unseen_surface_fraction = pipeline.tracker().objectUnseenSurfaceFraction();
   return results;
 }
 

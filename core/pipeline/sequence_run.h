@@ -70,11 +70,13 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
 
 // The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
 // fused object is complete and its refined pose initialises the tracker's next frame (the paper's
-// feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth.
+// feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth. fused_model and
+// unseen_surface_fraction (KinematicTracker::objectUnseenSurfaceFraction) receive the last model.
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress = {},
                                     const std::atomic<bool>* cancel = nullptr,
-                                    std::shared_ptr<const ObjectShape>* fused_model = nullptr);
+                                    std::shared_ptr<const ObjectShape>* fused_model = nullptr,
+                                    double* unseen_surface_fraction = nullptr);
 
 // Frame `index` of `run` solved again with `options`: the refiner is primed with the run's object
 // poses before the frame and its final tips of the frame before, and fed the run's kinematic pose.

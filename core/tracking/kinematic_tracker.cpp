@@ -82,6 +82,7 @@ void KinematicTracker::useKnownObject(std::shared_ptr<const ObjectShape> object)
 void KinematicTracker::rebuildModel() {
   TriangleMesh surface = volume_->extractSurface();
   if (surface.empty()) return;
+  unseen_surface_fraction_ = volume_->unseenSurfaceFraction(surface);
   model_ = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
   model_changed_ = true;
 }

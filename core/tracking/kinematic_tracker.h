@@ -106,6 +106,8 @@ class KinematicTracker {
   // The same model, shared: whoever keeps it (the physics, the workbench) keeps it alive.
   std::shared_ptr<const ObjectShape> sharedObjectModel() const { return model_; }
   const TsdfVolume* volume() const { return volume_.get(); }
+  // TsdfVolume::unseenSurfaceFraction of the current fused model (0 for a known one).
+  double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
   const cv::Mat& depthMetres() const { return preprocessor_.depthMetres(); }  // the last frame, unfiltered
   const cv::Mat& filteredDepthMetres() const { return preprocessor_.filteredDepthMetres(); }
   const cv::Mat& pixelClasses() const { return classes_; }
@@ -128,6 +130,7 @@ class KinematicTracker {
   std::shared_ptr<const ObjectShape> model_;
   std::shared_ptr<const ObjectShape> known_object_;  // set: no fusion
   bool model_changed_ = false;
+  double unseen_surface_fraction_ = 0.0;
   std::optional<SupportPlane> plane_;
   bool plane_fitted_ = false;
   std::vector<int> inside_history_;  // observedInsideVoxelCount per fused frame

@@ -84,6 +84,9 @@ TEST(TsdfVolume, TheHullHasADistanceWhereNoViewReached) {
   ASSERT_TRUE(volume.hullDistanceAndGradient(back, &d, &gradient));
   EXPECT_GT(gradient.normalized().dot(Eigen::Vector3f(0, 0, 1)), 0.95f);
   EXPECT_FALSE(volume.hullDistanceAndGradient(Eigen::Vector3f(1.0f, 0.0f, 0.0f), &d, &gradient));  // outside the volume
+  // The faces the hull guessed are most of the surface; turned all round, the box is seen (below).
+  EXPECT_GT(volume.unseenSurfaceFraction(volume.extractSurface()), 0.4);
+  EXPECT_EQ(volume.unseenSurfaceFraction(TriangleMesh{}), 0.0);
 }
 
 TEST(TsdfVolume, FusedTurningObjectIsClosedAndMatchesTheShape) {
@@ -105,6 +108,7 @@ TEST(TsdfVolume, FusedTurningObjectIsClosedAndMatchesTheShape) {
   const double truth = enclosedVolume(box->mesh());
   EXPECT_NEAR(enclosedVolume(mesh), truth, 0.2 * truth);
   EXPECT_GT(volume.observedInsideVoxelCount(), 0);
+  EXPECT_LT(volume.unseenSurfaceFraction(mesh), 0.25);  // top and bottom at a grazing angle
 
   // The physics' view of the fused model: distances beyond the truncation band, with the sign.
   const auto fused = makeFusedObjectShape(mesh, volume.voxelSizeM());
