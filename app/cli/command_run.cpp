@@ -102,10 +102,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
                      inputs.known_object->mesh().vertices.size());
         }
         std::shared_ptr<const ObjectShape> fused;
-        double unseen = 0.0;
-        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen);
+        double unseen_surface = 0.0;
+        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen_surface);
         if (!inputs.known_object && fused && !fused->mesh().empty())
-          object_report = unseenSurfaceReport(unseen, options.tracker.tsdf.hidden_depth_m);
+          object_report = unseenSurfaceReport(unseen_surface, options.tracker.tsdf.hidden_depth_m);
         // The fused model goes beside the results (the workbench re-solves frames against it).
         if (fused && !fused->mesh().empty()) {
           const std::filesystem::path out(args->out);
