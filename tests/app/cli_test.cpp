@@ -200,7 +200,8 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("tracker: initialised from the ground truth of frame 0"), std::string::npos) << r.out;
   // The box is seen from the front only: most of its fused surface is a guess, and the run says so.
-  EXPECT_NE(r.out.find("of the fused object's surface was never seen (its back is a guess"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("of the fused object's surface was never seen (its back is a guess"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("--object-model"), std::string::npos) << r.out;
   EXPECT_NE(slurp(out).find("\"kinematics\": \"tracker\""), std::string::npos);
   EXPECT_TRUE(fs::exists(model));
