@@ -20,9 +20,11 @@ namespace hoi {
 // on the data, as the depth tracker's does). Angles in radians, lengths in metres.
 struct PerturbationOptions {
   int seed = 1;
-  double joint_noise_rad = 0.01;            // noise on every finger joint (white) and wrist joint (correlated)
-  double wrist_noise_m = 0.0015;            // noise on the wrist translation (standard deviation)
-  double wrist_rotation_noise_rad = 0.01;
+  // The three noise magnitudes are calibrated to the depth tracker's errors on the generated sequences
+  // (its wrist 0.5-1.2 mm off, its seen tips 1.0-1.4 mm; docs/method.md): a third of the first ones.
+  double joint_noise_rad = 0.0033;          // noise on every finger joint (white) and wrist joint (correlated)
+  double wrist_noise_m = 0.0005;            // noise on the wrist translation (standard deviation)
+  double wrist_rotation_noise_rad = 0.0033;
   double visible_convergence = 0.6;         // fraction of the way to the truth a seen finger moves a frame
   double occluded_prior_pull = 0.01;        // fraction of the way to the prior's mean pose a hidden finger relaxes a frame
   double prior_flexion_rad = 0.4;           // the prior's mean flexion of every finger joint
