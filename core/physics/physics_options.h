@@ -34,7 +34,7 @@ struct ContactOptimizerOptions {
   double friction_mu = 0.7;        // paper: mu = 0.7
   double weight_force = 30.0;      // E_f, per N^2
   double weight_torque = 12000.0;  // E_m, per (N m)^2: w_f / (5 cm)^2, the objects' size as lever arm
-  double weight_regularization = 0.2;   // E_reg
+  double weight_regularization = 0.1;   // E_reg
   double weight_tactile = 1.0;     // E_tac, per (mm N)^2 with the default unit
   double weight_smooth = 0.001;    // E_smo, per mm^2 with the default unit
   double distance_unit_m = 0.001;  // distances enter E_tac and E_smo in millimetres
