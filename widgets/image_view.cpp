@@ -197,6 +197,28 @@ void ImageView::mouseDoubleClickEvent(QMouseEvent* event) {
   if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) resetView();
 }
 
+std::vector<QPointF> ImageView::layoutLabels(const std::vector<QRectF>& wanted) {
+  std::vector<QRectF> placed;
+  std::vector<QPointF> corners;
+  for (const QRectF& box : wanted) {
+    QRectF chosen = box;
+    // Try the wanted place, then one box height up, one down, two up, two down, ...
+    for (int attempt = 0; attempt <= 8; ++attempt) {
+      const int steps = (attempt + 1) / 2 * (attempt % 2 == 1 ? -1 : 1);
+      const QRectF candidate = box.translated(0.0, steps * box.height());
+      const bool free = std::none_of(placed.begin(), placed.end(),
+                                     [&](const QRectF& other) { return other.intersects(candidate); });
+      if (free) {
+        chosen = candidate;
+        break;
+      }
+    }
+    placed.push_back(chosen);
+    corners.push_back(chosen.topLeft());
+  }
+  return corners;
+}
+
 void ImageView::paintEvent(QPaintEvent*) {
   QPainter painter(this);
   painter.fillRect(rect(), QColor(30, 30, 34));
@@ -207,6 +229,14 @@ void ImageView::paintEvent(QPaintEvent*) {
     painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
     painter.drawImage(target, image_);
     painter.setRenderHint(QPainter::Antialiasing);
+    std::vector<QRectF> wanted_labels;
+    for (const Marker& m : markers_) {
+      if (m.label.isEmpty()) continue;
+      const QRectF box = painter.fontMetrics().boundingRect(m.label);
+      wanted_labels.push_back(box.translated(imageToWidget(m.pixel) + QPointF(m.radius + 3, -m.radius - 2)));
+    }
+    const std::vector<QPointF> label_corners = layoutLabels(wanted_labels);
+    size_t next_label = 0;
     for (const Marker& m : markers_) {
       const QPointF at = imageToWidget(m.pixel);
       QPen pen(m.colour, 2.0, m.outline);
@@ -220,7 +250,11 @@ void ImageView::paintEvent(QPaintEvent*) {
       }
       if (!m.label.isEmpty()) {
         painter.setPen(m.colour);
-        painter.drawText(at + QPointF(m.radius + 3, -m.radius - 2), m.label);
+        const QRectF& wanted = wanted_labels[next_label];
+        // drawText takes the baseline: shift the wanted baseline by the box's move.
+        const QPointF baseline = at + QPointF(m.radius + 3, -m.radius - 2) + (label_corners[next_label] - wanted.topLeft());
+        painter.drawText(baseline, m.label);
+        ++next_label;
       }
     }
   } else {

@@ -31,6 +31,10 @@ class ImageView : public QWidget {
     double radius = 4.0;       // widget pixels
   };
   void setMarkers(std::vector<Marker> markers);
+  // Where to draw marker labels: each wanted text box moved up or down by whole box heights until it
+  // overlaps none placed before it (kept where wanted when no nearby slot is free). Returns the boxes'
+  // top-left corners, in the order given.
+  static std::vector<QPointF> layoutLabels(const std::vector<QRectF>& wanted);
   const std::vector<Marker>& markers() const { return markers_; }
   const QImage& image() const { return image_; }
   QSize sizeHint() const override { return {320, 240}; }

@@ -131,6 +131,18 @@ class WorkbenchTest : public QObject {
     QCOMPARE(synthesizeScenario(options, demo_.toStdString()), 6);
   }
 
+  void labelsOfNearbyMarkersDoNotOverlap() {
+    // Two fingertips side by side (their names would overlap) and one far away.
+    const QRectF thumb(10, 10, 80, 12), index(40, 12, 80, 12), pinky(200, 10, 80, 12);
+    const std::vector<QPointF> corners = ImageView::layoutLabels({thumb, index, pinky});
+    QCOMPARE(corners.size(), size_t(3));
+    QCOMPARE(corners[0], thumb.topLeft());
+    QVERIFY(!QRectF(corners[1], index.size()).intersects(thumb));
+    QCOMPARE(corners[1].x(), index.x());  // moved up or down only
+    QVERIFY(std::abs(corners[1].y() - index.y()) <= 2.0 * index.height());
+    QCOMPARE(corners[2], pinky.topLeft());
+  }
+
   void opensAndStepsWithKeys() {
     Session session;
     MainWindow window(&session, false);
