@@ -229,11 +229,13 @@ void ImageView::paintEvent(QPaintEvent*) {
     painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
     painter.drawImage(target, image_);
     painter.setRenderHint(QPainter::Antialiasing);
+    // A label's baseline starts above and right of its marker; layoutLabels moves the boxes apart.
+    std::vector<QPointF> baselines;
     std::vector<QRectF> wanted_labels;
     for (const Marker& m : markers_) {
       if (m.label.isEmpty()) continue;
-      const QRectF box = painter.fontMetrics().boundingRect(m.label);
-      wanted_labels.push_back(box.translated(imageToWidget(m.pixel) + QPointF(m.radius + 3, -m.radius - 2)));
+      baselines.push_back(imageToWidget(m.pixel) + QPointF(m.radius + 3, -m.radius - 2));
+      wanted_labels.push_back(QRectF(painter.fontMetrics().boundingRect(m.label)).translated(baselines.back()));
     }
     const std::vector<QPointF> label_corners = layoutLabels(wanted_labels);
     size_t next_label = 0;
@@ -250,10 +252,8 @@ void ImageView::paintEvent(QPaintEvent*) {
       }
       if (!m.label.isEmpty()) {
         painter.setPen(m.colour);
-        const QRectF& wanted = wanted_labels[next_label];
-        // drawText takes the baseline: shift the wanted baseline by the box's move.
-        const QPointF baseline = at + QPointF(m.radius + 3, -m.radius - 2) + (label_corners[next_label] - wanted.topLeft());
-        painter.drawText(baseline, m.label);
+        const QPointF moved = label_corners[next_label] - wanted_labels[next_label].topLeft();
+        painter.drawText(baselines[next_label] + moved, m.label);
         ++next_label;
       }
     }

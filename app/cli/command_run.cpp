@@ -104,10 +104,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
         std::shared_ptr<const ObjectShape> fused;
         double unseen_surface = 0.0;
         results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen_surface);
-        if (!inputs.known_object && fused && !fused->mesh().empty())
-          object_report = unseenSurfaceReport(unseen_surface, options.tracker.tsdf.hidden_depth_m);
         // The fused model goes beside the results (the workbench re-solves frames against it).
         if (fused && !fused->mesh().empty()) {
+          if (!inputs.known_object)
+            object_report = unseenSurfaceReport(unseen_surface, options.tracker.tsdf.hidden_depth_m);
           const std::filesystem::path out(args->out);
           const std::filesystem::path model = args->save_model.empty()
                                                   ? out.parent_path() / (out.stem().string() + ".object.ply")
