@@ -43,6 +43,7 @@ find_package(fmt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io kdtree sample_consensus segmentation)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(mujoco REQUIRED)  # Debian libmujoco-dev: the benchmark's independent physics (core/sim)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
 

@@ -6,9 +6,10 @@ add_executable(hoi
   cli/command_eval.cpp
   cli/command_params.cpp
   cli/command_labels.cpp
+  cli/command_bench.cpp
 )
 target_include_directories(hoi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hoi PRIVATE hoi_core CLI11::CLI11 fmt::fmt)
+target_link_libraries(hoi PRIVATE hoi_sim hoi_core CLI11::CLI11 fmt::fmt)
 target_compile_options(hoi PRIVATE ${HOI_WARNINGS})
 
 if(HOI_BUILD_GUI)

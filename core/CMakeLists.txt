@@ -60,3 +60,14 @@ target_link_libraries(hoi_core
   PRIVATE PkgConfig::OPENNI2 Ceres::ceres ${PCL_LIBRARIES} OpenMP::OpenMP_CXX)
 target_include_directories(hoi_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_options(hoi_core PRIVATE ${HOI_WARNINGS})
+
+# hoi_sim: the independent benchmark's ground truth, simulated by MuJoCo (docs/benchmarks.md). Only
+# the benchmark links it; the method (hoi_core) never sees MuJoCo.
+add_library(hoi_sim
+  sim/object_primitives.cpp
+  sim/interaction_simulation.cpp
+  sim/benchmark_split.cpp
+  sim/benchmark_evaluation.cpp
+)
+target_link_libraries(hoi_sim PUBLIC hoi_core PRIVATE mujoco::mujoco Ceres::ceres)
+target_compile_options(hoi_sim PRIVATE ${HOI_WARNINGS})

@@ -40,12 +40,17 @@ add_executable(hoi_core_tests
   core/synth/mesh_renderer_test.cpp
   core/synth/ijcv16_import_test.cpp
   core/synth/sphere_mesh_fit_test.cpp
+  core/sim/interaction_simulation_test.cpp
+  core/sim/object_primitives_test.cpp
+  core/sim/benchmark_split_test.cpp
+  core/sim/benchmark_evaluation_test.cpp
+  core/synth/sensor_noise_test.cpp
 )
 target_include_directories(hoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Reference data beside the project (absent in a plain clone: the tests that need it skip).
 get_filename_component(HOI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 target_compile_definitions(hoi_core_tests PRIVATE HOI_SHARED_DATA_DIR="${HOI_SHARED_DATA_DIR}")
-target_link_libraries(hoi_core_tests PRIVATE hoi_core GTest::gtest GTest::gtest_main)
+target_link_libraries(hoi_core_tests PRIVATE hoi_sim hoi_core GTest::gtest GTest::gtest_main)
 target_compile_options(hoi_core_tests PRIVATE ${HOI_WARNINGS})
 gtest_discover_tests(hoi_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 

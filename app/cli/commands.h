@@ -14,6 +14,7 @@ CommandRunner registerRunCommand(CLI::App& app);
 CommandRunner registerEvalCommand(CLI::App& app);
 CommandRunner registerParamsCommand(CLI::App& app);
 CommandRunner registerLabelsCommand(CLI::App& app);
+CommandRunner registerBenchCommand(CLI::App& app);
 
 // Exit codes of the CLI.
 inline constexpr int kExitOk = 0;

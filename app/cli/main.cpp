@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   add("run", "Track hand and object from depth (Stage I), refine with physics, write results.json", hoi::cli::registerRunCommand);
   add("eval", "The paper's Tables 1-2 and PCK curve for results against ground truth or labels", hoi::cli::registerEvalCommand);
   add("labels", "Validate fingertip labels, convert them to and from COCO keypoints", hoi::cli::registerLabelsCommand);
+  add("bench", "The independent benchmark: MuJoCo-simulated dev/test splits, every mode run and scored",
+      hoi::cli::registerBenchCommand);
   add("params", "List every parameter of the registry with its default and range", hoi::cli::registerParamsCommand);
 
   try {

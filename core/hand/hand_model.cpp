@@ -99,6 +99,30 @@ const std::array<std::string, kFingerCount>& fingerNames() {
   return names;
 }
 
+Eigen::Isometry3d wristFromTheta(const HandPose& theta) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = theta.head<3>();
+  t.linear() = (Eigen::AngleAxisd(theta[3], Vec3::UnitX()) * Eigen::AngleAxisd(theta[4], Vec3::UnitY()) *
+                Eigen::AngleAxisd(theta[5], Vec3::UnitZ())).toRotationMatrix();
+  return t;
+}
+
+void setWristInTheta(HandPose& theta, const Eigen::Isometry3d& wrist, const HandPose& previous) {
+  theta.head<3>() = wrist.translation();
+  const Vec3 e = wrist.linear().eulerAngles(0, 1, 2);
+  const Vec3 candidates[2] = {e, Vec3(e[0] + M_PI, M_PI - e[1], e[2] + M_PI)};
+  double best = 1e18;
+  for (const Vec3& c : candidates) {
+    Vec3 unwrapped = c;
+    for (int a = 0; a < 3; ++a) unwrapped[a] += 2.0 * M_PI * std::round((previous[3 + a] - c[a]) / (2.0 * M_PI));
+    const double d = (unwrapped - previous.segment<3>(3)).squaredNorm();
+    if (d < best) {
+      best = d;
+      theta.segment<3>(3) = unwrapped;
+    }
+  }
+}
+
 bool HandPoseLimits::contains(const HandPose& theta, double tolerance) const {
   return ((theta - lower).array() >= -tolerance).all() && ((upper - theta).array() >= -tolerance).all();
 }

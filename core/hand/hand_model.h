@@ -68,6 +68,11 @@ struct HandSurfaceQuery {
 // normal of the centres' plane): n . (c_i - c_0) = r_0 - r_i. False when none exists (degenerate).
 bool wedgeTangentNormal(const Eigen::Vector3d c[3], const double r[3], double side, Eigen::Vector3d* normal);
 
+// The wrist (root) transform theta[0..5] encodes: translation, then rotations about x, y, z.
+Eigen::Isometry3d wristFromTheta(const HandPose& theta);
+// Writes a wrist transform into theta[0..5], the Euler solution nearest `previous` (unwrapped).
+void setWristInTheta(HandPose& theta, const Eigen::Isometry3d& wrist, const HandPose& previous);
+
 class HandModel {
  public:
   // The project's own right hand, parametric in hand length (wrist to middle fingertip) and palm

@@ -180,4 +180,24 @@ HandPose initialPoseFromFingertips(const HandModel& hand, const std::array<Eigen
   return theta;
 }
 
+TipIkOptions graspPlacementIkOptions(int max_iterations) {
+  TipIkOptions options;
+  options.regularization_rad_weight = 1e-7;
+  options.regularization_trans_weight = 1e-7;
+  options.regularization_wrist_rad_weight = 1e-7;
+  options.regularization_abduction_rad_weight = 1e-7;
+  options.max_iterations = max_iterations;
+  options.hold_wrist = false;
+  return options;
+}
+
+TipIkOptions fingersOnlyIkOptions(int max_iterations) {
+  TipIkOptions options;
+  options.regularization_rad_weight = 1e-6;
+  options.regularization_abduction_rad_weight = 1e-6;
+  options.max_iterations = max_iterations;
+  options.hold_wrist = true;
+  return options;
+}
+
 }  // namespace hoi

@@ -37,6 +37,12 @@ struct TipIkOptions {
   void validate() const;
 };
 
+// Options of the sequence generators' IK (synth/scenario, sim/interaction_simulation), not the
+// paper's: placing a whole hand on grasp targets (the wrist free, every joint nearly unregularised),
+// and moving the fingers alone (the wrist held, every finger joint nearly free).
+TipIkOptions graspPlacementIkOptions(int max_iterations = 200);
+TipIkOptions fingersOnlyIkOptions(int max_iterations);
+
 struct TipIkResult {
   HandPose theta = HandPose::Zero();
   double max_target_error_m = 0.0;  // over the active fingers

@@ -24,6 +24,13 @@ nlohmann::json groundTruthToJson(const GroundTruth& t) {
   j["hand_model"] = t.hand_model_file;
   j["friction_mu"] = t.friction_mu;
   j["gravity_m_s2"] = vec(t.gravity);
+  if (!t.simulator.empty()) j["simulator"] = t.simulator;
+  if (!t.camera.empty()) j["camera"] = t.camera;
+  if (!t.true_hand_file.empty()) j["true_hand_model"] = t.true_hand_file;
+  if (t.tip_point != "sphere centre") j["tip_point"] = t.tip_point;
+  if (t.object_centre_of_mass_m) j["object"]["centre_of_mass_m"] = vec(*t.object_centre_of_mass_m);
+  if (t.object_inertia_kg_m2)
+    for (int r = 0; r < 3; ++r) j["object"]["inertia_kg_m2"].push_back(vec(t.object_inertia_kg_m2->row(r).transpose()));
   nlohmann::json frames = nlohmann::json::array();
   for (const auto& f : t.frames) {
     nlohmann::json jf;
@@ -39,6 +46,7 @@ nlohmann::json groundTruthToJson(const GroundTruth& t) {
     }
     jf["object_pose"] = matrixToJson(f.object_pose);
     jf["held"] = f.held;
+    if (f.object_on_support) jf["object_on_support"] = true;
     jf["object_linear_acceleration_m_s2"] = vec(f.object_linear_acceleration);
     jf["object_angular_velocity_rad_s"] = vec(f.object_angular_velocity);
     jf["object_angular_acceleration_rad_s2"] = vec(f.object_angular_acceleration);
@@ -61,6 +69,22 @@ GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& sour
   t.hand_model_file = j.value("hand_model", std::string());
   t.friction_mu = j.value("friction_mu", 0.7);
   if (j.contains("gravity_m_s2")) t.gravity = vec3(j["gravity_m_s2"], source + ": gravity_m_s2");
+  t.simulator = j.value("simulator", std::string());
+  t.camera = j.value("camera", std::string());
+  t.true_hand_file = j.value("true_hand_model", std::string());
+  t.tip_point = j.value("tip_point", std::string("sphere centre"));
+  if (t.tip_point != "sphere centre" && t.tip_point != "distal surface")
+    throw InputError(source + ": tip_point", "is \"" + t.tip_point + "\"", "use \"sphere centre\" or \"distal surface\"");
+  if (j.contains("object") && j["object"].contains("centre_of_mass_m"))
+    t.object_centre_of_mass_m = vec3(j["object"]["centre_of_mass_m"], source + ": object.centre_of_mass_m");
+  if (j.contains("object") && j["object"].contains("inertia_kg_m2")) {
+    const auto& rows = j["object"]["inertia_kg_m2"];
+    const std::string where = source + ": object.inertia_kg_m2";
+    if (!rows.is_array() || rows.size() != 3) throw InputError(where, "must be a 3x3 list of rows");
+    Eigen::Matrix3d inertia;
+    for (int r = 0; r < 3; ++r) inertia.row(r) = vec3(rows[r], where).transpose();
+    t.object_inertia_kg_m2 = inertia;
+  }
   const auto& frames = requireField(j, "frames", source);
   if (!frames.is_array()) throw InputError(source + ": frames", "must be a list");
   int previous = -1;
@@ -95,6 +119,7 @@ GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& sour
     }
     f.object_pose = matrixFromJson(requireField(jf, "object_pose", where), where + ".object_pose");
     f.held = jf.value("held", false);
+    f.object_on_support = jf.value("object_on_support", false);
     if (jf.contains("object_linear_acceleration_m_s2"))
       f.object_linear_acceleration = vec3(jf["object_linear_acceleration_m_s2"], where);
     if (jf.contains("object_angular_velocity_rad_s"))

@@ -3,6 +3,7 @@
 // colour pixels, visibility), object pose, contacts with forces, and whether the object is held.
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@ struct GroundTruthFrame {
   Eigen::Vector3d object_linear_acceleration = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_angular_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_angular_acceleration = Eigen::Vector3d::Zero();
+  bool object_on_support = false;  // touching the table (simulated sequences)
 };
 
 struct GroundTruth {
@@ -43,7 +45,18 @@ struct GroundTruth {
   std::string hand_model_file;   // relative, may be empty
   double object_mass_kg = 0.2;
   double friction_mu = 0.7;
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 9.81, 0);
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 9.81, 0);  // camera frame
+  // Simulated sequences (hoi bench, core/sim): the engine ("mujoco 2.2.2"; empty for the generated
+  // scenarios), the camera kind ("third-person", "egocentric"), the hand that made the truth when it
+  // is not hand_model (relative path), what tips_m are ("sphere centre", or "distal surface": the
+  // distal end of the finger on its surface, where a person clicks), and the object's mass
+  // properties from the simulator (canonical frame).
+  std::string simulator;
+  std::string camera;
+  std::string true_hand_file;
+  std::string tip_point = "sphere centre";
+  std::optional<Eigen::Vector3d> object_centre_of_mass_m;
+  std::optional<Eigen::Matrix3d> object_inertia_kg_m2;
   std::vector<GroundTruthFrame> frames;
 };
 

@@ -61,32 +61,6 @@ Iso objectPoseAt(const Script& s, double tau) {
   return rigidFromAxisAngle(k.back().axis_angle, k.back().position);
 }
 
-// The wrist (root) transform encoded by theta[0..5]: translation, then rotations about x, y, z.
-Iso wristTransform(const HandPose& theta) {
-  Iso t = Iso::Identity();
-  t.translation() = theta.head<3>();
-  t.linear() = (Eigen::AngleAxisd(theta[3], Vec3::UnitX()) * Eigen::AngleAxisd(theta[4], Vec3::UnitY()) *
-                Eigen::AngleAxisd(theta[5], Vec3::UnitZ())).toRotationMatrix();
-  return t;
-}
-
-// Writes a wrist transform into theta[0..5], choosing the Euler solution nearest `previous`.
-void setWrist(HandPose& theta, const Iso& wrist, const HandPose& previous) {
-  theta.head<3>() = wrist.translation();
-  const Vec3 e = wrist.linear().eulerAngles(0, 1, 2);
-  const Vec3 candidates[2] = {e, Vec3(e[0] + M_PI, M_PI - e[1], e[2] + M_PI)};
-  double best = 1e18;
-  for (const Vec3& c : candidates) {
-    Vec3 unwrapped = c;
-    for (int a = 0; a < 3; ++a) unwrapped[a] += 2.0 * M_PI * std::round((previous[3 + a] - c[a]) / (2.0 * M_PI));
-    const double d = (unwrapped - previous.segment<3>(3)).squaredNorm();
-    if (d < best) {
-      best = d;
-      theta.segment<3>(3) = unwrapped;
-    }
-  }
-}
-
 Script makeScript(const std::string& name) {
   Script s;
   s.name = name;
@@ -205,16 +179,6 @@ std::array<std::optional<Vec3>, kFingerCount> centreTargets(const ObjectShape& o
 constexpr double kPreGraspOffsetM = 0.025;
 constexpr int kFingerDofCount = kHandDofCount - fingerDofBase(0);  // theta's finger joints, its tail
 
-// The IK of the free hand's fingers: the wrist held, every finger joint nearly free.
-TipIkOptions fingersOnlyIk(int max_iterations) {
-  TipIkOptions options;
-  options.regularization_rad_weight = 1e-6;
-  options.regularization_abduction_rad_weight = 1e-6;
-  options.max_iterations = max_iterations;
-  options.hold_wrist = true;
-  return options;
-}
-
 HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const HandPose& grasp,
                       const std::array<std::optional<Vec3>, kFingerCount>& surface_targets,
                       const SphereClearance& clearance) {
@@ -223,7 +187,7 @@ HandPose preGraspPose(const HandModel& hand, const ObjectShape& object, const Ha
     if (surface_targets[f])
       targets[f] = centreTarget(object, hand, f, *surface_targets[f]) +
                    kPreGraspOffsetM * object.normal(*surface_targets[f]);
-  return solveTipIk(hand, grasp, grasp, targets, fingersOnlyIk(100), nullptr, &clearance).theta;
+  return solveTipIk(hand, grasp, grasp, targets, fingersOnlyIkOptions(100), nullptr, &clearance).theta;
 }
 
 // `pose` with its finger joints a fraction `amount` of the way to those of `open`.
@@ -247,12 +211,12 @@ HandPose keptOutside(const HandModel& hand, const ObjectShape& object, const Iso
     deepest = std::max(deepest, hand.spheres()[k].radius - object.signedDistance(to_object * posed.centres[k]));
   if (deepest < 1e-5) return pose;
   HandPose local = pose;
-  setWrist(local, to_object * wristTransform(pose), pose);
+  setWristInTheta(local, to_object * wristFromTheta(pose), pose);
   HandPose start = local;
   start.tail<kHandDofCount - 6>() = previous.tail<kHandDofCount - 6>();  // its wrist joints too
   SphereClearance clearance;
   clearance.object = &object;
-  const HandPose out = solveTipIk(hand, start, local, {}, fingersOnlyIk(50), nullptr, &clearance).theta;
+  const HandPose out = solveTipIk(hand, start, local, {}, fingersOnlyIkOptions(50), nullptr, &clearance).theta;
   HandPose result = pose;
   result.tail<kFingerDofCount>() = out.tail<kFingerDofCount>();
   return result;
@@ -296,16 +260,10 @@ Scenario buildScenario(const std::string& name, int frame_count) {
 
   // The grasp, solved once in the object frame (object at the identity).
   HandPose guess = hand.restPose();
-  setWrist(guess, script.wrist_guess_in_object, guess);
+  setWristInTheta(guess, script.wrist_guess_in_object, guess);
   for (int f = 0; f < kFingerCount; ++f)
     for (int k = 1; k <= 3; ++k) guess[fingerDofBase(f) + k] = 0.6;
-  TipIkOptions loose;
-  loose.regularization_rad_weight = 1e-7;
-  loose.regularization_trans_weight = 1e-7;
-  loose.regularization_wrist_rad_weight = 1e-7;
-  loose.regularization_abduction_rad_weight = loose.regularization_rad_weight;
-  loose.max_iterations = 200;
-  loose.hold_wrist = false;  // the grasp places the whole hand
+  const TipIkOptions loose = graspPlacementIkOptions();  // the grasp places the whole hand
   // Every grasp keeps the hand's spheres outside the object: the tips reach their targets on the
   // surface, and the other phalanges and the palm rest on or off it.
   SphereClearance clearance;
@@ -329,7 +287,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
   if (grasp.max_target_error_m > 5e-4)
     throw InputError("scenario " + name, "the grasp cannot be reached (tip error " +
                                              std::to_string(grasp.max_target_error_m * 1000.0) + " mm)");
-  const Iso wrist_in_object = wristTransform(grasp.theta);
+  const Iso wrist_in_object = wristFromTheta(grasp.theta);
   const HandPose grasp_open = preGraspPose(hand, object, grasp.theta, surface_targets, clearance);
 
   TipIkOptions tight;  // per-frame IK: stay near the previous frame
@@ -403,7 +361,7 @@ Scenario buildScenario(const std::string& name, int frame_count) {
         theta_local = hand.limits().clamp(theta_local);
       }
       theta_object = theta_local;
-      setWrist(frame.theta, W * wristTransform(theta_local), previous_world);
+      setWristInTheta(frame.theta, W * wristFromTheta(theta_local), previous_world);
       frame.theta.tail<kHandDofCount - 6>() = theta_local.tail<kHandDofCount - 6>();
       // Ground-truth contacts.
       for (int f = 0; f < kFingerCount; ++f) {
@@ -422,15 +380,15 @@ Scenario buildScenario(const std::string& name, int frame_count) {
         const double approach = 1.0 - smooth(tau / script.tau_close_start);
         Iso wrist = grasp_world_start;
         wrist.translation() += objectPoseAt(script, 0.0).linear() * (approach * script.approach_offset);
-        setWrist(pose, wrist, previous_world);
+        setWristInTheta(pose, wrist, previous_world);
         const double open = 1.0 - smooth((tau - script.tau_close_start) / (script.tau_attach - script.tau_close_start));
         pose = withFingersBetween(pose, grasp_open, open);
       } else {
         pose = theta_object;
         const double leave = smooth((tau - script.tau_release) / (1.0 - script.tau_release));
-        Iso wrist = objectPoseAt(script, script.tau_release) * wristTransform(theta_object);
+        Iso wrist = objectPoseAt(script, script.tau_release) * wristFromTheta(theta_object);
         wrist.translation() += objectPoseAt(script, 1.0).linear() * (leave * script.approach_offset);
-        setWrist(pose, wrist, previous_world);
+        setWristInTheta(pose, wrist, previous_world);
         if (!release_open) release_open = preGraspPose(hand, object, theta_object, surface_targets, clearance);
         const double open = smooth((tau - script.tau_release) / (script.tau_open_end - script.tau_release));
         pose = withFingersBetween(pose, *release_open, open);

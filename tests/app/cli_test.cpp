@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
@@ -310,6 +311,54 @@ TEST_F(CliTest, BadLabelFilesExitTwoAndOverwriteNothing) {
   EXPECT_EQ(t.exit_code, 2);
   EXPECT_NE(t.err.find("truncated.json"), std::string::npos) << t.err;
   EXPECT_EQ(slurp(coco), "keep");
+}
+
+TEST_F(CliTest, BenchListsTheSplitAndRefusesAnUnknownOne) {
+  const CliResult list = run("bench --split test --list");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  const auto json = nlohmann::json::parse(list.out);
+  ASSERT_GE(json.size(), 8u);
+  for (const auto& s : json) {
+    EXPECT_EQ(s.at("name").get<std::string>().rfind("test-", 0), 0u);
+    EXPECT_TRUE(s.contains("object") && s.contains("camera") && s.contains("seed") && s.contains("frames"));
+  }
+  const CliResult bad = run("bench --split train --out " + (dir_ / "b").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--split train"), std::string::npos) << bad.err;
+  const CliResult filter = run("bench --split dev --filter nothing-like-this --list");
+  EXPECT_EQ(filter.exit_code, 2);
+  EXPECT_NE(filter.err.find("--filter"), std::string::npos) << filter.err;
+}
+
+TEST_F(CliTest, BenchGeneratesOnceRunsTheModesAndWritesTheReport) {
+  const fs::path cache = dir_ / "cache", out = dir_ / "bench";
+  const std::string args = "bench --split dev --filter dev-01- --kinematics perturbed-gt --modes bl,full --frames 15 --cache " +
+                           cache.string() + " --out " + out.string();
+  const CliResult first = run(args);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.err.find("generating dev-01"), std::string::npos) << first.err;
+  EXPECT_NE(first.out.find("full against bl"), std::string::npos) << first.out;
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_EQ(report.at("split"), "dev");
+  EXPECT_EQ(report.at("simulator").get<std::string>().rfind("mujoco", 0), 0u);
+  ASSERT_EQ(report.at("sequences").size(), 1u);
+  const auto& sequence = report["sequences"][0];
+  for (const char* key : {"name", "path", "object", "camera", "frames", "seed"}) EXPECT_TRUE(sequence.contains(key)) << key;
+  for (const char* mode : {"bl", "full"})
+    for (const char* key : {"tip_px", "tip_px_visible", "tip_px_hidden", "tip_mm", "tip_mm_visible", "tip_mm_hidden",
+                            "pck_auc", "implausible_paper", "implausible_true", "penetration_true_mm", "intersection_cm3",
+                            "sim_displacement_mm", "contact_f1", "force_error_n", "replay_drift_mm"}) {
+      EXPECT_TRUE(report["modes"][mode].contains(key)) << mode << " " << key;
+      EXPECT_TRUE(sequence["modes"][mode].contains(key)) << mode << " " << key;
+    }
+  EXPECT_TRUE(report["modes"]["bl"]["tip_px"].is_number());
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  EXPECT_TRUE(fs::exists(out / "plots" / "pck.png"));
+  EXPECT_TRUE(fs::exists(out / "runs" / sequence["name"].get<std::string>() / "full.json"));
+  // The second run finds the split generated.
+  const CliResult second = run(args);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(second.err.find("generating"), std::string::npos) << second.err;
 }
 
 }  // namespace

@@ -1,0 +1,113 @@
+#include "sim/benchmark_split.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <random>
+#include <set>
+
+#include "hand/hand_mesh.h"
+#include "io/error.h"
+#include "synth/ground_truth.h"
+#include "synth/mesh_renderer.h"
+#include "synth/sr300_cameras.h"
+
+namespace hoi {
+namespace {
+
+TEST(BenchmarkSplit, DevAndTestShareNoObjectAndNoSeed) {
+  const auto dev = benchmarkSplit("dev"), test = benchmarkSplit("test");
+  std::set<std::string> dev_objects;
+  std::set<unsigned> dev_seeds;
+  for (const auto& s : dev) {
+    dev_objects.insert(s.object);
+    dev_seeds.insert(s.seed);
+  }
+  for (const auto& s : test) {
+    EXPECT_EQ(dev_objects.count(s.object), 0u) << s.name;
+    EXPECT_EQ(dev_seeds.count(s.seed), 0u) << s.name;
+  }
+}
+
+TEST(BenchmarkSplit, TestCoversBothCamerasAndEveryFamily) {
+  const auto test = benchmarkSplit("test");
+  EXPECT_GE(test.size(), 8u);
+  std::set<std::string> cameras, families;
+  for (const auto& s : test) {
+    cameras.insert(s.camera);
+    families.insert(s.interaction.object.family);
+    EXPECT_NE(s.name.find(s.camera), std::string::npos) << "the listing's name says the camera";
+    EXPECT_GE(s.interaction.object.mass_kg, 0.05);
+    EXPECT_LE(s.interaction.object.mass_kg, 0.8);
+    EXPECT_GE(s.interaction.object.friction_mu, 0.3);
+    EXPECT_LE(s.interaction.object.friction_mu, 1.0);
+    EXPECT_NEAR(s.interaction.hand.hand_length_m, 0.18, 0.15 * 0.18 + 1e-9);
+  }
+  EXPECT_EQ(cameras, (std::set<std::string>{"third-person", "egocentric"}));
+  EXPECT_EQ(families, (std::set<std::string>{"box", "cylinder", "sphere", "mug", "plate", "mesh"}));
+  // The same split twice: the same draws.
+  EXPECT_EQ(benchmarkListingJson(test), benchmarkListingJson(benchmarkSplit("test")));
+}
+
+TEST(BenchmarkSplit, AnUnknownSplitOrFilterIsRefused) {
+  EXPECT_THROW(benchmarkSplit("train"), InputError);
+  EXPECT_THROW(filterBenchmarkSplit(benchmarkSplit("dev"), "no-such-sequence"), InputError);
+  EXPECT_EQ(filterBenchmarkSplit(benchmarkSplit("dev"), "egocentric").size(), 6u);
+}
+
+// The hand silhouette (pixels labelled hand) of meshes posed in the camera frame.
+cv::Mat silhouette(const TriangleMesh& mesh) {
+  const std::vector<MeshInstance> instances = {{&mesh, nullptr, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
+  MeshRenderOptions options;
+  options.with_color = false;
+  const MeshRenderedView view = renderMeshes(instances, sr300CameraRig().depth, Eigen::Isometry3d::Identity(), options);
+  return view.labels == static_cast<uint8_t>(SceneLabel::kHand);
+}
+
+TEST(BenchmarkSplit, TheRenderedHandIsNotTheTrackersHand) {
+  const HandModel tracker = HandModel::makeDefaultRightHand();
+  const HandPose theta = tracker.restPose();
+  const auto overlap = [&](const HandModel& hand, double width_scale) {
+    TriangleMesh simulated;
+    const PosedHand posed = hand.pose(theta);
+    for (const SimHandGeom& g : buildSimHandGeoms(hand, width_scale)) {
+      if (!g.collides) continue;  // the forearm is not part of the tracker's hand either
+      ShapePrimitive p = g.shape;
+      p.pose = posed.joint_frames[g.joint] * p.pose;
+      simulated.append(tessellatePrimitive(p));
+    }
+    const cv::Mat a = silhouette(simulated), b = silhouette(tessellateHand(tracker, tracker.pose(theta)).mesh);
+    return static_cast<double>(cv::countNonZero(a & b)) / cv::countNonZero(a | b);
+  };
+  // Even at the tracker's own size the geometry differs (capsules, a box palm), and more so at the
+  // sizes the split draws.
+  EXPECT_LT(overlap(tracker, 1.0), 0.97);
+  const auto& spec = benchmarkSplit("test").front().interaction.hand;
+  EXPECT_LT(overlap(HandModel::makeDefaultRightHand(spec.hand_length_m, spec.palm_width_m), spec.width_scale), 0.9);
+}
+
+TEST(BenchmarkSplit, AWrittenSequenceNamesItsSimulatorAndKeepsTheTrackersHand) {
+  BenchmarkSequenceSpec spec = benchmarkSplit("dev").front();
+  spec.interaction.frames = 30;
+  std::random_device device;
+  const auto folder = std::filesystem::temp_directory_path() / ("hoi_bench_seq_" + std::to_string(device()));
+  writeBenchmarkSequence(spec, folder);
+  const GroundTruth truth = readGroundTruth(folder / "ground_truth.json");
+  EXPECT_EQ(truth.simulator.rfind("mujoco ", 0), 0u);
+  EXPECT_EQ(truth.tip_point, "distal surface");
+  EXPECT_EQ(truth.camera, spec.camera);
+  EXPECT_EQ(truth.frames.size(), 30u);
+  ASSERT_TRUE(truth.object_inertia_kg_m2.has_value());
+  EXPECT_NEAR(truth.object_mass_kg, spec.interaction.object.mass_kg, 1e-6);
+  const HandModel hand = HandModel::load(folder / truth.hand_model_file);
+  EXPECT_DOUBLE_EQ(hand.handLengthM(), HandModel::makeDefaultRightHand().handLengthM());
+  const HandModel true_hand = HandModel::load(folder / truth.true_hand_file);
+  EXPECT_DOUBLE_EQ(true_hand.handLengthM(), spec.interaction.hand.hand_length_m);
+  EXPECT_TRUE(std::filesystem::exists(folder / "depth" / "000029.png"));
+  EXPECT_TRUE(std::filesystem::exists(folder / "object.ply"));
+  std::filesystem::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace hoi
