@@ -90,10 +90,22 @@ Iso lookAt(const Vec3& eye, const Vec3& target) {
   return pose;
 }
 
+// The quad a-b-c-d as a grid of 5 cm cells: the renderer drops a triangle with a corner behind
+// the camera's near plane, so a large surface must not be a single pair of triangles.
 TriangleMesh quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max((b - a).norm(), (d - a).norm()) / 0.05)));
   TriangleMesh m;
-  m.vertices = {a, b, c, d};
-  m.faces = {{0, 1, 2}, {0, 2, 3}};
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double s = static_cast<double>(i) / n, t = static_cast<double>(j) / n;
+      m.vertices.push_back((1 - s) * ((1 - t) * a + t * d) + s * ((1 - t) * b + t * c));
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int v00 = i * (n + 1) + j, v10 = (i + 1) * (n + 1) + j;
+      m.faces.push_back({v00, v10, v10 + 1});
+      m.faces.push_back({v00, v10 + 1, v00 + 1});
+    }
   return m;
 }
 
@@ -113,7 +125,7 @@ const std::vector<std::string>& benchmarkSplitNames() {
   return names;
 }
 
-std::string benchmarkGeneratorVersion() { return "hoi-bench-split/1"; }
+std::string benchmarkGeneratorVersion() { return "hoi-bench-split/2"; }
 
 std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split) {
   if (split != "dev" && split != "test")
@@ -137,7 +149,8 @@ std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split) {
       s.other_hand = n % 3 == 1;
       Draw draw(s.seed);
       InteractionSpec& sim = s.interaction;
-      const std::string task = n % 6 == 2 ? kTasks[1] : (n % 6 == 5 ? kTasks[2] : kTasks[0]);
+      // A thin plate cannot be pinched off the table: it is slid.
+      const std::string task = n % 6 == 2 || objects[o].family == "plate" ? kTasks[1] : (n % 6 == 5 ? kTasks[2] : kTasks[0]);
       sim.task = task;
       const double mass = draw.uniform(0.05, 0.8), mu = draw.uniform(0.3, 1.0);
       const double scale = objects[o].scale;
@@ -207,9 +220,10 @@ void prepareBenchmarkObject(BenchmarkSequenceSpec& spec, const std::filesystem::
 
 Iso benchmarkCameraPoseInWorld(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim) {
   if (spec.camera != "egocentric") return Iso::Identity();
-  // From above and behind the hand (the hand reaches from the camera's side of the table).
+  // The person's eyes: above the table on the hand's side, left of the right arm (which reaches
+  // from the camera's side along -z), looking down past the forearm at the object.
   const Vec3 centre = sim.frames.front().object_pose.translation();
-  return lookAt(centre + Vec3(0.04, -0.32, -0.30), centre + Vec3(0.03, 0.0, 0.0));
+  return lookAt(centre + Vec3(-0.16, -0.40, -0.24), centre + Vec3(0.03, 0.0, 0.0));
 }
 
 void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::filesystem::path& out,

@@ -368,6 +368,12 @@ std::string handBodiesXml(const HandModel& hand, const std::vector<SimHandGeom>&
   return x.str();
 }
 
+// Whether joint j is one of finger f's flexion joints (the phalanges that move with its curl).
+bool jointMovesFinger(const HandModel& hand, int j, int f) {
+  const HandJoint& joint = hand.joints()[j];
+  return joint.dof > fingerDofBase(f) && joint.dof < fingerDofBase(f) + 4;
+}
+
 struct Grasp {
   HandPose closed = HandPose::Zero();  // the tips on their contacts
   HandPose open = HandPose::Zero();    // each tip 25 mm off its contact along the normal
@@ -378,8 +384,9 @@ struct Grasp {
 // The grasp: the thumb on the face towards the camera (-z), index, middle and ring on the far face,
 // the hand over the top, solved by the tip IK with the hand's spheres kept outside (as the
 // generated scenarios solve theirs).
-Grasp planGrasp(const HandModel& hand, const ObjectShape& object_world, const Vec3& centre, double height,
-                const std::array<double, kFingerCount>& tip_radius, double squeeze_depth_m) {
+Grasp planGrasp(const HandModel& hand, const std::vector<SimHandGeom>& geoms, const ObjectShape& object_world,
+                const Vec3& centre, double height, const std::array<double, kFingerCount>& tip_radius,
+                double squeeze_depth_m) {
   Grasp grasp;
   const double reach = object_world.boundingRadius() + 0.2;  // from outside the object
   const double top_y = centre.y() - 0.5 * height;
@@ -416,13 +423,35 @@ Grasp planGrasp(const HandModel& hand, const ObjectShape& object_world, const Ve
   for (int f = 0; f < kFingerCount; ++f)
     if (targets[f]) inside[f] = *targets[f] - squeeze_depth_m * object_world.normal(*surface[f]);
   grasp.squeezed = solveTipIk(hand, grasp.closed, grasp.closed, inside, fingers).theta;
-  // A finger the grasp does not use curls into the palm, out of the way.
+  // A finger the grasp does not use curls towards the palm, out of the way: as far as it can while
+  // its phalanges stay 5 mm clear of the object (over a wide object it stays straighter).
   for (int f = 0; f < kFingerCount; ++f) {
     if (grasp.grasping[f]) continue;
-    const double curl[3] = {1.2, 1.4, 0.9};
+    const double full_curl[3] = {1.2, 1.4, 0.9};
+    double best_clearance = -1e9, best_u = 0.0;
+    for (double u = 1.0; u >= -0.01; u -= 0.125) {
+      HandPose trial = grasp.closed;
+      for (int k = 1; k <= 3; ++k) trial[fingerDofBase(f) + k] = u * full_curl[k - 1];
+      const PosedHand posed = hand.pose(trial);
+      double clearance = 1e9;
+      for (const SimHandGeom& g : geoms) {
+        if (!g.collides || g.joint < 0 || !jointMovesFinger(hand, g.joint, f)) continue;
+        ShapePrimitive p = g.shape;
+        p.pose = posed.joint_frames[g.joint] * p.pose;
+        for (const Vec3& v : tessellatePrimitive(p, 12).vertices) clearance = std::min(clearance, object_world.signedDistance(v));
+      }
+      if (clearance > best_clearance + 1e-4) {
+        best_clearance = clearance;
+        best_u = u;
+      }
+      if (clearance >= 0.005) {
+        best_u = u;
+        break;
+      }
+    }
     for (int k = 1; k <= 3; ++k)
       grasp.open[fingerDofBase(f) + k] = grasp.closed[fingerDofBase(f) + k] = grasp.squeezed[fingerDofBase(f) + k] =
-          curl[k - 1];
+          best_u * full_curl[k - 1];
   }
   return grasp;
 }
@@ -539,7 +568,7 @@ SimulatedInteraction simulateInteraction(const InteractionSpec& spec) {
       << "\">\n<freejoint name=\"object_free\"/>\n" << object_xml.body_geoms << "</body>\n</worldbody>\n<actuator>\n";
   // Position actuators. The fingers squeeze harder for a heavier, more slippery object.
   const double weight_n = spec.object.mass_kg * sim.gravity.norm();
-  const double finger_kp = std::clamp(0.35 * weight_n / spec.object.friction_mu, 0.4, 6.0);
+  const double finger_kp = std::clamp(3.0 * weight_n / spec.object.friction_mu, 2.0, 30.0);
   for (const HandJoint& joint : sim.hand.joints()) {
     const double kp = joint.type == HandJoint::Type::kTranslation ? 3000.0 : (joint.dof < 8 ? 60.0 : finger_kp);
     xml << "<position name=\"act_" << joint.name << "\" joint=\"" << joint.name << "\" kp=\"" << kp << "\"/>\n";
@@ -580,7 +609,7 @@ SimulatedInteraction simulateInteraction(const InteractionSpec& spec) {
     hi = hi.cwiseMax(v);
   }
   const Vec3 box_centre = 0.5 * (lo + hi);
-  Script script{spec, planGrasp(sim.hand, object_at_rest, box_centre, height, sim.tip_radius_m, 0.015), box_centre, Iso()};
+  Script script{spec, planGrasp(sim.hand, sim.hand_geoms, object_at_rest, box_centre, height, sim.tip_radius_m, 0.015), box_centre, Iso()};
   script.grasp_wrist = wristFromTheta(script.grasp.closed);
 
   // Start: the hand at the approach pose, the object settling on the table.

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <set>
 
@@ -105,6 +106,10 @@ TEST(BenchmarkSplit, AWrittenSequenceNamesItsSimulatorAndKeepsTheTrackersHand) {
   const HandModel true_hand = HandModel::load(folder / truth.true_hand_file);
   EXPECT_DOUBLE_EQ(true_hand.handLengthM(), spec.interaction.hand.hand_length_m);
   EXPECT_TRUE(std::filesystem::exists(folder / "depth" / "000029.png"));
+  // The table and the wall fill the view: depth is missing only where the sensor loses it.
+  const cv::Mat depth = cv::imread((folder / "depth" / "000000.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(depth.empty());
+  EXPECT_GT(cv::countNonZero(depth), 0.8 * depth.total());
   EXPECT_TRUE(std::filesystem::exists(folder / "object.ply"));
   std::filesystem::remove_all(folder);
 }
