@@ -113,7 +113,7 @@ std::string reportMarkdown(const std::string& split, const std::string& kinemati
     if (mode_names[k] == "full") full = static_cast<int>(k);
   }
   if (bl >= 0 && full >= 0) {
-    const auto change = [](double a, double b) { return std::isfinite(a) && a > 0 ? number(100.0 * (b - a) / a, 1) + " %" : "-"; };
+    const auto change = [](double a, double b) { return std::isfinite(a) && a > 0 ? (b > a ? "+" : "") + number(100.0 * (b - a) / a, 1) + " %" : "-"; };
     md += fmt::format("\nfull against bl: tip px {} ({} -> {}), hidden tips in 3D {} ({} -> {} mm).\n",
                       change(means[bl].tip_px, means[full].tip_px), number(means[bl].tip_px), number(means[full].tip_px),
                       change(means[bl].tip_mm_hidden, means[full].tip_mm_hidden), number(means[bl].tip_mm_hidden),
