@@ -566,7 +566,9 @@ SimulatedInteraction simulateInteraction(const InteractionSpec& spec) {
       << tableXml(spec.table_height_y_m) << handBodiesXml(sim.hand, sim.hand_geoms, true)
       << "<body name=\"object\" pos=\"" << Xml::v(rest.translation()) << "\" quat=\"" << Xml::q(rest.linear())
       << "\">\n<freejoint name=\"object_free\"/>\n" << object_xml.body_geoms << "</body>\n</worldbody>\n<actuator>\n";
-  // Position actuators. The fingers squeeze harder for a heavier, more slippery object.
+  // Position actuators. The fingers squeeze harder for a heavier, more slippery object: a joint
+  // stiffness (N m/rad) of 3 mg/mu puts a few newtons on each tip of a 15 mm squeeze; a tenth of it
+  // left most objects on the table (tip forces under 1 N against a 1.9 N box at mu 0.74).
   const double weight_n = spec.object.mass_kg * sim.gravity.norm();
   const double finger_kp = std::clamp(3.0 * weight_n / spec.object.friction_mu, 2.0, 30.0);
   for (const HandJoint& joint : sim.hand.joints()) {
