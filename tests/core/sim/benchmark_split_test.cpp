@@ -84,7 +84,7 @@ TEST(BenchmarkSplit, TheRenderedHandIsNotTheTrackersHand) {
   // Even at the tracker's own size the geometry differs (capsules, a box palm), and more so at the
   // sizes the split draws.
   EXPECT_LT(overlap(tracker, 1.0), 0.97);
-  const auto& spec = benchmarkSplit("test").front().interaction.hand;
+  const SimHandSpec spec = benchmarkSplit("test").front().interaction.hand;
   EXPECT_LT(overlap(HandModel::makeDefaultRightHand(spec.hand_length_m, spec.palm_width_m), spec.width_scale), 0.9);
 }
 
