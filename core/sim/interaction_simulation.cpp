@@ -374,6 +374,20 @@ bool jointMovesFinger(const HandModel& hand, int j, int f) {
   return joint.dof > fingerDofBase(f) && joint.dof < fingerDofBase(f) + 4;
 }
 
+// How far finger f's colliding phalanges stay outside the object at theta (m; negative inside).
+double fingerClearanceM(const HandModel& hand, const std::vector<SimHandGeom>& geoms, const HandPose& theta, int f,
+                        const ObjectShape& object) {
+  const PosedHand posed = hand.pose(theta);
+  double clearance = 1e9;
+  for (const SimHandGeom& g : geoms) {
+    if (!g.collides || !jointMovesFinger(hand, g.joint, f)) continue;
+    ShapePrimitive p = g.shape;
+    p.pose = posed.joint_frames[g.joint] * p.pose;
+    for (const Vec3& v : tessellatePrimitive(p, 12).vertices) clearance = std::min(clearance, object.signedDistance(v));
+  }
+  return clearance;
+}
+
 struct Grasp {
   HandPose closed = HandPose::Zero();  // the tips on their contacts
   HandPose open = HandPose::Zero();    // each tip 25 mm off its contact along the normal
@@ -429,24 +443,13 @@ Grasp planGrasp(const HandModel& hand, const std::vector<SimHandGeom>& geoms, co
     if (grasp.grasping[f]) continue;
     const double full_curl[3] = {1.2, 1.4, 0.9};
     double best_clearance = -1e9, best_u = 0.0;
-    for (double u = 1.0; u >= -0.01; u -= 0.125) {
+    for (double u = 1.0; u >= -0.01 && best_clearance < 0.005; u -= 0.125) {
       HandPose trial = grasp.closed;
       for (int k = 1; k <= 3; ++k) trial[fingerDofBase(f) + k] = u * full_curl[k - 1];
-      const PosedHand posed = hand.pose(trial);
-      double clearance = 1e9;
-      for (const SimHandGeom& g : geoms) {
-        if (!g.collides || g.joint < 0 || !jointMovesFinger(hand, g.joint, f)) continue;
-        ShapePrimitive p = g.shape;
-        p.pose = posed.joint_frames[g.joint] * p.pose;
-        for (const Vec3& v : tessellatePrimitive(p, 12).vertices) clearance = std::min(clearance, object_world.signedDistance(v));
-      }
-      if (clearance > best_clearance + 1e-4) {
+      const double clearance = fingerClearanceM(hand, geoms, trial, f, object_world);
+      if (clearance > best_clearance + 1e-4 || clearance >= 0.005) {
         best_clearance = clearance;
         best_u = u;
-      }
-      if (clearance >= 0.005) {
-        best_u = u;
-        break;
       }
     }
     for (int k = 1; k <= 3; ++k)
@@ -567,8 +570,7 @@ SimulatedInteraction simulateInteraction(const InteractionSpec& spec) {
       << "<body name=\"object\" pos=\"" << Xml::v(rest.translation()) << "\" quat=\"" << Xml::q(rest.linear())
       << "\">\n<freejoint name=\"object_free\"/>\n" << object_xml.body_geoms << "</body>\n</worldbody>\n<actuator>\n";
   // Position actuators. The fingers squeeze harder for a heavier, more slippery object: a joint
-  // stiffness (N m/rad) of 3 mg/mu puts a few newtons on each tip of a 15 mm squeeze; a tenth of it
-  // left most objects on the table (tip forces under 1 N against a 1.9 N box at mu 0.74).
+  // stiffness (N m/rad) of 3 mg/mu puts a few newtons on each tip of a 15 mm squeeze.
   const double weight_n = spec.object.mass_kg * sim.gravity.norm();
   const double finger_kp = std::clamp(3.0 * weight_n / spec.object.friction_mu, 2.0, 30.0);
   for (const HandJoint& joint : sim.hand.joints()) {
