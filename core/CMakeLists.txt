@@ -40,6 +40,8 @@ add_library(hoi_core
   tracking/depth_preprocessing.cpp
   tracking/model_segmentation.cpp
   tracking/hand_object_segmentation.cpp
+  tracking/segmentation_image.cpp
+  tracking/hand_detection.cpp
   tracking/object_icp.cpp
   tracking/hand_icp.cpp
   tracking/kinematic_tracker.cpp

@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BenchArguments {
-  std::string split, out, kinematics = "tracker", modes = "bl,full", filter, config, cache;
+  std::string split, out, kinematics = "tracker", modes = "bl,full", filter, config, cache, init = "truth";
   std::vector<std::string> assignments;
   int frames = 0;
   bool list = false;
@@ -97,15 +97,16 @@ std::string reportMarkdown(const std::string& split, const std::string& kinemati
   md += fmt::format("{} sequences; means over the sequences (each weighs the same).\n\n", specs.size());
   md += "| mode | tip px (seen / hidden) | tip mm (seen / hidden) | PCK AUC | implausible (paper / true) | "
         "penetration mm | intersection cm3 | sim. displacement mm | contact F1 | force error N | replay drift mm "
-        "(tracked / true) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "(tracked / true) | lost |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t k = 0; k < mode_names.size(); ++k) {
     const BenchmarkMetrics& m = means[k];
-    md += fmt::format("| {} | {} ({} / {}) | {} ({} / {}) | {} | {} / {} | {} | {} | {} | {} | {} | {} / {} |\n",
+    md += fmt::format("| {} | {} ({} / {}) | {} ({} / {}) | {} | {} / {} | {} | {} | {} | {} | {} | {} / {} | {} |\n",
                       mode_names[k], number(m.tip_px), number(m.tip_px_visible), number(m.tip_px_hidden),
                       number(m.tip_mm), number(m.tip_mm_visible), number(m.tip_mm_hidden), number(m.pck_auc, 3),
                       percent(m.implausible_paper), percent(m.implausible_true), number(m.penetration_true_mm),
                       number(m.intersection_cm3), number(m.sim_displacement_mm, 1), number(m.contact_f1, 3),
-                      number(m.force_error_n), number(m.replay_drift_mm, 1), number(m.replay_drift_true_mm, 1));
+                      number(m.force_error_n), number(m.replay_drift_mm, 1), number(m.replay_drift_true_mm, 1),
+                      percent(m.lost_ratio));
   }
   int bl = -1, full = -1;
   for (size_t k = 0; k < mode_names.size(); ++k) {
@@ -119,7 +120,7 @@ std::string reportMarkdown(const std::string& split, const std::string& kinemati
                       change(means[bl].tip_mm_hidden, means[full].tip_mm_hidden), number(means[bl].tip_mm_hidden),
                       number(means[full].tip_mm_hidden));
   }
-  md += "\n## Per sequence (tip px / hidden tips mm / implausible against the truth)\n\n| sequence |";
+  md += "\n## Per sequence (tip px / tip mm / hidden tips mm / implausible against the truth / lost)\n\n| sequence |";
   for (const auto& name : mode_names) md += " " + name + " |";
   md += "\n|---|";
   for (size_t k = 0; k < mode_names.size(); ++k) md += "---|";
@@ -128,7 +129,8 @@ std::string reportMarkdown(const std::string& split, const std::string& kinemati
     md += "| " + specs[s].name + " |";
     for (size_t k = 0; k < mode_names.size(); ++k) {
       const BenchmarkMetrics& m = per_sequence[s][k];
-      md += fmt::format(" {} / {} / {} |", number(m.tip_px), number(m.tip_mm_hidden, 1), percent(m.implausible_true));
+      md += fmt::format(" {} / {} / {} / {} / {} |", number(m.tip_px), number(m.tip_mm, 1), number(m.tip_mm_hidden, 1),
+                        percent(m.implausible_true), percent(m.lost_ratio));
     }
     md += "\n";
   }
@@ -205,6 +207,11 @@ CommandRunner registerBenchCommand(CLI::App& app) {
   app.add_option("--out", args->out, "folder for report.json, report.md, the runs and the plots");
   app.add_option("--kinematics", args->kinematics, "Stage I: tracker (the depth tracker) or perturbed-gt")
       ->check(CLI::IsMember({"tracker", "perturbed-gt"}))
+      ->capture_default_str();
+  app.add_option("--init", args->init,
+                 "the tracker's first pose: truth (the ground truth's frame 0) or auto (the automatic start, as on a "
+                 "recording without one)")
+      ->check(CLI::IsMember({"truth", "auto"}))
       ->capture_default_str();
   app.add_option("--modes", args->modes, "comma-separated modes of bl, cso, cso+fri, full")->capture_default_str();
   app.add_option("--filter", args->filter, "only the sequences whose name contains TEXT (e.g. egocentric, mug)");
@@ -283,7 +290,9 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         std::unique_ptr<HandModel> hand;
         SequenceInfo info;
         if (args->kinematics == "tracker") {
-          TrackerInputs inputs = loadTrackerInputs(folder);
+          TrackerInputs inputs =
+              loadTrackerInputs(folder, {}, {}, args->init == "auto" ? TrackerStart::kAutomatic : TrackerStart::kPoseOrTruth);
+          if (inputs.initialisation.empty()) startAutomatically(inputs, options);
           info = inputs.source->info();
           results = runTracker(inputs, options, modes[k], args->frames, progress);
           hand = std::move(inputs.hand);
@@ -323,7 +332,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       means.push_back(averageBenchmarkMetrics(column));
       mode_means[mode_names[k]] = benchmarkMetricsJson(means.back());
     }
-    const nlohmann::json report_json = {{"split", args->split},       {"kinematics", args->kinematics},
+    const nlohmann::json report_json = {{"split", args->split},       {"kinematics", args->kinematics}, {"init", args->init},
                                         {"generator", benchmarkGeneratorVersion()}, {"simulator", simulator},
                                         {"parameters", registry.toJson()}, {"sequences", sequences},
                                         {"modes", mode_means}};

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli/commands.h"
 #include "io/error.h"
@@ -19,6 +20,8 @@
 #include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
+#include "pipeline/tracking_pipeline.h"
+#include "tracking/segmentation_image.h"
 #include "synth/ground_truth.h"
 
 namespace hoi::cli {
@@ -40,7 +43,8 @@ std::string unseenSurfaceReport(double fraction, double hidden_depth_m) {
 }
 
 struct RunArguments {
-  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model, object_model;
+  std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model, object_model,
+      save_segmentation, init = "default";
   std::vector<std::string> assignments;
   int frames = 0;
 };
@@ -58,6 +62,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
       ->check(CLI::IsMember({"tracker", "perturbed-gt"}))
       ->capture_default_str();
   app.add_option("--hand", args->hand, "sphere-mesh hand (JSON) for the tracker; default: the sequence's");
+  app.add_option("--init", args->init,
+                 "the tracker's first pose: default (--init-pose, else the ground truth, else automatic), auto (find the "
+                 "hand and the object in the first frame even where a ground truth exists)")
+      ->check(CLI::IsMember({"default", "auto"}))
+      ->capture_default_str();
   app.add_option("--init-pose", args->init_pose, "hoi-pose/1 file with the first frame's theta and object pose (tracker); "
                                                  "default: the ground truth's first frame");
   app.add_option("--object-model", args->object_model,
@@ -65,6 +74,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
                  "fusing one; complete from the first frame");
   app.add_option("--save-model", args->save_model,
                  "where the tracker's fused object surface goes (PLY, canonical frame, m); default: OUT.object.ply");
+  app.add_option("--save-segmentation", args->save_segmentation,
+                 "a folder for one PNG per frame of the tracker's pixel classes (hand red, object blue, arm orange, "
+                 "background grey, no depth black; the tracked tips as white rings)");
   app.add_option("--out", args->out, "results.json to write")->required();
   app.add_option("--set", args->assignments, "stage.field=value (repeatable); see hoi params");
   app.add_option("--config", args->config, "JSON parameter file ({\"stage\": {\"field\": value}})");
@@ -93,7 +105,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
     bool object_model_exact = false;
     try {
       if (args->kinematics == "tracker") {
-        TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose);
+        if (args->init == "auto" && !args->init_pose.empty())
+          throw InputError("--init auto", "and --init-pose both give the first pose", "pass one of them");
+        TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose,
+                                                 args->init == "auto" ? TrackerStart::kAutomatic
+                                                                      : TrackerStart::kPoseTruthOrAutomatic);
+        if (inputs.initialisation.empty()) startAutomatically(inputs, options);
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
         if (!args->object_model.empty()) {
@@ -103,7 +120,23 @@ CommandRunner registerRunCommand(CLI::App& app) {
         }
         std::shared_ptr<const ObjectShape> fused;
         double unseen_surface = 0.0;
-        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen_surface);
+        TrackerFrameObserver save_segmentation;
+        if (!args->save_segmentation.empty()) {
+          const std::filesystem::path folder(args->save_segmentation);
+          std::error_code error;
+          std::filesystem::create_directories(folder, error);
+          if (error) throw InputError(folder.string(), "cannot be created: " + error.message(), "give a writable folder");
+          const PinholeIntrinsics depth = inputs.source->info().cameras.depth;
+          save_segmentation = [folder, depth](const FrameResult& result, const TrackingPipeline& pipeline) {
+            std::array<Eigen::Vector3d, kFingerCount> tips;
+            for (int f = 0; f < kFingerCount; ++f) tips[f] = result.tips[f].final_tip;
+            const std::filesystem::path file = folder / fmt::format("{:06d}.png", result.index);
+            if (!cv::imwrite(file.string(), renderPixelClasses(pipeline.tracker().pixelClasses(), depth, tips)))
+              throw InputError(file.string(), "cannot be written", "give a writable folder");
+          };
+        }
+        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen_surface,
+                             save_segmentation);
         // The fused model goes beside the results (the workbench re-solves frames against it).
         if (fused && !fused->mesh().empty()) {
           if (!inputs.known_object)

@@ -368,6 +368,13 @@ std::vector<Vec3> HandModel::sampleFingertipSurface(const PosedHand& posed, int 
   return out;
 }
 
+int HandModel::forearmJoint() const {
+  int forearm = 0;
+  for (size_t j = 0; j < joints_.size(); ++j)
+    if (joints_[j].dof <= 5) forearm = static_cast<int>(j);
+  return forearm;
+}
+
 void HandModel::validate(const std::string& source) const {
   if (joints_.empty()) throw InputError(source, "hand has no joints");
   for (size_t j = 0; j < joints_.size(); ++j) {
@@ -403,6 +410,7 @@ nlohmann::json HandModel::toJson() const {
   j["format"] = "hoi-hand/1";
   j["hand_length_m"] = hand_length_m_;
   j["palm_width_m"] = palm_width_m_;
+  if (forearm_radius_m_ > 0.0) j["forearm_radius_m"] = forearm_radius_m_;
   for (const auto& joint : joints_) {
     const Eigen::Vector3d t = joint.offset.translation();
     const Eigen::Quaterniond q(joint.offset.linear());
@@ -431,6 +439,11 @@ HandModel HandModel::fromJson(const nlohmann::json& j, const std::string& source
     HandModel hand;
     hand.hand_length_m_ = requireNumber(j, "hand_length_m", source);
     hand.palm_width_m_ = requireNumber(j, "palm_width_m", source);
+    if (j.contains("forearm_radius_m")) {
+      hand.forearm_radius_m_ = requireNumber(j, "forearm_radius_m", source);
+      if (!(hand.forearm_radius_m_ > 0.005 && hand.forearm_radius_m_ < 0.1))
+        throw InputError(source + ": forearm_radius_m", "must be in (0.005, 0.1) m");
+    }
     auto vec3 = [&](const nlohmann::json& v, const std::string& where) {
       if (!v.is_array() || v.size() != 3) throw InputError(where, "must be 3 numbers");
       return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());

@@ -88,6 +88,14 @@ class HandModel {
   // Sphere index of fingertip f (0 thumb .. 4 pinky) and the joint its distal bone moves with.
   int fingertipSphere(int finger) const { return fingertip_spheres_[finger]; }
   int fingertipJoint(int finger) const { return spheres_[fingertip_spheres_[finger]].joint; }
+  // The joint whose frame is the forearm's: the last one the wrist DOFs 0-5 drive (before the
+  // wrist's abduction and flexion). Its +y points along the forearm towards the fingers.
+  int forearmJoint() const;
+  // The forearm near the wrist as a capsule of this radius along forearmJoint's -y (the tracker's
+  // arm term; the sphere-mesh itself ends at the wrist). hand.json's optional "forearm_radius_m",
+  // else 0.3 of the palm width (a wrist of 16-17 cm girth on a palm of 8.5 cm).
+  double forearmRadiusM() const { return forearm_radius_m_ > 0.0 ? forearm_radius_m_ : 0.3 * palm_width_m_; }
+  void setForearmRadiusM(double radius_m) { forearm_radius_m_ = radius_m; }
 
   // Forward kinematics. Throws InputError naming "theta[i]" when theta holds NaN or infinity.
   PosedHand pose(const HandPose& theta) const;
@@ -123,6 +131,7 @@ class HandModel {
   std::array<int, kFingerCount> fingertip_spheres_{};
   double hand_length_m_ = 0.0;
   double palm_width_m_ = 0.0;
+  double forearm_radius_m_ = 0.0;  // 0: the default of forearmRadiusM()
 };
 
 }  // namespace hoi

@@ -104,7 +104,7 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
           case PixelClass::kBackground:
             value = truncation;  // in front of, on or inside the table or wall: not the object
             break;
-          default:  // the hand: free in front of it, unknown behind it
+          default:  // the hand or the arm: free in front of it, unknown behind it
             if (sdf <= truncation) continue;
             value = truncation;
             break;

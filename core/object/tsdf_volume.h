@@ -34,7 +34,8 @@ struct TsdfOptions {
 // write distances; background surfaces carve the space in front of and behind them (the object cannot
 // be inside the table or the wall); the hand only carves the space in front of it (it may hide the
 // object); invalid pixels say nothing.
-enum class PixelClass : std::uint8_t { kInvalid = 0, kBackground = 1, kHand = 2, kObject = 3 };
+// kArm: the forearm behind the wrist (and, fused, like the hand: free in front of it, unknown behind).
+enum class PixelClass : std::uint8_t { kInvalid = 0, kBackground = 1, kHand = 2, kObject = 3, kArm = 4 };
 
 class TsdfVolume {
  public:

@@ -31,6 +31,14 @@ struct FrameResult {
   bool object_carried = false;  // the object moved within the activation window (every mode)
   bool object_lost = false;     // the depth tracker lost the object (too few points): W^t is W^{t-1}
   bool hand_lost = false;       // the depth tracker did not see the hand: theta_kinematic^t is theta^{t-1}
+  // Tracking health of the depth tracker (KinematicTracker, docs/tracker.md): the share of hand
+  // points the model explains and of the model's visible points the depth lacks; lost: the hand
+  // was not seen or its fit is unhealthy, or the object was lost; recovered: the automatic start
+  // found the hand again in this frame. Perturbed-gt runs leave them at 1, 0, false, false.
+  double hand_explained_ratio = 1.0;
+  double hand_unsupported_ratio = 0.0;
+  bool lost = false;
+  bool recovered = false;
   HandPose theta_kinematic = HandPose::Zero();
   HandPose theta = HandPose::Zero();  // refined (= kinematic in bl)
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();

@@ -105,6 +105,13 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("segment.hand_band_m", &t.segment.hand_band_m, 0.001, 0.1, "Stage I: a point this near the predicted hand may be hand (m)");
   r.addDouble("segment.object_band_m", &t.segment.object_band_m, 0.0005, 0.1, "Stage I: a point whose fused distance is below this may be object (m)");
   r.addDouble("segment.support_band_m", &t.segment.support_band_m, 0.0, 0.05, "Stage I: table points within this of the fitted plane are background (m); 0: no plane");
+  r.addDouble("segment.forearm_cut_m", &t.segment.forearm_cut_m, -1.0, 0.5,
+              "Stage I: a point farther than this behind the predicted wrist, along the forearm, is arm, not hand (m); negative: no cut");
+  r.addDouble("segment.forearm_band_m", &t.segment.forearm_band_m, 0.001, 0.2,
+              "Stage I: behind the wrist, a point within this of the forearm capsule is arm, farther background (m)");
+  r.addDouble("segment.hand_grow_step_m", &t.segment.hand_grow_step_m, 0.0, 0.1,
+              "Stage I: the hand region grows over neighbouring pixels whose points are this near each other (m); 0: no growth");
+  r.addBool("segment.grow_requires_skin", &t.segment.grow_requires_skin, "Stage I: with colour, the hand region grows only over skin-coloured pixels");
   r.addBool("segment.use_colour", &t.segment.use_colour, "Stage I: skin colour decides between hand and object");
   r.addInt("object_icp.max_iterations", &t.object_icp.max_iterations, 0, 200, "Stage I: object ICP iterations");
   r.addInt("object_icp.max_points", &t.object_icp.max_points, 10, 1000000, "Stage I: object points used by the ICP");
@@ -117,6 +124,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addInt("hand_icp.max_points", &t.hand_icp.max_points, 10, 100000, "Stage I: hand points used by the articulated ICP");
   r.addDouble("hand_icp.data_weight", &t.hand_icp.data_weight, 0.0, 1e6, "Stage I: weight of the point-to-surface term");
   r.addDouble("hand_icp.data_huber_mm", &t.hand_icp.data_huber_mm, 0.1, 100.0, "Stage I: robust scale of the data term (mm)");
+  r.addDouble("hand_icp.arm_weight", &t.hand_icp.arm_weight, 0.0, 1e6, "Stage I: weight of the arm-to-forearm term, relative to the data term");
+  r.addInt("hand_icp.max_arm_points", &t.hand_icp.max_arm_points, 0, 100000, "Stage I: forearm points used by the arm term");
   r.addDouble("hand_icp.silhouette_weight", &t.hand_icp.silhouette_weight, 0.0, 1e6, "Stage I: weight of the model-to-silhouette term");
   r.addDouble("hand_icp.limit_weight", &t.hand_icp.limit_weight, 0.0, 1e8, "Stage I: weight of the joint limits");
   r.addDouble("hand_icp.temporal_weight", &t.hand_icp.temporal_weight, 0.0, 1e6, "Stage I: weight of the temporal smoothness");
@@ -136,6 +145,17 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addInt("tracker.hand_lost_points", &t.hand_lost_points, 0, 100000, "a frame with fewer hand points did not see the hand: it keeps its pose");
   r.addInt("tracker.reacquire_frames", &t.reacquire_frames, 0, 1000, "frames after a lost hand that re-acquire it: no temporal term, more iterations");
   r.addInt("tracker.reacquire_iterations", &t.reacquire_iterations, 0, 200, "hand ICP iterations of a re-acquiring frame");
+  r.addDouble("tracker.health_band_m", &t.health_band_m, 0.001, 0.2, "tracking health: a hand point this near the model is explained; a model point with depth this far behind it is unsupported (m)");
+  r.addDouble("tracker.min_explained_ratio", &t.min_explained_ratio, 0.0, 1.0, "tracking health: a frame whose model explains fewer of the hand points is lost");
+  r.addDouble("tracker.max_unsupported_ratio", &t.max_unsupported_ratio, 0.0, 1.0, "tracking health: a frame with more of the model's visible points unsupported by depth is lost");
+  r.addBool("tracker.recover", &t.recover, "a lost frame runs the automatic start around the last healthy palm");
+  r.addInt("tracker.recovery_interval", &t.recovery_interval, 1, 100000, "recovery runs at most every this many frames");
+  r.addInt("detect.rotation_hypotheses", &t.detect.rotation_hypotheses, 1, 64, "automatic start: turns of the palm about the arm tried");
+  r.addInt("detect.fit_iterations", &t.detect.fit_iterations, 1, 200, "automatic start: hand ICP iterations per hypothesis");
+  r.addDouble("detect.grow_step_m", &t.detect.grow_step_m, 0.001, 0.1, "automatic start: neighbouring points this near belong to one blob (m)");
+  r.addDouble("detect.max_distance_m", &t.detect.max_distance_m, 0.1, 10.0, "automatic start: blobs farther from the camera are not the hand (m)");
+  r.addDouble("detect.object_reach_m", &t.detect.object_reach_m, 0.0, 0.5, "automatic start: the object is the other blob nearest to the fitted hand, within this (m)");
+  r.addDouble("detect.recovery_radius_m", &t.detect.recovery_radius_m, 0.01, 2.0, "recovery: the hand's blob must reach this near the last healthy palm (m)");
   r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
   r.addDouble("tracker.completion_growth_ratio", &t.completion.growth_ratio, 0.0, 10.0, "... by less than this fraction");
   r.addInt("tracker.completion_min_frames", &t.completion.min_frames, 1, 100000, "... after at least this many fused frames");

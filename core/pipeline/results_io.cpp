@@ -23,6 +23,10 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   j["object_carried"] = r.object_carried;
   j["object_lost"] = r.object_lost;
   j["hand_lost"] = r.hand_lost;
+  j["hand_explained_ratio"] = r.hand_explained_ratio;
+  j["hand_unsupported_ratio"] = r.hand_unsupported_ratio;
+  j["lost"] = r.lost;
+  j["recovered"] = r.recovered;
   j["theta"] = std::vector<double>(r.theta.data(), r.theta.data() + kHandDofCount);
   j["theta_kinematic"] = std::vector<double>(r.theta_kinematic.data(), r.theta_kinematic.data() + kHandDofCount);
   for (int f = 0; f < kFingerCount; ++f) {
@@ -96,6 +100,10 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
   r.object_carried = jf.value("object_carried", false);
   r.object_lost = jf.value("object_lost", false);  // both absent in files of older versions
   r.hand_lost = jf.value("hand_lost", false);
+  r.hand_explained_ratio = jf.value("hand_explained_ratio", 1.0);
+  r.hand_unsupported_ratio = jf.value("hand_unsupported_ratio", 0.0);
+  r.lost = jf.value("lost", false);
+  r.recovered = jf.value("recovered", false);
   const auto pose = [&](const char* key, HandPose* theta) {
     const auto& j = requireField(jf, key, where);
     if (!j.is_array() || j.size() != kHandDofCount) throw InputError(where + ": " + key, "must hold 28 numbers");

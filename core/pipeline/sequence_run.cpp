@@ -1,16 +1,17 @@
 #include "pipeline/sequence_run.h"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
 #include "io/json_io.h"
 #include "object/fused_object_shape.h"
-#include <nlohmann/json.hpp>
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/tracking_pipeline.h"
 #include "physics/tip_ik.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/kinematic_tracker.h"
 
 namespace hoi {
 
@@ -65,7 +66,7 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
 }
 
 TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file,
-                                const std::filesystem::path& pose_file) {
+                                const std::filesystem::path& pose_file, TrackerStart start) {
   TrackerInputs inputs;
   inputs.source = std::make_unique<SequenceFolderSource>(folder);
   const std::filesystem::path gt_path = folder / "ground_truth.json";
@@ -96,9 +97,12 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
     inputs.initial_object_pose = Eigen::Isometry3d(m);
     inputs.first_frame = json.value("frame", 0);
     inputs.initialisation = "pose file " + where;
+  } else if (start == TrackerStart::kAutomatic || (start == TrackerStart::kPoseTruthOrAutomatic && (!truth || truth->frames.empty()))) {
+    inputs.initialisation.clear();  // startAutomatically's
   } else {
     if (!truth || truth->frames.empty())
-      throw InputError(folder.string(), "has no ground truth to start the tracker from", "pass --init-pose POSE.json (hoi-pose/1)");
+      throw InputError(folder.string(), "has no ground truth to start the tracker from",
+                       "pass --init auto, or --init-pose POSE.json (hoi-pose/1)");
     const GroundTruthFrame& first = truth->frames.front();
     inputs.initial_object_pose = orthonormalized(Eigen::Isometry3d(first.object_pose));  // recorded poses drift from SO(3) by 1e-6
     inputs.first_frame = first.index;
@@ -115,6 +119,24 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
   if (inputs.first_frame < 0 || inputs.first_frame >= inputs.source->info().frame_count)
     throw InputError(pose_file.empty() ? gt_path.string() : pose_file.string(), "starts at a frame the sequence does not have");
   return inputs;
+}
+
+void startAutomatically(TrackerInputs& inputs, const PipelineOptions& options) {
+  const SequenceInfo& info = inputs.source->info();
+  KinematicTracker tracker(*inputs.hand, info.cameras, options.preprocess, options.tracker);
+  const Frame frame = inputs.source->read(inputs.first_frame);
+  const HandDetection found = tracker.detect(frame, info.depth_scale_m);
+  if (!found.found || found.health.explained_ratio < options.tracker.min_explained_ratio)
+    throw InputError("depth frame " + std::to_string(inputs.first_frame) + " of " + info.name,
+                     found.found ? "shows no hand the model fits (" + found.summary() + ")" : "shows no hand",
+                     "start where the hand is in view, or pass --init-pose POSE.json (hoi-pose/1)");
+  inputs.initial_theta = found.theta;
+  inputs.initial_object_pose = found.object_pose;
+  if (!found.object_found) {  // the object is what the hand will touch: start the volume beyond the fingers
+    const PosedHand posed = inputs.hand->pose(found.theta);
+    inputs.initial_object_pose.translation() = posed.centres[static_cast<size_t>(inputs.hand->fingertipSphere(2))];
+  }
+  inputs.initialisation = "automatic start on frame " + std::to_string(inputs.first_frame) + ": " + found.summary();
 }
 
 namespace {
@@ -146,7 +168,7 @@ std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress,
                                     const std::atomic<bool>* cancel, std::shared_ptr<const ObjectShape>* fused_model,
-                                    double* unseen_surface_fraction) {
+                                    double* unseen_surface_fraction, const TrackerFrameObserver& after_frame) {
   SequenceFolderSource& source = *inputs.source;
   const SequenceInfo& info = source.info();
   TrackingPipeline pipeline(*inputs.hand, info.cameras, info.fps, options, mode, inputs.initial_theta,
@@ -159,6 +181,7 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   for (int k = 0; k < total; ++k) {
     if (cancel && cancel->load()) break;
     results.push_back(pipeline.process(source.read(inputs.first_frame + k), info.depth_scale_m));
+    if (after_frame) after_frame(results.back(), pipeline);
     if (progress) progress(k + 1, total);
   }
   if (fused_model) *fused_model = pipeline.objectModel();

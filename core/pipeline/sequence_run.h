@@ -65,18 +65,30 @@ std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run);
 // right hand. The initial pose: pose_file (`hoi-pose/1`: "frame", "theta" (28 numbers),
 // "object_pose" (4x4)), else the ground truth's first frame (its theta, or its fingertips through
 // initialPoseFromFingertips). Throws InputError naming the file.
+// start: where the first pose comes from. kPoseOrTruth throws without either; the two automatic
+// ones leave initialisation empty for startAutomatically (kAutomatic even when there is a truth).
+enum class TrackerStart { kPoseOrTruth, kPoseTruthOrAutomatic, kAutomatic };
 TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file = {},
-                                const std::filesystem::path& pose_file = {});
+                                const std::filesystem::path& pose_file = {},
+                                TrackerStart start = TrackerStart::kPoseOrTruth);
+// The automatic start (tracking/hand_detection.h) on the first frame: sets the initial theta and
+// object pose and an initialisation that says what was found and how sure. Throws InputError
+// naming the frame when no hand can be found.
+void startAutomatically(TrackerInputs& inputs, const PipelineOptions& options);
 
 // The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
 // fused object is complete and its refined pose initialises the tracker's next frame (the paper's
 // feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth. fused_model and
 // unseen_surface_fraction (KinematicTracker::objectUnseenSurfaceFraction) receive the last model.
+// after_frame (may be empty) sees the pipeline after each frame (`hoi run --save-segmentation`).
+class TrackingPipeline;
+using TrackerFrameObserver = std::function<void(const FrameResult&, const TrackingPipeline&)>;
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
                                     int frames, const std::function<void(int, int)>& progress = {},
                                     const std::atomic<bool>* cancel = nullptr,
                                     std::shared_ptr<const ObjectShape>* fused_model = nullptr,
-                                    double* unseen_surface_fraction = nullptr);
+                                    double* unseen_surface_fraction = nullptr,
+                                    const TrackerFrameObserver& after_frame = {});
 
 // Frame `index` of `run` solved again with `options`: the refiner is primed with the run's object
 // poses before the frame and its final tips of the frame before, and fed the run's kinematic pose.

@@ -37,6 +37,10 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
   result.kinematic_ms = estimate_.total_ms;
   result.object_lost = estimate_.object_lost;
   result.hand_lost = estimate_.hand_lost;
+  result.hand_explained_ratio = estimate_.hand_health.explained_ratio;
+  result.hand_unsupported_ratio = estimate_.hand_health.unsupported_ratio;
+  result.lost = estimate_.hand_lost || estimate_.hand_tracking_lost || estimate_.object_lost;
+  result.recovered = estimate_.hand_recovered;
   // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
   if (mode_ != RefinementMode::kBaseline && result.physics_active) tracker_.feedback(result.theta);
   return result;

@@ -208,6 +208,13 @@ BenchmarkMetrics evaluateBenchmarkRun(const std::vector<FrameResult>& run, const
   m.force_error_n = force.value();
   m.replay_drift_mm = drift.value();
   m.replay_drift_true_mm = drift_true.value();
+  int lost = 0, recovered = 0;
+  for (const FrameResult& r : run) {
+    lost += r.lost;
+    recovered += r.recovered;
+  }
+  m.lost_ratio = run.empty() ? 0.0 : static_cast<double>(lost) / run.size();
+  m.recovered_frames = recovered;
   return m;
 }
 
@@ -226,7 +233,7 @@ BenchmarkMetrics averageBenchmarkMetrics(const std::vector<BenchmarkMetrics>& se
         &BenchmarkMetrics::penetration_true_mm, &BenchmarkMetrics::intersection_cm3,
         &BenchmarkMetrics::sim_displacement_mm, &BenchmarkMetrics::contact_f1, &BenchmarkMetrics::contact_precision,
         &BenchmarkMetrics::contact_recall, &BenchmarkMetrics::force_error_n, &BenchmarkMetrics::replay_drift_mm,
-        &BenchmarkMetrics::replay_drift_true_mm})
+        &BenchmarkMetrics::replay_drift_true_mm, &BenchmarkMetrics::lost_ratio, &BenchmarkMetrics::recovered_frames})
     average(field);
   for (const auto& s : sequences) {
     out.frames += s.frames;
@@ -258,6 +265,8 @@ nlohmann::json benchmarkMetricsJson(const BenchmarkMetrics& m) {
           {"penetration_true_mm", number(m.penetration_true_mm)},
           {"intersection_cm3", number(m.intersection_cm3)},
           {"sim_displacement_mm", number(m.sim_displacement_mm)},
+          {"lost_ratio", number(m.lost_ratio)},
+          {"recovered_frames", number(m.recovered_frames)},
           {"contact_f1", number(m.contact_f1)},
           {"contact_precision", number(m.contact_precision)},
           {"contact_recall", number(m.contact_recall)},

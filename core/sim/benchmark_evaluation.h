@@ -31,6 +31,8 @@ struct BenchmarkMetrics {
   double force_error_n = 0;      // |F_est - F_true| per fingertip, mean over held tip-frames
   double replay_drift_mm = 0;    // 10 frames of the estimated forces, from the tracked pose
   double replay_drift_true_mm = 0;  // the same replay, against the true pose
+  double lost_ratio = 0;      // frames the tracker reported lost (hand unseen or unhealthy, or object lost) / frames
+  double recovered_frames = 0;  // frames in which the automatic start found the hand again
   // What the means are over.
   int frames = 0, held_frames = 0, tips_visible = 0, tips_hidden = 0, sampled_frames = 0, replay_windows = 0;
   std::array<double, 51> pck{};  // fraction of tips within tau px, tau = 0..50

@@ -14,6 +14,8 @@ void HandIcpOptions::validate() const {
   requireInRange(data_weight, 0.0, 1e6, "hand_icp.data_weight");
   requireInRange(data_huber_mm, 0.1, 100.0, "hand_icp.data_huber_mm");
   requireInRange(silhouette_weight, 0.0, 1e6, "hand_icp.silhouette_weight");
+  requireInRange(arm_weight, 0.0, 1e6, "hand_icp.arm_weight");
+  requireInRange(max_arm_points, 0, 100000, "hand_icp.max_arm_points");
   requireInRange(limit_weight, 0.0, 1e8, "hand_icp.limit_weight");
   requireInRange(temporal_weight, 0.0, 1e6, "hand_icp.temporal_weight");
   requireInRange(collision_weight, 0.0, 1e6, "hand_icp.collision_weight");
@@ -65,6 +67,10 @@ class HandEnergy {
       : hand_(hand), previous_(previous), input_(input), options_(options), silhouette_(input.hand_mask) {
     const size_t stride = std::max<size_t>(1, input.points.size() / options.max_points);
     for (size_t i = 0; i < input.points.size(); i += stride) points_.push_back(input.points[i].cast<double>());
+    if (options.max_arm_points > 0) {
+      const size_t arm_stride = std::max<size_t>(1, input.arm_points.size() / options.max_arm_points);
+      for (size_t i = 0; i < input.arm_points.size(); i += arm_stride) arm_points_.push_back(input.arm_points[i].cast<double>());
+    }
     finger_of_sphere_.assign(hand.spheres().size(), -1);
     for (size_t s = 0; s < hand.spheres().size(); ++s) {
       const int dof = hand.joints()[hand.spheres()[s].joint].dof;
@@ -83,6 +89,7 @@ class HandEnergy {
     NormalEquations eq;
     const PosedHand posed = hand_.pose(theta);
     addData(posed, eq);
+    addArm(posed, eq);
     addSilhouette(posed, eq);
     addLimits(theta, eq);
     addTemporal(theta, eq);
@@ -120,6 +127,30 @@ class HandEnergy {
       eq.add(r, Jr, weight * robust);
       eq.data_squared_mm += r * r;
       ++eq.data_count;
+    }
+  }
+
+  void addArm(const PosedHand& posed, NormalEquations& eq) const {
+    if (arm_points_.empty() || options_.arm_weight <= 0.0 || options_.data_weight <= 0.0) return;
+    const int joint = hand_.forearmJoint();
+    const Eigen::Isometry3d& frame = posed.joint_frames[static_cast<size_t>(joint)];
+    const Eigen::Vector3d wrist = frame.translation();
+    const Eigen::Vector3d along_arm = -frame.linear().col(1);
+    const double radius = hand_.forearmRadiusM();
+    const double weight = options_.data_weight * options_.arm_weight / arm_points_.size();
+    const double huber = options_.data_huber_mm;
+    for (const Eigen::Vector3d& p : arm_points_) {
+      // The capsule's axis runs from the wrist up the arm; its far end lies beyond any region of interest.
+      const Eigen::Vector3d axis_point = wrist + std::max(0.0, (p - wrist).dot(along_arm)) * along_arm;
+      const Eigen::Vector3d offset = p - axis_point;
+      const double distance = offset.norm();
+      if (distance < 1e-9) continue;
+      const Eigen::Vector3d n = offset / distance;
+      const auto J = hand_.pointJacobian(posed, joint, axis_point);
+      const double r = 1000.0 * (distance - radius);
+      const RowJacobian Jr = -1000.0 * n.transpose() * J;
+      const double robust = std::abs(r) <= huber ? 1.0 : huber / std::abs(r);
+      eq.add(r, Jr, weight * robust);
     }
   }
 
@@ -210,11 +241,39 @@ class HandEnergy {
   const HandIcpOptions& options_;
   NearestMaskPixel silhouette_;
   std::vector<Eigen::Vector3d> points_;
+  std::vector<Eigen::Vector3d> arm_points_;
   std::vector<int> finger_of_sphere_;
   std::vector<std::pair<int, int>> collision_pairs_;
 };
 
 }  // namespace
+
+HandHealth measureHandHealth(const HandModel& hand, const PosedHand& posed, const std::vector<Eigen::Vector3f>& hand_points,
+                             const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics, double band_m) {
+  HandHealth health;
+  if (!hand_points.empty()) {
+    const size_t stride = std::max<size_t>(1, hand_points.size() / 400);
+    int explained = 0, counted = 0;
+    for (size_t i = 0; i < hand_points.size(); i += stride, ++counted)
+      if (std::abs(hand.querySurface(posed, hand_points[i].cast<double>()).signed_distance) < band_m) ++explained;
+    health.explained_ratio = static_cast<double>(explained) / counted;
+  }
+  int unsupported = 0;
+  for (size_t s = 0; s < hand.spheres().size(); ++s) {
+    const Eigen::Vector3d c = posed.centres[s];
+    if (c.z() <= 0.05) continue;
+    const Eigen::Vector3d front = c - hand.spheres()[s].radius * c.normalized();
+    const Eigen::Vector2d pixel = intrinsics.project(front);
+    const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+    if (u < 0 || v < 0 || u >= depth_m.cols || v >= depth_m.rows) continue;  // out of view: says nothing
+    const float depth = depth_m.at<float>(v, u);
+    if (depth > 0.0f && depth < front.z() - band_m) continue;  // hidden behind something in front
+    ++health.model_points;
+    if (!(depth > 0.0f) || depth > front.z() + band_m) ++unsupported;
+  }
+  health.unsupported_ratio = health.model_points ? static_cast<double>(unsupported) / health.model_points : 0.0;
+  return health;
+}
 
 HandIcpResult trackHand(const HandModel& hand, const HandPose& initial, const HandPose& previous,
                         const HandIcpInput& input, const HandIcpOptions& options) {

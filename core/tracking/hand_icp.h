@@ -10,6 +10,10 @@
 //  E_limit       joint limits (radians beyond a bound; the step is also clamped into the limits);
 //  E_temporal    stay near the previous frame's pose (radians, mm for the wrist translation);
 //  E_collision   spheres of different fingers may not overlap (mm);
+//  E_arm         arm-to-forearm: the distance of each arm point (behind the wrist, see the
+//                segmentation's forearm cut) to the forearm capsule (HandModel::forearmRadiusM along
+//                the forearm joint's -y), mm, Huber. The arm fixes the wrist's position and the
+//                forearm's direction where the palm alone leaves them loose;
 //  E_penetration hand spheres may not enter the fused object deeper than a tolerance (mm, the TSDF at
 //                the sphere centre; the fused model is a few mm off, and a hard term pushed fingers
 //                resting on the box 10-15 mm off it on movebox, when the generated hand itself
@@ -35,6 +39,8 @@ struct HandIcpOptions {
   int max_points = 400;              // hand points used, spread evenly over those given
   double data_weight = 1.0;
   double data_huber_mm = 4.0;
+  double arm_weight = 0.5;            // relative to data_weight, per arm point
+  int max_arm_points = 200;
   double silhouette_weight = 0.01;   // per pixel; stronger pulls fingers into their neighbours' silhouettes (tests/core/tracking/hand_icp_test.cpp)
   double limit_weight = 100.0;
   double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
@@ -48,6 +54,7 @@ struct HandIcpOptions {
 
 struct HandIcpInput {
   std::vector<Eigen::Vector3f> points;  // camera-frame hand points
+  std::vector<Eigen::Vector3f> arm_points;  // camera-frame forearm points (may be empty)
   cv::Mat hand_mask;                    // CV_8UC1, non-zero where a pixel is hand (depth image size)
   cv::Mat depth_m;                      // CV_32FC1 (for the silhouette's occlusion test)
   PinholeIntrinsics intrinsics;
@@ -74,6 +81,17 @@ class NearestMaskPixel {
   cv::Mat labels_;
   std::vector<Eigen::Vector2f> pixels_;
 };
+
+// The hand's tracking health of one frame (TrackerOptions, "Tracking health"): the share of hand
+// points within band_m of the model's surface, and the share of the model's camera-facing sphere
+// points under which the depth lies farther than band_m behind them or is missing.
+struct HandHealth {
+  double explained_ratio = 0.0;    // of the hand points
+  double unsupported_ratio = 0.0;  // of the model's visible camera-facing sphere points
+  int model_points = 0;            // sphere points that were not hidden behind something in front
+};
+HandHealth measureHandHealth(const HandModel& hand, const PosedHand& posed, const std::vector<Eigen::Vector3f>& hand_points,
+                             const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics, double band_m);
 
 HandIcpResult trackHand(const HandModel& hand, const HandPose& initial, const HandPose& previous,
                         const HandIcpInput& input, const HandIcpOptions& options);

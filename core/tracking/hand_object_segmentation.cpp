@@ -16,30 +16,37 @@ void SegmentationOptions::validate() const {
   requireInRange(hand_band_m, 0.001, 0.1, "segment.hand_band_m");
   requireInRange(object_band_m, 0.0005, 0.1, "segment.object_band_m");
   requireInRange(support_band_m, 0.0, 0.05, "segment.support_band_m");
+  requireInRange(forearm_cut_m, -1.0, 0.5, "segment.forearm_cut_m");
+  requireInRange(forearm_band_m, 0.001, 0.2, "segment.forearm_band_m");
+  requireInRange(hand_grow_step_m, 0.0, 0.1, "segment.hand_grow_step_m");
   requireInRange(skin_cr_min, 0, 255, "segment.skin_cr_min");
   requireInRange(skin_cr_max, skin_cr_min, 255, "segment.skin_cr_max");
   requireInRange(skin_cb_min, 0, 255, "segment.skin_cb_min");
   requireInRange(skin_cb_max, skin_cb_min, 255, "segment.skin_cb_max");
 }
 
-std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m) {
+namespace {
+
+std::optional<SupportPlane> fitPlane(const DepthPointCloud& cloud, double band_m, bool near_horizontal, double min_share) {
   if (cloud.size() < 100 || band_m <= 0.0) return std::nullopt;
   auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   const size_t stride = std::max<size_t>(1, cloud.size() / 8000);
   for (size_t i = 0; i < cloud.size(); i += stride)
     points->push_back(pcl::PointXYZ(cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()));
   pcl::SACSegmentation<pcl::PointXYZ> ransac;
-  ransac.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+  ransac.setModelType(near_horizontal ? pcl::SACMODEL_PERPENDICULAR_PLANE : pcl::SACMODEL_PLANE);
   ransac.setMethodType(pcl::SAC_RANSAC);
-  ransac.setAxis(Eigen::Vector3f::UnitY());
-  ransac.setEpsAngle(40.0 * M_PI / 180.0);
+  if (near_horizontal) {
+    ransac.setAxis(Eigen::Vector3f::UnitY());
+    ransac.setEpsAngle(40.0 * M_PI / 180.0);
+  }
   ransac.setDistanceThreshold(band_m);
   ransac.setMaxIterations(200);
   ransac.setInputCloud(points);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coefficients;
   ransac.segment(inliers, coefficients);
-  if (coefficients.values.size() != 4 || inliers.indices.size() < points->size() / 10) return std::nullopt;
+  if (coefficients.values.size() != 4 || inliers.indices.size() < min_share * points->size()) return std::nullopt;
   SupportPlane plane;
   plane.normal = Eigen::Vector3f(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
   plane.offset = coefficients.values[3];
@@ -54,16 +61,22 @@ std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double
   return plane;
 }
 
-namespace {
+}  // namespace
 
-bool isSkin(const cv::Vec3b& bgr, const SegmentationOptions& o) {
+std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m) {
+  return fitPlane(cloud, band_m, true, 0.1);
+}
+
+std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share) {
+  return fitPlane(cloud, band_m, false, min_share);
+}
+
+bool isSkinColour(const cv::Vec3b& bgr, const SegmentationOptions& o) {
   const double b = bgr[0], g = bgr[1], r = bgr[2];
   const double y = 0.299 * r + 0.587 * g + 0.114 * b;
   const double cr = (r - y) * 0.713 + 128.0, cb = (b - y) * 0.564 + 128.0;
   return cr >= o.skin_cr_min && cr <= o.skin_cr_max && cb >= o.skin_cb_min && cb <= o.skin_cb_max;
 }
-
-}  // namespace
 
 Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrinsics& depth_intrinsics,
                                const cv::Mat& colour, const RgbdCameraRig& cameras, const HandModel& hand,
@@ -90,9 +103,29 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
   const bool empty_model = volume.integratedFrames() == 0;
   const float first_radius = static_cast<float>(0.75 * volume.options().volume_size_m);
   const Eigen::Vector3f object_origin = predicted_object_pose.translation().cast<float>();
+  const Eigen::Isometry3d& forearm = predicted_hand.joint_frames[static_cast<size_t>(hand.forearmJoint())];
+  const Eigen::Vector3f wrist = forearm.translation().cast<float>();
+  const Eigen::Vector3f towards_fingers = forearm.linear().col(1).cast<float>();
+  const bool cut_forearm = options.forearm_cut_m >= 0.0;
+  const float forearm_cut = static_cast<float>(options.forearm_cut_m);
+  const float forearm_radius = static_cast<float>(hand.forearmRadiusM());
+  const float forearm_band = static_cast<float>(options.forearm_band_m);
+  // 1 skin, 0 not skin, -1 no colour there.
+  auto skinAt = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
+    const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
+    if (u < 0 || v < 0 || u >= colour.cols || v >= colour.rows) return -1;
+    return isSkinColour(colour.at<cv::Vec3b>(v, u), options) ? 1 : 0;
+  };
+  // Points the hand's region may grow into (pass 2): in its region of interest, neither table nor
+  // object nor arm, but farther than hand_band_m from the predicted surface.
+  std::vector<std::uint8_t> growable(options.hand_grow_step_m > 0.0 ? cloud.size() : 0, 0);
+  cv::Mat point_at(depth_intrinsics.height, depth_intrinsics.width, CV_32SC1, cv::Scalar(-1));
+  std::vector<int> seeds;
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     const Eigen::Vector2i& pixel = cloud.pixels[i];
+    point_at.at<int>(pixel.y(), pixel.x()) = static_cast<int>(i);
     std::uint8_t& label = out.classes.at<std::uint8_t>(pixel.y(), pixel.x());
     label = static_cast<std::uint8_t>(PixelClass::kBackground);
     const bool in_hand_roi = hand_box.contains(p);
@@ -116,12 +149,10 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
     PixelClass decided = PixelClass::kBackground;
     if (hand_like && object_like) {
       if (have_colour) {
-        const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
-        const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
-        if (u >= 0 && v >= 0 && u < colour.cols && v < colour.rows)
-          decided = isSkin(colour.at<cv::Vec3b>(v, u), options) ? PixelClass::kHand : PixelClass::kObject;
-        else
-          decided = std::abs(hand_distance) <= std::abs(object_distance) ? PixelClass::kHand : PixelClass::kObject;
+        const int skin = skinAt(p);
+        decided = skin > 0 ? PixelClass::kHand
+                  : skin == 0 ? PixelClass::kObject
+                  : std::abs(hand_distance) <= std::abs(object_distance) ? PixelClass::kHand : PixelClass::kObject;
       } else {
         decided = std::abs(hand_distance) <= std::abs(object_distance) ? PixelClass::kHand : PixelClass::kObject;
       }
@@ -130,9 +161,52 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
     } else if (object_like) {
       decided = PixelClass::kObject;
     }
+    bool arm_side = false;
+    if (cut_forearm && in_hand_roi && decided != PixelClass::kObject && (p - wrist).dot(towards_fingers) < -forearm_cut) {
+      // Behind the wrist: arm where the forearm explains it better than the hand, else (clutter
+      // beside the arm) background; a finger bent back over the wrist stays hand.
+      const float along = std::max(0.0f, -(p - wrist).dot(towards_fingers));
+      const float arm_distance = (p - (wrist - along * towards_fingers)).norm() - forearm_radius;
+      if (arm_distance < hand_distance) {
+        decided = arm_distance < forearm_band ? PixelClass::kArm : PixelClass::kBackground;
+        arm_side = true;
+      }
+    }
     label = static_cast<std::uint8_t>(decided);
+    if (decided == PixelClass::kHand) seeds.push_back(static_cast<int>(i));
+    if (!growable.empty() && in_hand_roi && decided == PixelClass::kBackground && !arm_side &&
+        (!have_colour || !options.grow_requires_skin || skinAt(p) != 0))
+      growable[i] = 1;
+  }
+  // Pass 2: the hand is one surface. From the points near the prediction it grows to neighbouring
+  // pixels whose points lie within hand_grow_step_m, so that fingers that moved farther than the
+  // band in one frame stay hand; depth edges (a finger in front of the object, the hand in front
+  // of the wall) stop it.
+  if (!growable.empty()) {
+    const float step = static_cast<float>(options.hand_grow_step_m);
+    std::vector<int> queue = seeds;
+    for (size_t k = 0; k < queue.size(); ++k) {
+      const int i = queue[k];
+      const Eigen::Vector2i& pixel = cloud.pixels[static_cast<size_t>(i)];
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int u = pixel.x() + du, v = pixel.y() + dv;
+          if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= point_at.cols || v >= point_at.rows) continue;
+          const int j = point_at.at<int>(v, u);
+          if (j < 0 || !growable[static_cast<size_t>(j)]) continue;
+          if ((cloud.points[static_cast<size_t>(j)] - cloud.points[static_cast<size_t>(i)]).norm() > step) continue;
+          growable[static_cast<size_t>(j)] = 0;
+          out.classes.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(PixelClass::kHand);
+          queue.push_back(j);
+        }
+    }
+  }
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector2i& pixel = cloud.pixels[i];
+    const auto decided = static_cast<PixelClass>(out.classes.at<std::uint8_t>(pixel.y(), pixel.x()));
     if (decided == PixelClass::kHand) out.hand_points.push_back(static_cast<int>(i));
     if (decided == PixelClass::kObject) out.object_points.push_back(static_cast<int>(i));
+    if (decided == PixelClass::kArm) out.arm_points.push_back(static_cast<int>(i));
   }
   // Pixels without depth stay kInvalid (0).
   return out;

@@ -10,7 +10,14 @@
 //     volume does not rule out (fused distance below object_band_m, or space no view has carved yet)
 //     is object; where both could explain it, skin colour decides (the hand is skin, the object is
 //     not), and without colour the nearer model wins. Before the first fusion the object is what
-//     else lies within 0.75 of the volume's side of the initial object pose.
+//     else lies within 0.75 of the volume's side of the initial object pose;
+//  4. the forearm cut: a point in the hand's region, behind the wrist (forearm_cut_m), not object and
+//     nearer the forearm capsule than the hand is never hand: within forearm_band_m of the capsule
+//     it is arm (kArm), farther background;
+//  5. region growing: the hand is one surface, so from the points near the prediction its label
+//     spreads over neighbouring pixels closer than hand_grow_step_m (and of skin colour), within the
+//     hand's region of interest, never into object, table or arm. Fingers that moved farther than
+//     hand_band_m since the last frame stay hand.
 // Failure modes (docs/tracker.md): an object of skin colour without a better model; a hand that
 // jumps farther than hand_band_m in a frame (its points become object or background); objects
 // wider than the volume.
@@ -31,11 +38,25 @@ struct SegmentationOptions {
   double hand_band_m = 0.02;          // a point this near the predicted hand surface may be hand
   double object_band_m = 0.008;       // a point whose fused distance is below this may be object
   double support_band_m = 0.004;      // the table's points within this of its plane (wider eats the object's bottom)
+  // The forearm is cut at the wrist: a point farther than this behind the wrist, along the
+  // predicted forearm (HandModel::forearmJoint's -y), is arm, not hand. The sphere-mesh ends at the
+  // wrist; arm points labelled hand pull the palm up the arm frame after frame. Negative: no cut.
+  double forearm_cut_m = 0.01;
+  // Behind the cut, a point is arm when it lies within this of the forearm capsule (the hand
+  // model's forearmRadiusM) and nearer to it than to the hand; farther, it is background (clutter).
+  double forearm_band_m = 0.025;
+  // The hand region grows from the points near the prediction to neighbouring pixels whose points
+  // are within this (m) of each other; 0: no growth (only the band around the prediction is hand).
+  double hand_grow_step_m = 0.008;
+  bool grow_requires_skin = true;  // with colour, the region grows only over skin
   bool use_colour = true;
   // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).
   double skin_cr_min = 133, skin_cr_max = 180, skin_cb_min = 77, skin_cb_max = 135;
   void validate() const;  // throws InputError naming "segment.<field>"
 };
+
+// Skin in YCrCb by the options' ranges (BGR pixel).
+bool isSkinColour(const cv::Vec3b& bgr, const SegmentationOptions& options);
 
 // A plane n.x + offset = 0 with n pointing towards the camera side.
 struct SupportPlane {
@@ -47,11 +68,15 @@ struct SupportPlane {
 // RANSAC (PCL) for the largest plane within 40 degrees of perpendicular to the camera's y axis,
 // holding at least 10 % of the points; none otherwise.
 std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m);
+// The same for a plane of any orientation holding at least min_share of the points (a table seen
+// from above by a head-mounted camera fills the view).
+std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share);
 
 struct Segmentation {
   cv::Mat classes;                  // CV_8UC1 PixelClass per depth pixel
   std::vector<int> hand_points;     // indices into the cloud
   std::vector<int> object_points;
+  std::vector<int> arm_points;
 };
 
 // colour (CV_8UC3 BGR, may be empty) with the rig's depth-to-colour mapping.

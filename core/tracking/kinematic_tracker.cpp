@@ -31,7 +31,13 @@ void TrackerOptions::validate() const {
   requireInRange(hand_lost_points, 0, 100000, "tracker.hand_lost_points");
   requireInRange(reacquire_frames, 0, 1000, "tracker.reacquire_frames");
   requireInRange(reacquire_iterations, 0, 200, "tracker.reacquire_iterations");
+  detect.validate();
+  requireInRange(recovery_interval, 1, 100000, "tracker.recovery_interval");
+  requireInRange(health_band_m, 0.001, 0.2, "tracker.health_band_m");
+  requireInRange(min_explained_ratio, 0.0, 1.0, "tracker.min_explained_ratio");
+  requireInRange(max_unsupported_ratio, 0.0, 1.0, "tracker.max_unsupported_ratio");
 }
+
 
 KinematicTracker::KinematicTracker(const HandModel& hand, RgbdCameraRig cameras, DepthPreprocessOptions preprocess,
                                    TrackerOptions options)
@@ -55,6 +61,8 @@ void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d
   reacquire_left_ = 0;
   wrist_step_.setZero();
   hand_lost_previous_ = false;
+  last_healthy_palm_.reset();
+  frames_since_recovery_ = 1000;
   initialised_ = true;
 }
 
@@ -98,6 +106,15 @@ void KinematicTracker::updateCompletion(int frame_index) {
   if (n < o.min_frames || n <= o.window_frames) return;
   const double before = std::max(1, inside_history_[n - 1 - o.window_frames]);
   if ((inside_history_.back() - before) / before < o.growth_ratio) complete_ = true;
+}
+
+HandDetection KinematicTracker::detect(const Frame& frame, double depth_scale_m) {
+  if (frame.depth.cols != cameras_.depth.width || frame.depth.rows != cameras_.depth.height)
+    throw InputError("depth frame " + std::to_string(frame.index), "has the wrong size", "check sequence.json");
+  const DepthPointCloud& cloud = preprocessor_.process(frame.depth, depth_scale_m, cameras_.depth);
+  const std::optional<SupportPlane> plane = fitSupportPlane(cloud, options_.segment.support_band_m);
+  return detectHand(cloud, preprocessor_.filteredDepthMetres(), frame.color, cameras_, hand_, plane, options_.segment,
+                    options_.hand_icp, options_.detect);
 }
 
 KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale_m) {
@@ -190,6 +207,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   HandIcpInput input;
   input.points.reserve(segmentation.hand_points.size());
   for (int i : segmentation.hand_points) input.points.push_back(cloud.points[i]);
+  for (int i : segmentation.arm_points) input.arm_points.push_back(cloud.points[i]);
   input.hand_mask = classes_ == static_cast<int>(PixelClass::kHand);
   input.depth_m = depth_m;
   input.intrinsics = cameras_.depth;
@@ -219,6 +237,31 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   else
     wrist_step_ = hand.theta.head<6>() - theta_previous_.head<6>();
   hand_lost_previous_ = estimate.hand_lost;
+  if (!estimate.hand_lost) {
+    estimate.hand_health = measureHandHealth(hand_, hand_.pose(hand.theta), input.points, depth_m, cameras_.depth,
+                                             options_.health_band_m);
+    auto unhealthy = [&](const HandHealth& h) {
+      return h.explained_ratio < options_.min_explained_ratio || h.unsupported_ratio > options_.max_unsupported_ratio;
+    };
+    estimate.hand_tracking_lost = unhealthy(estimate.hand_health);
+    ++frames_since_recovery_;
+    if (estimate.hand_tracking_lost && options_.recover && frames_since_recovery_ >= options_.recovery_interval) {
+      // Recovery: the automatic start around the last healthy palm (or anywhere, before there was one).
+      frames_since_recovery_ = 0;
+      const HandDetection found = detectHand(cloud, depth_m, frame.color, cameras_, hand_, plane_, options_.segment,
+                                             options_.hand_icp, options_.detect, last_healthy_palm_);
+      const double tracked_score = estimate.hand_health.explained_ratio - estimate.hand_health.unsupported_ratio;
+      if (found.found && !unhealthy(found.health) && found.score > tracked_score) {
+        hand.theta = found.theta;
+        estimate.hand_health = found.health;
+        estimate.hand_tracking_lost = false;
+        estimate.hand_recovered = true;
+        hand_lost_previous_ = true;  // no wrist velocity across the jump
+        wrist_step_.setZero();
+      }
+    }
+    if (!estimate.hand_tracking_lost) last_healthy_palm_ = palmCentre(hand_, hand_.pose(hand.theta));
+  }
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;
 

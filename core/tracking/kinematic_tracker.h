@@ -16,6 +16,7 @@
 #include "object/object_shape.h"
 #include "object/tsdf_volume.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/hand_detection.h"
 #include "tracking/hand_icp.h"
 #include "tracking/hand_object_segmentation.h"
 #include "tracking/object_icp.h"
@@ -59,8 +60,23 @@ struct TrackerOptions {
   int hand_lost_points = 30;
   int reacquire_frames = 3;
   int reacquire_iterations = 60;
+  // Tracking health (docs/tracker.md): after the hand ICP, the share of hand points within
+  // health_band_m of the model's surface (explained), and the share of the model's camera-facing
+  // sphere points under which the depth lies farther than health_band_m behind them or is missing
+  // (unsupported: the model floats where the camera sees past it). A frame with explained below
+  // min_explained_ratio or unsupported above max_unsupported_ratio is lost.
+  double health_band_m = 0.01;
+  double min_explained_ratio = 0.5;
+  double max_unsupported_ratio = 0.5;
+  // Recovery: a lost frame runs the automatic start (detectHand) around the last healthy palm;
+  // a hypothesis healthier than the tracked fit replaces it. At most every recovery_interval frames.
+  HandDetectionOptions detect;
+  bool recover = true;
+  int recovery_interval = 3;
   void validate() const;
 };
+
+
 
 struct KinematicEstimate {
   HandPose theta = HandPose::Zero();
@@ -73,6 +89,9 @@ struct KinematicEstimate {
   double object_rms_mm = 0.0;
   bool object_lost = false;  // the object ICP had fewer than 12 points the model explains: W^t is W^{t-1}
   bool hand_lost = false;    // fewer than tracker.hand_lost_points hand points: theta^t is theta^{t-1}
+  HandHealth hand_health;
+  bool hand_tracking_lost = false;  // seen, but the fit is unhealthy (TrackerOptions::min_explained_ratio, ...)
+  bool hand_recovered = false;      // the automatic start replaced an unhealthy fit in this frame
   double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0, total_ms = 0.0;
 };
 
@@ -84,6 +103,9 @@ class KinematicTracker {
   // the first frame's object points (or on W^0's origin when there are none).
   void initialise(const HandPose& theta, const Eigen::Isometry3d& camera_from_object);
   bool initialised() const { return initialised_; }
+
+  // The automatic start on one frame (detectHand on its preprocessed depth, support plane and colour).
+  HandDetection detect(const Frame& frame, double depth_scale_m);
 
   // Tracks one frame (depth in raw units, scale in metres per unit). Throws InputError for a frame
   // of the wrong size or before initialise().
@@ -138,6 +160,8 @@ class KinematicTracker {
   int reacquire_left_ = 0;  // frames still to re-acquire the hand after it was lost
   Eigen::Matrix<double, 6, 1> wrist_step_ = Eigen::Matrix<double, 6, 1>::Zero();  // last frame's wrist motion
   bool hand_lost_previous_ = false;
+  std::optional<Eigen::Vector3d> last_healthy_palm_;
+  int frames_since_recovery_ = 1000;
   cv::Mat classes_;
 };
 

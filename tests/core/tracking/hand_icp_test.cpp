@@ -136,5 +136,51 @@ TEST(NearestMaskPixel, FindsTheNearestMaskPixel) {
   EXPECT_EQ(lookup.nearest(24, 14), Eigen::Vector2f(25, 15));
 }
 
+TEST(HandHealth, TheTruePoseIsExplainedAndSupportedAShiftedOneIsNot) {
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const HandPose truth = hand.restPose();
+  const auto box = makeObjectByName("box");
+  Eigen::Isometry3d away = Eigen::Isometry3d::Identity();
+  away.translation() = Eigen::Vector3d(0, 0, -5);
+  const test::RenderedFrame frame = test::renderTrackingScene(camera, &hand, truth, *box, away, 0.0);
+  const HandIcpInput input = inputFrom(frame, camera);
+  ASSERT_GT(input.points.size(), 500u);
+  const HandHealth good = measureHandHealth(hand, hand.pose(truth), input.points, frame.depth_m, camera, 0.01);
+  EXPECT_GT(good.explained_ratio, 0.95);
+  EXPECT_LT(good.unsupported_ratio, 0.1);
+  EXPECT_GT(good.model_points, 20);
+  HandPose shifted = truth;
+  shifted[0] += 0.04;  // 4 cm sideways: the fingers float beside their depth
+  const HandHealth bad = measureHandHealth(hand, hand.pose(shifted), input.points, frame.depth_m, camera, 0.01);
+  EXPECT_LT(bad.explained_ratio, 0.6);
+  EXPECT_GT(bad.unsupported_ratio, 0.4);
+}
+
+TEST(HandIcp, TheArmTermTurnsTheForearmOntoItsPoints) {
+  // Points on a forearm capsule (no hand points): the arm term alone moves the wrist onto it.
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const HandPose truth = hand.restPose();
+  const Eigen::Isometry3d forearm = hand.pose(truth).joint_frames[static_cast<size_t>(hand.forearmJoint())];
+  HandIcpInput input;
+  input.intrinsics = sr300CameraRig().depth;
+  const Eigen::Vector3d axis = -forearm.linear().col(1), across = forearm.linear().col(0), up = forearm.linear().col(2);
+  for (int k = 0; k < 40; ++k)
+    for (int a = 0; a < 12; ++a) {
+      const double angle = 2.0 * M_PI * a / 12;
+      input.arm_points.push_back((forearm.translation() + (0.02 + 0.004 * k) * axis +
+                                  hand.forearmRadiusM() * (std::cos(angle) * across + std::sin(angle) * up)).cast<float>());
+    }
+  HandPose start = truth;
+  start[0] += 0.015;
+  HandIcpOptions options;
+  options.max_iterations = 30;
+  options.temporal_weight = 0.0;
+  const HandIcpResult result = trackHand(hand, start, start, input, options);
+  EXPECT_LT(std::abs(result.theta[0] - truth[0]), 0.003);
+  options.arm_weight = 0.0;
+  EXPECT_NEAR(trackHand(hand, start, start, input, options).theta[0], start[0], 1e-9) << "no arm term, nothing moves it";
+}
+
 }  // namespace
 }  // namespace hoi

@@ -58,5 +58,80 @@ TEST(HandObjectSegmentation, SeparatesHandObjectAndTable) {
   }
 }
 
+// A cloud of the given camera-frame points, each at its own pixel.
+DepthPointCloud cloudAt(const std::vector<Eigen::Vector3d>& points, const PinholeIntrinsics& camera) {
+  DepthPointCloud cloud;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector2d pixel = camera.project(p);
+    cloud.points.push_back(p.cast<float>());
+    cloud.normals.push_back(Eigen::Vector3f::UnitZ());
+    cloud.pixels.emplace_back(static_cast<int>(std::lround(pixel.x())), static_cast<int>(std::lround(pixel.y())));
+  }
+  return cloud;
+}
+
+TEST(HandObjectSegmentation, TheForearmBehindTheWristIsArmAndClutterBesideItBackground) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const HandPose theta = hand.restPose();
+  const PosedHand posed = hand.pose(theta);
+  const Eigen::Isometry3d forearm = posed.joint_frames[static_cast<size_t>(hand.forearmJoint())];
+  const Eigen::Vector3d up_the_arm = -forearm.linear().col(1), dorsal = forearm.linear().col(2);
+  const Eigen::Vector3d on_arm = forearm.translation() + 0.03 * up_the_arm + hand.forearmRadiusM() * dorsal;
+  const Eigen::Vector3d beside_arm = forearm.translation() + 0.03 * up_the_arm + (hand.forearmRadiusM() + 0.04) * dorsal;
+  const Eigen::Vector3d on_palm = posed.centres[0] + hand.spheres()[0].radius * dorsal;
+  RgbdCameraRig rig;
+  rig.depth = sr300CameraRig().depth;
+  const DepthPointCloud cloud = cloudAt({on_arm, beside_arm, on_palm}, rig.depth);
+  TsdfVolume volume(TsdfOptions{}, Eigen::Vector3d::Zero());
+  Eigen::Isometry3d far_object = Eigen::Isometry3d::Identity();
+  far_object.translation() = Eigen::Vector3d(0.0, 0.0, 3.0);
+  SegmentationOptions options;
+  options.use_colour = false;
+  Segmentation seg = segmentHandObject(cloud, rig.depth, cv::Mat(), rig, hand, posed, volume, far_object, std::nullopt, options);
+  auto label = [&](int i) { return static_cast<PixelClass>(seg.classes.at<std::uint8_t>(cloud.pixels[i].y(), cloud.pixels[i].x())); };
+  EXPECT_EQ(label(0), PixelClass::kArm);
+  EXPECT_EQ(label(1), PixelClass::kBackground);
+  EXPECT_EQ(label(2), PixelClass::kHand);
+  EXPECT_EQ(seg.arm_points, std::vector<int>{0});
+  options.forearm_cut_m = -1.0;  // no cut: no arm
+  seg = segmentHandObject(cloud, rig.depth, cv::Mat(), rig, hand, posed, volume, far_object, std::nullopt, options);
+  EXPECT_NE(label(0), PixelClass::kArm);
+  EXPECT_TRUE(seg.arm_points.empty());
+}
+
+TEST(HandObjectSegmentation, TheHandRegionGrowsOverFingersThatMovedBeyondTheBand) {
+  const Scenario s = buildScenario("movebox", 2);
+  RgbdCameraRig rig;
+  rig.depth = sr300CameraRig().depth;
+  rig.color = rig.depth;
+  const HandPose theta = s.frames[0].theta;
+  Eigen::Isometry3d away = Eigen::Isometry3d::Identity();
+  away.translation() = Eigen::Vector3d(0, 0, -5);
+  const test::RenderedFrame frame = test::renderTrackingScene(rig.depth, &s.hand, theta, *s.object, away, 0.0);
+  const DepthPointCloud cloud = cloudOf(frame.depth_m, rig.depth);
+  // The prediction: the fingers 0.5 rad less flexed than the truth, so their tips lie centimetres off.
+  HandPose predicted = theta;
+  for (int f = 1; f < kFingerCount; ++f) predicted[fingerDofBase(f) + 1] -= 0.5;
+  TsdfVolume volume(TsdfOptions{}, Eigen::Vector3d::Zero());
+  auto handPixelsFound = [&](double grow_step_m) {
+    SegmentationOptions options;
+    options.use_colour = false;
+    options.hand_grow_step_m = grow_step_m;
+    const Segmentation seg =
+        segmentHandObject(cloud, rig.depth, frame.colour, rig, s.hand, s.hand.pose(predicted), volume, away, std::nullopt, options);
+    int found = 0, total = 0;
+    for (int v = 0; v < frame.classes.rows; ++v)
+      for (int u = 0; u < frame.classes.cols; ++u)
+        if (frame.classes.at<std::uint8_t>(v, u) == static_cast<int>(PixelClass::kHand)) {
+          ++total;
+          found += seg.classes.at<std::uint8_t>(v, u) == static_cast<int>(PixelClass::kHand);
+        }
+    return double(found) / total;
+  };
+  const double banded = handPixelsFound(0.0), grown = handPixelsFound(0.008);
+  EXPECT_GT(grown, 0.97);
+  EXPECT_GT(grown, banded + 0.03) << "band only " << banded;
+}
+
 }  // namespace
 }  // namespace hoi

@@ -1,0 +1,264 @@
+#include "tracking/hand_detection.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/error.h"
+
+namespace hoi {
+
+void HandDetectionOptions::validate() const {
+  requireInRange(max_distance_m, 0.1, 10.0, "detect.max_distance_m");
+  requireInRange(above_plane_m, 0.0, 0.2, "detect.above_plane_m");
+  requireInRange(grow_step_m, 0.001, 0.1, "detect.grow_step_m");
+  requireInRange(min_skin_points, 1, 1000000, "detect.min_skin_points");
+  requireInRange(min_blob_points, 1, 1000000, "detect.min_blob_points");
+  requireInRange(rotation_hypotheses, 1, 64, "detect.rotation_hypotheses");
+  requireInRange(fit_iterations, 1, 200, "detect.fit_iterations");
+  requireInRange(object_reach_m, 0.0, 0.5, "detect.object_reach_m");
+  requireInRange(min_object_points, 1, 1000000, "detect.min_object_points");
+  requireInRange(recovery_radius_m, 0.01, 2.0, "detect.recovery_radius_m");
+}
+
+std::string HandDetection::summary() const {
+  if (!found) return "no hand found";
+  char text[320];
+  std::snprintf(text, sizeof(text),
+                "a hand of %d points (%s), %.0f %% of them explained, %.0f %% of the model unsupported (score %.2f of 1)",
+                blob_points, used_colour ? "skin and depth" : "depth only", 100.0 * health.explained_ratio,
+                100.0 * health.unsupported_ratio, score);
+  std::string result = text;
+  if (object_found) {
+    std::snprintf(text, sizeof(text), "; the object: %d points at (%.3f, %.3f, %.3f) m", object_points,
+                  object_pose.translation().x(), object_pose.translation().y(), object_pose.translation().z());
+    result += text;
+  } else {
+    result += "; no object beside it";
+  }
+  return result;
+}
+
+Eigen::Vector3d palmCentre(const HandModel& hand, const PosedHand& posed) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (size_t s = 0; s < hand.spheres().size(); ++s)
+    if (hand.joints()[static_cast<size_t>(hand.spheres()[s].joint)].dof == 7) {
+      sum += posed.centres[s];
+      ++count;
+    }
+  return count ? Eigen::Vector3d(sum / count) : posed.joint_frames[static_cast<size_t>(hand.forearmJoint())].translation();
+}
+
+namespace {
+
+// Connected components over the depth grid of the points with candidate[i]; returns a label per
+// point (-1: not a candidate) and the components' point lists.
+std::vector<std::vector<int>> connectedComponents(const DepthPointCloud& cloud, const std::vector<std::uint8_t>& candidate,
+                                                  int width, int height, float step) {
+  cv::Mat point_at(height, width, CV_32SC1, cv::Scalar(-1));
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (candidate[i]) point_at.at<int>(cloud.pixels[i].y(), cloud.pixels[i].x()) = static_cast<int>(i);
+  std::vector<std::uint8_t> visited(cloud.size(), 0);
+  std::vector<std::vector<int>> components;
+  for (size_t seed = 0; seed < cloud.size(); ++seed) {
+    if (!candidate[seed] || visited[seed]) continue;
+    std::vector<int> component{static_cast<int>(seed)};
+    visited[seed] = 1;
+    for (size_t k = 0; k < component.size(); ++k) {
+      const int i = component[k];
+      const Eigen::Vector2i& pixel = cloud.pixels[static_cast<size_t>(i)];
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int u = pixel.x() + du, v = pixel.y() + dv;
+          if (u < 0 || v < 0 || u >= width || v >= height) continue;
+          const int j = point_at.at<int>(v, u);
+          if (j < 0 || visited[static_cast<size_t>(j)]) continue;
+          if ((cloud.points[static_cast<size_t>(j)] - cloud.points[static_cast<size_t>(i)]).norm() > step) continue;
+          visited[static_cast<size_t>(j)] = 1;
+          component.push_back(j);
+        }
+    }
+    components.push_back(std::move(component));
+  }
+  return components;
+}
+
+double borderDistancePx(const Eigen::Vector2i& pixel, int width, int height) {
+  return std::min({pixel.x(), pixel.y(), width - 1 - pixel.x(), height - 1 - pixel.y()});
+}
+
+}  // namespace
+
+HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, const cv::Mat& colour,
+                         const RgbdCameraRig& cameras, const HandModel& hand, const std::optional<SupportPlane>& plane,
+                         const SegmentationOptions& segment, const HandIcpOptions& hand_icp,
+                         const HandDetectionOptions& options, const std::optional<Eigen::Vector3d>& near_palm) {
+  options.validate();
+  HandDetection detection;
+  const int width = cameras.depth.width, height = cameras.depth.height;
+  // 1. Candidates: above the table (or, when the tracker's table is not found, any plane that fills
+  // a third of the view: a head-mounted camera looking down at it), in range; skin where there is
+  // colour enough.
+  const std::optional<SupportPlane> support = plane ? plane : fitDominantPlane(cloud, 0.006, 0.3);
+  std::vector<std::uint8_t> scene(cloud.size(), 0), skin(cloud.size(), 0);
+  int skin_count = 0;
+  const bool have_colour = segment.use_colour && !colour.empty() && cameras.color;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (p.z() > options.max_distance_m) continue;
+    if (support && support->signedDistance(p) < options.above_plane_m) continue;
+    scene[i] = 1;
+    if (!have_colour) continue;
+    const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
+    const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
+    if (u >= 0 && v >= 0 && u < colour.cols && v < colour.rows && isSkinColour(colour.at<cv::Vec3b>(v, u), segment)) {
+      skin[i] = 1;
+      ++skin_count;
+    }
+  }
+  detection.used_colour = skin_count >= options.min_skin_points;
+  const float step = static_cast<float>(options.grow_step_m);
+  const auto components = connectedComponents(cloud, detection.used_colour ? skin : scene, width, height, step);
+  // 2. The hand's blob.
+  int best = -1;
+  double best_value = -std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < components.size(); ++c) {
+    const auto& component = components[c];
+    if (static_cast<int>(component.size()) < options.min_blob_points) continue;
+    double value;
+    if (near_palm) {
+      int near = 0;
+      for (int i : component)
+        if ((cloud.points[static_cast<size_t>(i)].cast<double>() - *near_palm).norm() < options.recovery_radius_m) ++near;
+      if (near < options.min_blob_points / 2) continue;
+      value = near;
+    } else if (detection.used_colour) {
+      value = static_cast<double>(component.size());
+    } else {
+      std::vector<float> z;
+      for (int i : component) z.push_back(cloud.points[static_cast<size_t>(i)].z());
+      std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+      value = -z[z.size() / 2];  // the nearest
+    }
+    if (value > best_value) {
+      best_value = value;
+      best = static_cast<int>(c);
+    }
+  }
+  if (best < 0) return detection;
+  const std::vector<int>& blob = components[static_cast<size_t>(best)];
+  detection.blob_points = static_cast<int>(blob.size());
+
+  // 3. The arm's axis and which end is the hand.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : blob) mean += cloud.points[static_cast<size_t>(i)].cast<double>();
+  mean /= static_cast<double>(blob.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (int i : blob) {
+    const Eigen::Vector3d d = cloud.points[static_cast<size_t>(i)].cast<double>() - mean;
+    covariance += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Vector3d axis = solver.eigenvectors().col(2).normalized();
+  std::vector<std::pair<double, int>> along;
+  for (int i : blob) along.emplace_back((cloud.points[static_cast<size_t>(i)].cast<double>() - mean).dot(axis), i);
+  std::sort(along.begin(), along.end());
+  const size_t tenth = std::max<size_t>(1, along.size() / 10);
+  double low_border = 0.0, high_border = 0.0;
+  for (size_t k = 0; k < tenth; ++k) {
+    low_border += borderDistancePx(cloud.pixels[static_cast<size_t>(along[k].second)], width, height);
+    high_border += borderDistancePx(cloud.pixels[static_cast<size_t>(along[along.size() - 1 - k].second)], width, height);
+  }
+  double hand_end = along.back().first;
+  if (high_border < low_border) {  // the high end touches the border: it is the arm
+    axis = -axis;
+    hand_end = -along.front().first;
+  }
+  const Eigen::Vector3d hand_tip = mean + hand_end * axis;  // the far end of the hand along the arm
+
+  // 4. Hypotheses, each fitted and scored by its health.
+  const double length = hand.handLengthM();
+  std::vector<Eigen::Vector3f> points;
+  for (int i : blob)
+    if ((cloud.points[static_cast<size_t>(i)].cast<double>() - hand_tip).dot(-axis) < 1.6 * length)
+      points.push_back(cloud.points[static_cast<size_t>(i)]);
+  HandIcpInput input;
+  input.points = points;
+  input.hand_mask = cv::Mat(height, width, CV_8UC1, cv::Scalar(0));
+  for (int i : blob) input.hand_mask.at<std::uint8_t>(cloud.pixels[static_cast<size_t>(i)].y(), cloud.pixels[static_cast<size_t>(i)].x()) = 255;
+  input.depth_m = depth_m;
+  input.intrinsics = cameras.depth;
+  HandIcpOptions fit = hand_icp;
+  fit.max_iterations = options.fit_iterations;
+  fit.temporal_weight = 0.0;
+  fit.penetration_weight = 0.0;
+  // A second axis across the arm, for the turns about it.
+  Eigen::Vector3d across = axis.cross(Eigen::Vector3d::UnitZ());
+  if (across.norm() < 0.2) across = axis.cross(Eigen::Vector3d::UnitX());
+  across.normalize();
+  const HandPose rest = hand.restPose();
+  for (const double back : {0.75, 0.95}) {
+    const Eigen::Vector3d wrist = hand_tip - back * length * axis;
+    for (int k = 0; k < options.rotation_hypotheses; ++k) {
+      const double angle = 2.0 * M_PI * k / options.rotation_hypotheses;
+      const Eigen::Vector3d x = Eigen::AngleAxisd(angle, axis) * across;
+      Eigen::Matrix3d rotation;
+      rotation.col(0) = x;
+      rotation.col(1) = axis;
+      rotation.col(2) = x.cross(axis);
+      Eigen::Isometry3d wrist_pose = Eigen::Isometry3d::Identity();
+      wrist_pose.linear() = rotation;
+      wrist_pose.translation() = wrist;
+      HandPose theta = rest;
+      theta.segment<2>(6).setZero();
+      setWristInTheta(theta, wrist_pose, rest);
+      // The arm behind this wrist, for the ICP's arm term.
+      input.arm_points.clear();
+      for (int i : blob)
+        if ((cloud.points[static_cast<size_t>(i)].cast<double>() - wrist).dot(axis) < -0.01)
+          input.arm_points.push_back(cloud.points[static_cast<size_t>(i)]);
+      std::vector<Eigen::Vector3f> hand_points;
+      for (const Eigen::Vector3f& p : points)
+        if ((p.cast<double>() - wrist).dot(axis) >= -0.01) hand_points.push_back(p);
+      input.points = hand_points;
+      const HandIcpResult result = trackHand(hand, theta, theta, input, fit);
+      const HandHealth health = measureHandHealth(hand, hand.pose(result.theta), hand_points, depth_m, cameras.depth, 0.01);
+      const double score = health.explained_ratio - health.unsupported_ratio;
+      if (!detection.found || score > detection.score) {
+        detection.found = true;
+        detection.score = score;
+        detection.theta = result.theta;
+        detection.health = health;
+      }
+    }
+  }
+
+  // 5. The object: the other component nearest to the fitted hand (it is what the hand reaches for).
+  const PosedHand posed = hand.pose(detection.theta);
+  std::vector<std::uint8_t> other(cloud.size(), 0);
+  std::vector<std::uint8_t> in_blob(cloud.size(), 0);
+  for (int i : blob) in_blob[static_cast<size_t>(i)] = 1;
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (scene[i] && !in_blob[i] && hand.querySurface(posed, cloud.points[i].cast<double>()).signed_distance > segment.hand_band_m)
+      other[i] = 1;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& component : connectedComponents(cloud, other, width, height, step)) {
+    if (static_cast<int>(component.size()) < options.min_object_points) continue;
+    double distance = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < component.size(); k += 3)
+      distance = std::min(distance, hand.querySurface(posed, cloud.points[static_cast<size_t>(component[k])].cast<double>()).signed_distance);
+    if (distance > options.object_reach_m || distance >= nearest) continue;
+    nearest = distance;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i : component) centre += cloud.points[static_cast<size_t>(i)].cast<double>();
+    detection.object_pose = Eigen::Isometry3d::Identity();
+    detection.object_pose.translation() = centre / static_cast<double>(component.size());
+    detection.object_found = true;
+    detection.object_points = static_cast<int>(component.size());
+  }
+  return detection;
+}
+
+}  // namespace hoi
