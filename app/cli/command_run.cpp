@@ -126,8 +126,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
           std::error_code error;
           std::filesystem::create_directories(folder, error);
           if (error) throw InputError(folder.string(), "cannot be created: " + error.message(), "give a writable folder");
-          const PinholeIntrinsics depth = inputs.source->info().cameras.depth;
-          save_segmentation = [folder, depth](const FrameResult& result, const TrackingPipeline& pipeline) {
+          save_segmentation = [folder](const FrameResult& result, const TrackingPipeline& pipeline) {
+            const PinholeIntrinsics& depth = pipeline.tracker().trackingIntrinsics();
             std::array<Eigen::Vector3d, kFingerCount> tips;
             for (int f = 0; f < kFingerCount; ++f) tips[f] = result.tips[f].final_tip;
             const std::filesystem::path file = folder / fmt::format("{:06d}.png", result.index);
@@ -173,12 +173,17 @@ CommandRunner registerRunCommand(CLI::App& app) {
     };
     const auto lost = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.object_lost; });
     const auto unseen = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.hand_lost; });
-    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}{}{}\n",
+    const auto tracking_lost = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.lost; });
+    const auto recovered = std::count_if(results.begin(), results.end(), [](const FrameResult& r) { return r.recovered; });
+    fmt::print("{}: {} frames of {} in mode {} -> {} (median kinematic {:.1f} ms, physics {:.3f} ms a frame){}{}{}{}\n",
                args->kinematics, results.size(), name, refinementModeName(mode), args->out,
                median([](const FrameResult& r) { return r.kinematic_ms; }),
                median([](const FrameResult& r) { return r.physics_ms; }),
                lost ? fmt::format("; the object was lost in {} frames and kept its last pose", lost) : std::string(),
                unseen ? fmt::format("; the hand was not seen in {} frames and kept its last pose", unseen) : std::string(),
+               tracking_lost ? fmt::format("; {} frames were lost (tracking health, docs/tracker.md), {} recovered",
+                                           tracking_lost, recovered)
+                             : std::string(),
                g_interrupted ? " [interrupted]" : "");
     if (!object_report.empty()) fmt::print("{}\n", object_report);
     return g_interrupted ? 130 : kExitOk;

@@ -148,6 +148,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("tracker.health_band_m", &t.health_band_m, 0.001, 0.2, "tracking health: a hand point this near the model is explained; a model point with depth this far behind it is unsupported (m)");
   r.addDouble("tracker.min_explained_ratio", &t.min_explained_ratio, 0.0, 1.0, "tracking health: a frame whose model explains fewer of the hand points is lost");
   r.addDouble("tracker.max_unsupported_ratio", &t.max_unsupported_ratio, 0.0, 1.0, "tracking health: a frame with more of the model's visible points unsupported by depth is lost");
+  r.addInt("tracker.max_tracking_width_px", &t.max_tracking_width_px, 0, 100000, "depth wider than this is tracked at a reduced resolution (an integer factor); 0: full resolution");
   r.addBool("tracker.recover", &t.recover, "a lost frame runs the automatic start around the last healthy palm");
   r.addInt("tracker.recovery_interval", &t.recovery_interval, 1, 100000, "recovery runs at most every this many frames");
   r.addInt("detect.rotation_hypotheses", &t.detect.rotation_hypotheses, 1, 64, "automatic start: turns of the palm about the arm tried");

@@ -172,6 +172,34 @@ DepthPreprocessor::DepthPreprocessor(DepthPreprocessOptions options) : options_(
   options_.validate();
 }
 
+cv::Mat downsampleDepth(const cv::Mat& raw_depth, int factor) {
+  if (raw_depth.type() != CV_16UC1) throw InputError("depth", "expected a 16-bit single-channel image");
+  if (factor <= 1) return raw_depth;
+  cv::Mat out(raw_depth.rows / factor, raw_depth.cols / factor, CV_16UC1, cv::Scalar(0));
+  for (int v = 0; v < out.rows; ++v)
+    for (int u = 0; u < out.cols; ++u) {
+      int nearest = 0;
+      for (int dv = 0; dv < factor; ++dv)
+        for (int du = 0; du < factor; ++du) {
+          const int d = raw_depth.at<std::uint16_t>(v * factor + dv, u * factor + du);
+          if (d != 0 && (nearest == 0 || d < nearest)) nearest = d;
+        }
+      if (nearest == 0) continue;
+      const int limit = nearest + nearest / 100;
+      int sum = 0, count = 0;
+      for (int dv = 0; dv < factor; ++dv)
+        for (int du = 0; du < factor; ++du) {
+          const int d = raw_depth.at<std::uint16_t>(v * factor + dv, u * factor + du);
+          if (d != 0 && d <= limit) {
+            sum += d;
+            ++count;
+          }
+        }
+      out.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>((sum + count / 2) / count);
+    }
+  return out;
+}
+
 const DepthPointCloud& DepthPreprocessor::process(const cv::Mat& raw_depth, double depth_scale_m,
                                                   const PinholeIntrinsics& intrinsics) {
   depthToMetresInto(raw_depth, depth_scale_m, options_, metres_);

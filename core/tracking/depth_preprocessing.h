@@ -58,6 +58,11 @@ DepthPointCloud preprocessDepth(const cv::Mat& raw_depth, double depth_scale_m,
                                 const DepthPreprocessOptions& options);
 
 // The chain with buffers kept between frames (what the tracker and the workbench use).
+// Raw depth (CV_16UC1) reduced by an integer factor: each output pixel is the mean of the block's
+// valid values within 1 % of the block's nearest (a block across a depth edge keeps its front
+// surface, not a flying point between the two). Matches PinholeIntrinsics::scaled(1.0 / factor).
+cv::Mat downsampleDepth(const cv::Mat& raw_depth, int factor);
+
 class DepthPreprocessor {
  public:
   explicit DepthPreprocessor(DepthPreprocessOptions options = {});  // validates the options

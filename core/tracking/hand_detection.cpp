@@ -180,18 +180,12 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
 
   // 4. Hypotheses, each fitted and scored by its health.
   const double length = hand.handLengthM();
-  std::vector<Eigen::Vector3f> points;
-  for (int i : blob)
-    if ((cloud.points[static_cast<size_t>(i)].cast<double>() - hand_tip).dot(-axis) < 1.6 * length)
-      points.push_back(cloud.points[static_cast<size_t>(i)]);
   HandIcpInput input;
-  input.points = points;
   input.hand_mask = cv::Mat(height, width, CV_8UC1, cv::Scalar(0));
   for (int i : blob) input.hand_mask.at<std::uint8_t>(cloud.pixels[static_cast<size_t>(i)].y(), cloud.pixels[static_cast<size_t>(i)].x()) = 255;
   input.depth_m = depth_m;
   input.intrinsics = cameras.depth;
   HandIcpOptions fit = hand_icp;
-  fit.max_iterations = options.fit_iterations;
   fit.temporal_weight = 0.0;
   fit.penetration_weight = 0.0;
   // A second axis across the arm, for the turns about it.
@@ -199,6 +193,13 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
   if (across.norm() < 0.2) across = axis.cross(Eigen::Vector3d::UnitX());
   across.normalize();
   const HandPose rest = hand.restPose();
+  struct Hypothesis {
+    HandPose theta;
+    std::vector<Eigen::Vector3f> hand_points, arm_points;
+    HandHealth health;
+    double score = -2.0;
+  };
+  std::vector<Hypothesis> hypotheses;
   for (const double back : {0.75, 0.95}) {
     const Eigen::Vector3d wrist = hand_tip - back * length * axis;
     for (int k = 0; k < options.rotation_hypotheses; ++k) {
@@ -211,37 +212,56 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
       Eigen::Isometry3d wrist_pose = Eigen::Isometry3d::Identity();
       wrist_pose.linear() = rotation;
       wrist_pose.translation() = wrist;
-      HandPose theta = rest;
-      theta.segment<2>(6).setZero();
-      setWristInTheta(theta, wrist_pose, rest);
-      // The arm behind this wrist, for the ICP's arm term.
-      input.arm_points.clear();
-      for (int i : blob)
-        if ((cloud.points[static_cast<size_t>(i)].cast<double>() - wrist).dot(axis) < -0.01)
-          input.arm_points.push_back(cloud.points[static_cast<size_t>(i)]);
-      std::vector<Eigen::Vector3f> hand_points;
-      for (const Eigen::Vector3f& p : points)
-        if ((p.cast<double>() - wrist).dot(axis) >= -0.01) hand_points.push_back(p);
-      input.points = hand_points;
-      const HandIcpResult result = trackHand(hand, theta, theta, input, fit);
-      const HandHealth health = measureHandHealth(hand, hand.pose(result.theta), hand_points, depth_m, cameras.depth, 0.01);
-      const double score = health.explained_ratio - health.unsupported_ratio;
-      if (!detection.found || score > detection.score) {
-        detection.found = true;
-        detection.score = score;
-        detection.theta = result.theta;
-        detection.health = health;
+      Hypothesis h;
+      h.theta = rest;
+      h.theta.segment<2>(6).setZero();
+      setWristInTheta(h.theta, wrist_pose, rest);
+      // The blob behind this wrist is the arm (the ICP's arm term), the rest the hand.
+      for (int i : blob) {
+        const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
+        if ((p.cast<double>() - wrist).dot(axis) < -0.01)
+          h.arm_points.push_back(p);
+        else if ((p.cast<double>() - hand_tip).dot(-axis) < 1.6 * length)
+          h.hand_points.push_back(p);
       }
+      hypotheses.push_back(std::move(h));
     }
   }
+  // Coarse to fine: a few iterations for every hypothesis, then the rest for the two best.
+  const auto refine = [&](Hypothesis& h, int iterations) {
+    input.points = h.hand_points;
+    input.arm_points = h.arm_points;
+    fit.max_iterations = iterations;
+    h.theta = trackHand(hand, h.theta, h.theta, input, fit).theta;
+    h.health = measureHandHealth(hand, hand.pose(h.theta), h.hand_points, depth_m, cameras.depth, 0.01);
+    h.score = h.health.explained_ratio - h.health.unsupported_ratio;
+  };
+  const int coarse = std::max(1, std::min(6, options.fit_iterations));
+  for (Hypothesis& h : hypotheses) refine(h, coarse);
+  std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  for (size_t k = 0; k < std::min<size_t>(2, hypotheses.size()); ++k)
+    if (options.fit_iterations > coarse) refine(hypotheses[k], options.fit_iterations - coarse);
+  for (const Hypothesis& h : hypotheses)
+    if (!detection.found || h.score > detection.score) {
+      detection.found = true;
+      detection.score = h.score;
+      detection.theta = h.theta;
+      detection.health = h.health;
+    }
 
   // 5. The object: the other component nearest to the fitted hand (it is what the hand reaches for).
   const PosedHand posed = hand.pose(detection.theta);
   std::vector<std::uint8_t> other(cloud.size(), 0);
   std::vector<std::uint8_t> in_blob(cloud.size(), 0);
   for (int i : blob) in_blob[static_cast<size_t>(i)] = 1;
+  Eigen::AlignedBox3f reach;  // the fitted hand grown by the object's reach: nothing beyond is asked
+  for (size_t s = 0; s < posed.centres.size(); ++s)
+    for (double sign : {-1.0, 1.0})
+      reach.extend((posed.centres[s] + Eigen::Vector3d::Constant(sign * (hand.spheres()[s].radius + options.object_reach_m)))
+                       .cast<float>());
   for (size_t i = 0; i < cloud.size(); ++i)
-    if (scene[i] && !in_blob[i] && hand.querySurface(posed, cloud.points[i].cast<double>()).signed_distance > segment.hand_band_m)
+    if (scene[i] && !in_blob[i] && reach.contains(cloud.points[i]) &&
+        hand.querySurface(posed, cloud.points[i].cast<double>()).signed_distance > segment.hand_band_m)
       other[i] = 1;
   double nearest = std::numeric_limits<double>::infinity();
   for (const auto& component : connectedComponents(cloud, other, width, height, step)) {

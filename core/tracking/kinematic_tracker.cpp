@@ -33,6 +33,7 @@ void TrackerOptions::validate() const {
   requireInRange(reacquire_iterations, 0, 200, "tracker.reacquire_iterations");
   detect.validate();
   requireInRange(recovery_interval, 1, 100000, "tracker.recovery_interval");
+  requireInRange(max_tracking_width_px, 0, 100000, "tracker.max_tracking_width_px");
   requireInRange(health_band_m, 0.001, 0.2, "tracker.health_band_m");
   requireInRange(min_explained_ratio, 0.0, 1.0, "tracker.min_explained_ratio");
   requireInRange(max_unsupported_ratio, 0.0, 1.0, "tracker.max_unsupported_ratio");
@@ -44,6 +45,19 @@ KinematicTracker::KinematicTracker(const HandModel& hand, RgbdCameraRig cameras,
     : hand_(hand), cameras_(std::move(cameras)), preprocessor_(preprocess), options_(std::move(options)) {
   options_.validate();
   cameras_.validate();
+  sequence_depth_ = cameras_.depth;
+  if (options_.max_tracking_width_px > 0 && sequence_depth_.width > options_.max_tracking_width_px)
+    factor_ = (sequence_depth_.width + options_.max_tracking_width_px - 1) / options_.max_tracking_width_px;
+  if (factor_ > 1) cameras_.depth = sequence_depth_.scaled(1.0 / factor_);
+}
+
+const cv::Mat& KinematicTracker::trackingDepth(const Frame& frame, double depth_scale_m) {
+  if (frame.depth.cols != sequence_depth_.width || frame.depth.rows != sequence_depth_.height)
+    throw InputError("depth frame " + std::to_string(frame.index), "has the wrong size", "check sequence.json");
+  if (factor_ <= 1) return frame.depth;
+  depthToMetresInto(frame.depth, depth_scale_m, preprocessor_.options(), full_metres_);
+  reduced_depth_ = downsampleDepth(frame.depth, factor_);
+  return reduced_depth_;
 }
 
 void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d& camera_from_object) {
@@ -109,9 +123,7 @@ void KinematicTracker::updateCompletion(int frame_index) {
 }
 
 HandDetection KinematicTracker::detect(const Frame& frame, double depth_scale_m) {
-  if (frame.depth.cols != cameras_.depth.width || frame.depth.rows != cameras_.depth.height)
-    throw InputError("depth frame " + std::to_string(frame.index), "has the wrong size", "check sequence.json");
-  const DepthPointCloud& cloud = preprocessor_.process(frame.depth, depth_scale_m, cameras_.depth);
+  const DepthPointCloud& cloud = preprocessor_.process(trackingDepth(frame, depth_scale_m), depth_scale_m, cameras_.depth);
   const std::optional<SupportPlane> plane = fitSupportPlane(cloud, options_.segment.support_band_m);
   return detectHand(cloud, preprocessor_.filteredDepthMetres(), frame.color, cameras_, hand_, plane, options_.segment,
                     options_.hand_icp, options_.detect);
@@ -119,14 +131,12 @@ HandDetection KinematicTracker::detect(const Frame& frame, double depth_scale_m)
 
 KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale_m) {
   if (!initialised_) throw InputError("tracker", "has no initial pose", "initialise it from a pose file or the ground truth");
-  if (frame.depth.cols != cameras_.depth.width || frame.depth.rows != cameras_.depth.height)
-    throw InputError("depth frame " + std::to_string(frame.index), "has the wrong size", "check sequence.json");
   const auto start = std::chrono::steady_clock::now();
   KinematicEstimate estimate;
   model_changed_ = false;
 
   auto step = std::chrono::steady_clock::now();
-  const DepthPointCloud& cloud = preprocessor_.process(frame.depth, depth_scale_m, cameras_.depth);
+  const DepthPointCloud& cloud = preprocessor_.process(trackingDepth(frame, depth_scale_m), depth_scale_m, cameras_.depth);
   const cv::Mat& depth_m = preprocessor_.filteredDepthMetres();
   estimate.preprocess_ms = millisecondsSince(step);
 

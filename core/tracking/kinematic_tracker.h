@@ -71,8 +71,11 @@ struct TrackerOptions {
   // Recovery: a lost frame runs the automatic start (detectHand) around the last healthy palm;
   // a hypothesis healthier than the tracked fit replaces it. At most every recovery_interval frames.
   HandDetectionOptions detect;
+  // Depth wider than this is tracked at a reduced resolution (an integer factor: 640x480 at
+  // 320x240); results stay 3D and in the sequence's own pixels. 0: always the full resolution.
+  int max_tracking_width_px = 320;
   bool recover = true;
-  int recovery_interval = 3;
+  int recovery_interval = 5;
   void validate() const;
 };
 
@@ -130,7 +133,11 @@ class KinematicTracker {
   const TsdfVolume* volume() const { return volume_.get(); }
   // TsdfVolume::unseenSurfaceFraction of the current fused model (0 for a known one).
   double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
-  const cv::Mat& depthMetres() const { return preprocessor_.depthMetres(); }  // the last frame, unfiltered
+  // The last frame in metres, unfiltered, at the sequence's own resolution (the physics' Eq. 12).
+  const cv::Mat& depthMetres() const { return factor_ > 1 ? full_metres_ : preprocessor_.depthMetres(); }
+  // The depth camera the tracker works in: the sequence's, or reduced (max_tracking_width_px).
+  // filteredDepthMetres and pixelClasses are in its pixels.
+  const PinholeIntrinsics& trackingIntrinsics() const { return cameras_.depth; }
   const cv::Mat& filteredDepthMetres() const { return preprocessor_.filteredDepthMetres(); }
   const cv::Mat& pixelClasses() const { return classes_; }
 
@@ -138,8 +145,14 @@ class KinematicTracker {
   void rebuildModel();
   void updateCompletion(int frame_index);
 
+  // The frame at the tracking resolution (the raw depth reduced, its full-resolution metres kept).
+  const cv::Mat& trackingDepth(const Frame& frame, double depth_scale_m);
+
   const HandModel& hand_;
-  RgbdCameraRig cameras_;
+  PinholeIntrinsics sequence_depth_;  // the sequence's depth camera
+  int factor_ = 1;                    // sequence pixels per tracking pixel
+  RgbdCameraRig cameras_;             // the depth camera at the tracking resolution
+  cv::Mat reduced_depth_, full_metres_;
   DepthPreprocessor preprocessor_;
   TrackerOptions options_;
   bool initialised_ = false;

@@ -96,5 +96,24 @@ TEST(DepthPreprocessing, ValidateNamesTheField) {
   EXPECT_THROW(options.validate(), InputError);
 }
 
+TEST(DepthPreprocessing, DownsamplingKeepsTheFrontSurfaceOfABlockAcrossAnEdge) {
+  cv::Mat raw(4, 4, CV_16UC1, cv::Scalar(0));
+  raw.at<std::uint16_t>(0, 0) = 1000; raw.at<std::uint16_t>(0, 1) = 1004;  // a flat block with one hole
+  raw.at<std::uint16_t>(1, 0) = 1002;
+  raw.at<std::uint16_t>(0, 2) = 1000; raw.at<std::uint16_t>(0, 3) = 3000;  // an edge: the front wins
+  raw.at<std::uint16_t>(1, 2) = 3000; raw.at<std::uint16_t>(1, 3) = 1002;
+  const cv::Mat half = downsampleDepth(raw, 2);
+  ASSERT_EQ(half.cols, 2);
+  ASSERT_EQ(half.rows, 2);
+  EXPECT_EQ(half.at<std::uint16_t>(0, 0), 1002);
+  EXPECT_EQ(half.at<std::uint16_t>(0, 1), 1001);
+  EXPECT_EQ(half.at<std::uint16_t>(1, 0), 0) << "no depth stays no depth";
+  EXPECT_EQ(downsampleDepth(raw, 1).at<std::uint16_t>(0, 3), 3000);
+  // The reduced image and the scaled intrinsics see a point at the same place.
+  const PinholeIntrinsics full{640, 480, 475.0, 475.0, 316.5, 245.0}, reduced = full.scaled(0.5);
+  const Eigen::Vector3d p(0.05, -0.03, 0.4);
+  EXPECT_NEAR((reduced.project(p) + Eigen::Vector2d::Constant(0.5)).x() * 2.0, (full.project(p) + Eigen::Vector2d::Constant(0.5)).x(), 1e-9);
+}
+
 }  // namespace
 }  // namespace hoi
