@@ -75,7 +75,7 @@ TimelineWidget::TimelineWidget(QWidget* parent) : QWidget(parent) {
   auto* forward10 = makeTextButton("+10", tr("10 frames on (Shift+Right)"));
   auto* last = makeButton(QStyle::SP_MediaSkipForward, tr("Last frame (End)"));
   auto* previous_marker = makeTextButton("<M", tr("Previous marked frame (Shift+M)"));
-  auto* next_marker = makeTextButton("M>", tr("Next marked frame (M): implausible (red), contact change (blue), prevented slide (orange), object lost (purple), hand not seen (grey)"));
+  auto* next_marker = makeTextButton("M>", tr("Next marked frame (M): implausible (red), contact change (blue), prevented slide (orange), object lost (purple), hand not seen (grey), hand lost (dark grey), recovered (green)"));
   speed_box_ = new QComboBox(this);
   speed_box_->setObjectName("timeline_speed");
   speed_box_->setFocusPolicy(Qt::NoFocus);

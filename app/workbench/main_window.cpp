@@ -369,8 +369,9 @@ void MainWindow::showTimelineMarkers() {
         if (const GroundTruthFrame* gt = session_->groundTruthFrame(r.index)) return gt->held;
       return r.object_carried;
     };
-    static const QColor colours[5] = {QColor(230, 60, 60), QColor(80, 140, 240), QColor(245, 150, 40),
-                                      QColor(150, 70, 200), QColor(150, 150, 150)};
+    static const QColor colours[kFrameEventKindCount] = {QColor(230, 60, 60),   QColor(80, 140, 240), QColor(245, 150, 40),
+                                                         QColor(150, 70, 200),  QColor(150, 150, 150), QColor(90, 90, 90),
+                                                         QColor(60, 180, 90)};
     for (const FrameEvent& e : findFrameEvents(session_->loadedResults(static_cast<size_t>(mode)).frames, held))
       markers.push_back({e.frame, colours[static_cast<int>(e.kind)], QString(frameEventName(e.kind))});
   }
@@ -490,7 +491,13 @@ void MainWindow::showInspector() {
                      .arg(index).arg(r->physics_active ? tr("on") : tr("off"))
                      .arg(tuned ? tr(" (re-solved with the tuning panel's parameters)") : QString())
                      .arg(QString(r->object_lost ? tr(", <b>object lost</b> (the tracker kept its last pose)") : QString()) +
-                          (r->hand_lost ? tr(", <b>hand not seen</b> (the tracker kept its last pose)") : QString()));
+                          (r->hand_lost ? tr(", <b>hand not seen</b> (the tracker kept its last pose)") : QString()) +
+                          (r->lost && !r->hand_lost && !r->object_lost
+                               ? tr(", <b>hand lost</b> (its fit explains %1 % of the hand points, %2 % of the model lacks depth)")
+                                     .arg(100.0 * r->hand_explained_ratio, 0, 'f', 0)
+                                     .arg(100.0 * r->hand_unsupported_ratio, 0, 'f', 0)
+                               : QString()) +
+                          (r->recovered ? tr(", <b>recovered</b> by the automatic start") : QString()));
   html += QString("energies: force %1, torque %2, reg %3, tactile %4, smooth %5<br>")
               .arg(r->energies.force, 0, 'g', 3).arg(r->energies.torque, 0, 'g', 3)
               .arg(r->energies.regularization, 0, 'g', 3).arg(r->energies.tactile, 0, 'g', 3)
@@ -809,11 +816,14 @@ void MainWindow::startCapture(const QString& record_folder) {
       }
       QString tracking;
       if (const KinematicEstimate* e = session_->lastLiveEstimate(); e && session_->isLiveTracking())
-        tracking = tr(", Stage I %1 ms, object model %2%3%4")
+        tracking = tr(", Stage I %1 ms, object model %2%3%4%5")
                        .arg(e->total_ms, 0, 'f', 1)
                        .arg(e->object_complete ? tr("complete") : tr("fusing"))
                        .arg(e->object_lost ? tr(", object lost: it stays where it was last seen until it is back there") : QString())
-                       .arg(e->hand_lost ? tr(", hand not seen: it keeps its pose and is picked up again when seen") : QString());
+                       .arg(e->hand_lost ? tr(", hand not seen: it keeps its pose and is picked up again when seen") : QString())
+                       .arg(e->hand_tracking_lost ? tr(", hand lost (unhealthy fit): searching for it")
+                            : e->hand_recovered   ? tr(", hand recovered")
+                                                  : QString());
       statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3%4")
                                    .arg(session_->streamedFrames())
                                    .arg(session_->streamFps(), 0, 'f', 1)

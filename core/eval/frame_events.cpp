@@ -9,6 +9,8 @@ const char* frameEventName(FrameEventKind kind) {
     case FrameEventKind::kPreventedSlide: return "prevented slide";
     case FrameEventKind::kObjectLost: return "object lost";
     case FrameEventKind::kHandLost: return "hand not seen";
+    case FrameEventKind::kTrackingLost: return "hand lost";
+    case FrameEventKind::kRecovered: return "recovered";
   }
   return "event";
 }

@@ -1,14 +1,23 @@
 #pragma once
 // Frames worth a look on the timeline: where the result is implausible (Table 2), where the set of
-// tips in contact changes, where a slide was prevented (Eq. 14), and where the tracker lost the
-// object or did not see the hand.
+// tips in contact changes, where a slide was prevented (Eq. 14), where the tracker lost the
+// object, did not see the hand, or lost it (an unhealthy fit), and where it recovered.
 #include <vector>
 
 #include "pipeline/frame_result.h"
 
 namespace hoi {
 
-enum class FrameEventKind { kImplausible = 0, kContactChange = 1, kPreventedSlide = 2, kObjectLost = 3, kHandLost = 4 };
+enum class FrameEventKind {
+  kImplausible = 0,
+  kContactChange = 1,
+  kPreventedSlide = 2,
+  kObjectLost = 3,
+  kHandLost = 4,
+  kTrackingLost = 5,  // seen, but the hand's fit is unhealthy (FrameResult::lost without a lost object or unseen hand)
+  kRecovered = 6,     // the automatic start found the hand again
+};
+inline constexpr int kFrameEventKindCount = 7;
 const char* frameEventName(FrameEventKind kind);
 
 struct FrameEvent {
@@ -36,6 +45,8 @@ std::vector<FrameEvent> findFrameEvents(const std::vector<FrameResult>& frames, 
       }
     if (r.object_lost) events.push_back({r.index, FrameEventKind::kObjectLost});
     if (r.hand_lost) events.push_back({r.index, FrameEventKind::kHandLost});
+    if (r.lost && !r.hand_lost && !r.object_lost) events.push_back({r.index, FrameEventKind::kTrackingLost});
+    if (r.recovered) events.push_back({r.index, FrameEventKind::kRecovered});
     previous = &r;
   }
   return events;

@@ -193,6 +193,32 @@ TEST_F(CliTest, SynthRefusesToOverwriteWithoutFlag) {
   EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
 }
 
+TEST_F(CliTest, RunStartsAutomaticallyAndSavesItsSegmentation) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 4 --out " + seq).exit_code, 0);
+  const std::string out = (dir_ / "auto.json").string(), pictures = (dir_ / "segmentation").string();
+  const CliResult r = run("run " + seq + " --mode bl --init auto --save-segmentation " + pictures + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tracker: initialised from the automatic start on frame 0: a hand of"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("explained"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(out).find("\"hand_explained_ratio\""), std::string::npos);
+  EXPECT_NE(slurp(out).find("\"recovered\""), std::string::npos);
+  for (int k = 0; k < 4; ++k) {
+    const cv::Mat picture = cv::imread((fs::path(pictures) / ("00000" + std::to_string(k) + ".png")).string());
+    ASSERT_FALSE(picture.empty()) << "frame " << k;
+    EXPECT_EQ(picture.channels(), 3);
+  }
+  EXPECT_EQ(run("run " + seq + " --init auto --init-pose x.json --out " + out).exit_code, 2);
+  // A first frame without a hand (the depth blanked): exit 2, naming the frame.
+  const cv::Mat blank(cv::imread(seq + "/depth/000000.png", cv::IMREAD_UNCHANGED).size(), CV_16UC1, cv::Scalar(0));
+  ASSERT_TRUE(cv::imwrite(seq + "/depth/000000.png", blank));
+  const CliResult none = run("run " + seq + " --init auto --out " + (dir_ / "none.json").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("depth frame 0"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("shows no hand"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir_ / "none.json"));
+}
+
 TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   const std::string seq = (dir_ / "mb").string();
   ASSERT_EQ(run("synth --scenario movebox --frames 6 --out " + seq).exit_code, 0);

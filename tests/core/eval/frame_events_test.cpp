@@ -37,5 +37,21 @@ TEST(FrameEvents, ImplausibleContactChangesAndPreventedSlides) {
   EXPECT_EQ(findFrameEvents(std::vector<FrameResult>{frames[3]}, [](const FrameResult&) { return false; }).size(), 0u);
 }
 
+TEST(FrameEvents, AnUnhealthyFitIsHandLostAndARecoveryIsMarked) {
+  std::vector<FrameResult> frames(4);
+  for (int k = 0; k < 4; ++k) frames[k].index = k;
+  frames[1].lost = true;  // seen, unhealthy
+  frames[2].lost = true;  // not seen: only "hand not seen"
+  frames[2].hand_lost = true;
+  frames[3].recovered = true;
+  std::vector<std::pair<int, FrameEventKind>> got;
+  for (const auto& e : findFrameEvents(frames, [](const FrameResult&) { return false; })) got.emplace_back(e.frame, e.kind);
+  const std::vector<std::pair<int, FrameEventKind>> expected = {
+      {1, FrameEventKind::kTrackingLost}, {2, FrameEventKind::kHandLost}, {3, FrameEventKind::kRecovered}};
+  EXPECT_EQ(got, expected);
+  EXPECT_STREQ(frameEventName(FrameEventKind::kTrackingLost), "hand lost");
+  EXPECT_STREQ(frameEventName(FrameEventKind::kRecovered), "recovered");
+}
+
 }  // namespace
 }  // namespace hoi
