@@ -153,6 +153,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addInt("tracker.recovery_interval", &t.recovery_interval, 1, 100000, "recovery runs at most every this many frames");
   r.addInt("detect.rotation_hypotheses", &t.detect.rotation_hypotheses, 1, 64, "automatic start: turns of the palm about the arm tried");
   r.addInt("detect.fit_iterations", &t.detect.fit_iterations, 1, 200, "automatic start: hand ICP iterations per hypothesis");
+  r.addInt("detect.coarse_iterations", &t.detect.coarse_iterations, 0, 200, "automatic start: > 0 fits each hypothesis this many iterations and only the two best to the end; 0: all fully");
   r.addDouble("detect.grow_step_m", &t.detect.grow_step_m, 0.001, 0.1, "automatic start: neighbouring points this near belong to one blob (m)");
   r.addDouble("detect.max_distance_m", &t.detect.max_distance_m, 0.1, 10.0, "automatic start: blobs farther from the camera are not the hand (m)");
   r.addDouble("detect.object_reach_m", &t.detect.object_reach_m, 0.0, 0.5, "automatic start: the object is the other blob nearest to the fitted hand, within this (m)");

@@ -17,6 +17,7 @@ void HandDetectionOptions::validate() const {
   requireInRange(min_blob_points, 1, 1000000, "detect.min_blob_points");
   requireInRange(rotation_hypotheses, 1, 64, "detect.rotation_hypotheses");
   requireInRange(fit_iterations, 1, 200, "detect.fit_iterations");
+  requireInRange(coarse_iterations, 0, 200, "detect.coarse_iterations");
   requireInRange(object_reach_m, 0.0, 0.5, "detect.object_reach_m");
   requireInRange(min_object_points, 1, 1000000, "detect.min_object_points");
   requireInRange(recovery_radius_m, 0.01, 2.0, "detect.recovery_radius_m");
@@ -227,7 +228,8 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
       hypotheses.push_back(std::move(h));
     }
   }
-  // Coarse to fine: a few iterations for every hypothesis, then the rest for the two best.
+  // Every hypothesis fitted fully, or (coarse_iterations) coarse to fine: a few iterations for each,
+  // the rest for the two best.
   const auto refine = [&](Hypothesis& h, int iterations) {
     input.points = h.hand_points;
     input.arm_points = h.arm_points;
@@ -236,7 +238,8 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     h.health = measureHandHealth(hand, hand.pose(h.theta), h.hand_points, depth_m, cameras.depth, 0.01);
     h.score = h.health.explained_ratio - h.health.unsupported_ratio;
   };
-  const int coarse = std::max(1, std::min(6, options.fit_iterations));
+  const int coarse = options.coarse_iterations > 0 ? std::min(options.coarse_iterations, options.fit_iterations)
+                                                  : options.fit_iterations;
   for (Hypothesis& h : hypotheses) refine(h, coarse);
   std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   for (size_t k = 0; k < std::min<size_t>(2, hypotheses.size()); ++k)

@@ -10,10 +10,10 @@
 //  3. the arm's direction is the blob's principal axis; the arm is the end whose pixels lie nearer
 //     the image border, the hand the other end;
 //  4. hypotheses: the wrist a fraction of the hand length back from the hand's end, the palm turned
-//     about the axis in rotation_hypotheses steps; each is fitted by the hand ICP (6 iterations, no
-//     temporal term; the blob behind the wrist as arm points) and scored by its tracking health
-//     (explained minus unsupported, measureHandHealth); the two best run on to fit_iterations, and
-//     the best wins;
+//     about the axis in rotation_hypotheses steps; each is fitted by the hand ICP (fit_iterations,
+//     no temporal term; the blob behind the wrist as arm points) and scored by its tracking health
+//     (explained minus unsupported, measureHandHealth); the best wins. With coarse_iterations each
+//     gets that many and only the two best the rest (faster, and on dev worse: docs/tracker.md);
 //  5. the object is the other component nearest to the fitted hand, within object_reach_m.
 #include <optional>
 #include <string>
@@ -37,6 +37,7 @@ struct HandDetectionOptions {
   int min_blob_points = 60;
   int rotation_hypotheses = 8;
   int fit_iterations = 25;
+  int coarse_iterations = 0;  // > 0: coarse to fine (see above); 0: every hypothesis fitted fully
   double object_reach_m = 0.25;
   int min_object_points = 30;
   double recovery_radius_m = 0.15;  // recovery: the blob must have points this near the last good palm

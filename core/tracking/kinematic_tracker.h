@@ -75,7 +75,7 @@ struct TrackerOptions {
   // 320x240); results stay 3D and in the sequence's own pixels. 0: always the full resolution.
   int max_tracking_width_px = 320;
   bool recover = true;
-  int recovery_interval = 5;
+  int recovery_interval = 3;
   void validate() const;
 };
 
