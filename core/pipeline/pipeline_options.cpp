@@ -112,6 +112,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("segment.hand_grow_step_m", &t.segment.hand_grow_step_m, 0.0, 0.1,
               "Stage I: the hand region grows over neighbouring pixels whose points are this near each other (m); 0: no growth");
   r.addBool("segment.grow_requires_skin", &t.segment.grow_requires_skin, "Stage I: with colour, the hand region grows only over skin-coloured pixels");
+  r.addBool("segment.support_plane_any_tilt", &t.segment.support_plane_any_tilt,
+            "Stage I: without a near-horizontal table the support plane is any plane holding a third of the points (a head-mounted camera)");
   r.addBool("segment.use_colour", &t.segment.use_colour, "Stage I: skin colour decides between hand and object");
   r.addInt("object_icp.max_iterations", &t.object_icp.max_iterations, 0, 200, "Stage I: object ICP iterations");
   r.addInt("object_icp.max_points", &t.object_icp.max_points, 10, 1000000, "Stage I: object points used by the ICP");

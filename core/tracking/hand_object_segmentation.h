@@ -3,7 +3,8 @@
 // al. 2021 use a network and a wristband, we use geometry and colour):
 //  1. range gate (DepthPreprocessOptions) and region of interest: the predicted hand's bounding box
 //     and the object volume's bounding sphere, grown by roi_margin_m; everything else is background;
-//  2. the support plane (table), fitted once by RANSAC: its points are neither hand nor object; within
+//  2. the support plane (table), fitted once by RANSAC (near horizontal, else any plane that fills a
+//     third of the view: support_plane_any_tilt): its points are neither hand nor object; within
 //     support_band_m of it they are kInvalid (they may be the object's bottom, which fusion must not
 //     carve), below it background;
 //  3. model-based assignment: a point near the predicted hand surface is hand, a point the object
@@ -38,6 +39,9 @@ struct SegmentationOptions {
   double hand_band_m = 0.02;          // a point this near the predicted hand surface may be hand
   double object_band_m = 0.008;       // a point whose fused distance is below this may be object
   double support_band_m = 0.004;      // the table's points within this of its plane (wider eats the object's bottom)
+  // Without a near-horizontal table, the support plane may be any plane holding a third of the
+  // points (the table seen from above by a head-mounted camera).
+  bool support_plane_any_tilt = false;  // on dev it tracked worse (docs/tracker.md)
   // The forearm is cut at the wrist: a point farther than this behind the wrist, along the
   // predicted forearm (HandModel::forearmJoint's -y), is arm, not hand. The sphere-mesh ends at the
   // wrist; arm points labelled hand pull the palm up the arm frame after frame. Negative: no cut.
