@@ -16,6 +16,7 @@ void HandIcpOptions::validate() const {
   requireInRange(silhouette_weight, 0.0, 1e6, "hand_icp.silhouette_weight");
   requireInRange(arm_weight, 0.0, 1e6, "hand_icp.arm_weight");
   requireInRange(max_arm_points, 0, 100000, "hand_icp.max_arm_points");
+  requireInRange(arm_min_distance_m, 0.0, 0.5, "hand_icp.arm_min_distance_m");
   requireInRange(limit_weight, 0.0, 1e8, "hand_icp.limit_weight");
   requireInRange(temporal_weight, 0.0, 1e6, "hand_icp.temporal_weight");
   requireInRange(collision_weight, 0.0, 1e6, "hand_icp.collision_weight");
@@ -141,7 +142,9 @@ class HandEnergy {
     const double huber = options_.data_huber_mm;
     for (const Eigen::Vector3d& p : arm_points_) {
       // The capsule's axis runs from the wrist up the arm; its far end lies beyond any region of interest.
-      const Eigen::Vector3d axis_point = wrist + std::max(0.0, (p - wrist).dot(along_arm)) * along_arm;
+      const double along = (p - wrist).dot(along_arm);
+      if (along < options_.arm_min_distance_m) continue;  // near the wrist the capsule is no forearm
+      const Eigen::Vector3d axis_point = wrist + along * along_arm;
       const Eigen::Vector3d offset = p - axis_point;
       const double distance = offset.norm();
       if (distance < 1e-9) continue;
