@@ -127,7 +127,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("hand_icp.data_weight", &t.hand_icp.data_weight, 0.0, 1e6, "Stage I: weight of the point-to-surface term");
   r.addDouble("hand_icp.data_huber_mm", &t.hand_icp.data_huber_mm, 0.1, 100.0, "Stage I: robust scale of the data term (mm)");
   r.addDouble("hand_icp.arm_weight", &t.hand_icp.arm_weight, 0.0, 1e6, "Stage I: weight of the arm-to-forearm term, relative to the data term");
-  r.addDouble("hand_icp.arm_min_distance_m", &t.hand_icp.arm_min_distance_m, 0.0, 0.5, "Stage I: only arm points this far up the arm from the wrist enter the arm term (m)");
+  r.addDouble("hand_icp.arm_seen_from_m", &t.hand_icp.arm_seen_from_m, 0.0, 0.5, "Stage I: the arm term runs only when arm points lie this far up the arm from the wrist (m)");
+  r.addInt("hand_icp.arm_seen_points", &t.hand_icp.arm_seen_points, 0, 100000, "Stage I: ... at least this many of them (0: always)");
   r.addInt("hand_icp.max_arm_points", &t.hand_icp.max_arm_points, 0, 100000, "Stage I: forearm points used by the arm term");
   r.addDouble("hand_icp.silhouette_weight", &t.hand_icp.silhouette_weight, 0.0, 1e6, "Stage I: weight of the model-to-silhouette term");
   r.addDouble("hand_icp.limit_weight", &t.hand_icp.limit_weight, 0.0, 1e8, "Stage I: weight of the joint limits");

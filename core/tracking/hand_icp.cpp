@@ -16,7 +16,8 @@ void HandIcpOptions::validate() const {
   requireInRange(silhouette_weight, 0.0, 1e6, "hand_icp.silhouette_weight");
   requireInRange(arm_weight, 0.0, 1e6, "hand_icp.arm_weight");
   requireInRange(max_arm_points, 0, 100000, "hand_icp.max_arm_points");
-  requireInRange(arm_min_distance_m, 0.0, 0.5, "hand_icp.arm_min_distance_m");
+  requireInRange(arm_seen_from_m, 0.0, 0.5, "hand_icp.arm_seen_from_m");
+  requireInRange(arm_seen_points, 0, 100000, "hand_icp.arm_seen_points");
   requireInRange(limit_weight, 0.0, 1e8, "hand_icp.limit_weight");
   requireInRange(temporal_weight, 0.0, 1e6, "hand_icp.temporal_weight");
   requireInRange(collision_weight, 0.0, 1e6, "hand_icp.collision_weight");
@@ -138,12 +139,17 @@ class HandEnergy {
     const Eigen::Vector3d wrist = frame.translation();
     const Eigen::Vector3d along_arm = -frame.linear().col(1);
     const double radius = hand_.forearmRadiusM();
+    // The arm is seen only where some of its points lie arm_seen_from_m or more up the arm; nearer
+    // the wrist, the hand's own back passes the forearm cut, and a hand seen without its arm would
+    // have the capsule dragged onto it.
+    int up_the_arm = 0;
+    for (const Eigen::Vector3d& p : arm_points_) up_the_arm += (p - wrist).dot(along_arm) >= options_.arm_seen_from_m;
+    if (up_the_arm < options_.arm_seen_points) return;
     const double weight = options_.data_weight * options_.arm_weight / arm_points_.size();
     const double huber = options_.data_huber_mm;
     for (const Eigen::Vector3d& p : arm_points_) {
       // The capsule's axis runs from the wrist up the arm; its far end lies beyond any region of interest.
-      const double along = (p - wrist).dot(along_arm);
-      if (along < options_.arm_min_distance_m) continue;  // near the wrist the capsule is no forearm
+      const double along = std::max(0.0, (p - wrist).dot(along_arm));
       const Eigen::Vector3d axis_point = wrist + along * along_arm;
       const Eigen::Vector3d offset = p - axis_point;
       const double distance = offset.norm();

@@ -41,11 +41,12 @@ struct HandIcpOptions {
   double data_huber_mm = 4.0;
   double arm_weight = 0.5;            // relative to data_weight, per arm point
   int max_arm_points = 200;
-  // Only arm points at least this far up the arm from the wrist enter E_arm. 0 (chosen on dev:
-  // 92.0 mm against 95.1 at 0.03) takes the wrist's own back for a forearm where no arm is in
-  // view: the generated rotatebottle, whose sphere-mesh render has none, reads bl 26.7 px at 0 and
-  // 5.5 px at 0.03 (docs/tracker.md, failure modes).
-  double arm_min_distance_m = 0.0;
+  // E_arm runs only when the arm is seen: at least arm_seen_points of the (subsampled) arm points
+  // lie arm_seen_from_m or more up the arm from the wrist. Nearer, the wrist's own back passes the
+  // forearm cut: a hand seen without its arm (the generated rotatebottle, a sphere-mesh render)
+  // had the capsule dragged onto it (bl 26.7-33.3 px against 6.6 without the cut).
+  double arm_seen_from_m = 0.03;
+  int arm_seen_points = 20;
   double silhouette_weight = 0.01;   // per pixel; stronger pulls fingers into their neighbours' silhouettes (tests/core/tracking/hand_icp_test.cpp)
   double limit_weight = 100.0;
   double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
