@@ -29,7 +29,7 @@ std::string HandDetection::summary() const {
   std::snprintf(text, sizeof(text),
                 "a hand of %d points (%s), %.0f %% of them explained, %.0f %% of the model unsupported (score %.2f of 1)",
                 blob_points, used_colour ? "skin and depth" : "depth only", 100.0 * health.explained_ratio,
-                100.0 * health.unsupported_ratio, score);
+                100.0 * health.unsupported_ratio, score());
   std::string result = text;
   if (object_found) {
     std::snprintf(text, sizeof(text), "; the object: %d points at (%.3f, %.3f, %.3f) m", object_points,
@@ -112,9 +112,7 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     if (support && support->signedDistance(p) < options.above_plane_m) continue;
     scene[i] = 1;
     if (!have_colour) continue;
-    const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
-    const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
-    if (u >= 0 && v >= 0 && u < colour.cols && v < colour.rows && isSkinColour(colour.at<cv::Vec3b>(v, u), segment)) {
+    if (skinAtPoint(p, colour, cameras, segment) == 1) {
       skin[i] = 1;
       ++skin_count;
     }
@@ -198,7 +196,6 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     HandPose theta;
     std::vector<Eigen::Vector3f> hand_points, arm_points;
     HandHealth health;
-    double score = -2.0;
   };
   std::vector<Hypothesis> hypotheses;
   for (const double back : {0.75, 0.95}) {
@@ -236,18 +233,17 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     fit.max_iterations = iterations;
     h.theta = trackHand(hand, h.theta, h.theta, input, fit).theta;
     h.health = measureHandHealth(hand, hand.pose(h.theta), h.hand_points, depth_m, cameras.depth, 0.01);
-    h.score = h.health.explained_ratio - h.health.unsupported_ratio;
   };
   const int coarse = options.coarse_iterations > 0 ? std::min(options.coarse_iterations, options.fit_iterations)
                                                   : options.fit_iterations;
   for (Hypothesis& h : hypotheses) refine(h, coarse);
-  std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  std::sort(hypotheses.begin(), hypotheses.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.health.score() > b.health.score(); });
   for (size_t k = 0; k < std::min<size_t>(2, hypotheses.size()); ++k)
     if (options.fit_iterations > coarse) refine(hypotheses[k], options.fit_iterations - coarse);
   for (const Hypothesis& h : hypotheses)
-    if (!detection.found || h.score > detection.score) {
+    if (!detection.found || h.health.score() > detection.score()) {
       detection.found = true;
-      detection.score = h.score;
       detection.theta = h.theta;
       detection.health = h.health;
     }

@@ -48,7 +48,7 @@ struct HandDetection {
   bool found = false;
   HandPose theta = HandPose::Zero();
   HandHealth health;
-  double score = 0.0;        // explained - unsupported of the best hypothesis, in [-1, 1]
+  double score() const { return health.score(); }  // of the best hypothesis, in [-1, 1]
   int blob_points = 0;
   bool used_colour = false;
   bool object_found = false;

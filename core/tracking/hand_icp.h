@@ -95,6 +95,7 @@ struct HandHealth {
   double explained_ratio = 0.0;    // of the hand points
   double unsupported_ratio = 0.0;  // of the model's visible camera-facing sphere points
   int model_points = 0;            // sphere points that were not hidden behind something in front
+  double score() const { return explained_ratio - unsupported_ratio; }  // what the automatic start ranks by
 };
 HandHealth measureHandHealth(const HandModel& hand, const PosedHand& posed, const std::vector<Eigen::Vector3f>& hand_points,
                              const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics, double band_m);

@@ -63,6 +63,14 @@ std::optional<SupportPlane> fitPlane(const DepthPointCloud& cloud, double band_m
 
 }  // namespace
 
+int skinAtPoint(const Eigen::Vector3f& p, const cv::Mat& colour, const RgbdCameraRig& cameras,
+                const SegmentationOptions& options) {
+  const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
+  const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
+  if (u < 0 || v < 0 || u >= colour.cols || v >= colour.rows) return -1;
+  return isSkinColour(colour.at<cv::Vec3b>(v, u), options) ? 1 : 0;
+}
+
 std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m) {
   return fitPlane(cloud, band_m, true, 0.1);
 }
@@ -110,13 +118,7 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
   const float forearm_cut = static_cast<float>(options.forearm_cut_m);
   const float forearm_radius = static_cast<float>(hand.forearmRadiusM());
   const float forearm_band = static_cast<float>(options.forearm_band_m);
-  // 1 skin, 0 not skin, -1 no colour there.
-  auto skinAt = [&](const Eigen::Vector3f& p) {
-    const Eigen::Vector2d c = cameras.projectToColor(p.cast<double>());
-    const int u = static_cast<int>(std::lround(c.x())), v = static_cast<int>(std::lround(c.y()));
-    if (u < 0 || v < 0 || u >= colour.cols || v >= colour.rows) return -1;
-    return isSkinColour(colour.at<cv::Vec3b>(v, u), options) ? 1 : 0;
-  };
+  auto skinAt = [&](const Eigen::Vector3f& p) { return skinAtPoint(p, colour, cameras, options); };
   // Points the hand's region may grow into (pass 2): in its region of interest, neither table nor
   // object nor arm, but farther than hand_band_m from the predicted surface.
   std::vector<std::uint8_t> growable(options.hand_grow_step_m > 0.0 ? cloud.size() : 0, 0);

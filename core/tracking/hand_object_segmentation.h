@@ -61,6 +61,10 @@ struct SegmentationOptions {
 
 // Skin in YCrCb by the options' ranges (BGR pixel).
 bool isSkinColour(const cv::Vec3b& bgr, const SegmentationOptions& options);
+// The colour under a camera-frame point (the rig's depth-to-colour mapping): 1 skin, 0 not skin,
+// -1 outside the colour image.
+int skinAtPoint(const Eigen::Vector3f& p, const cv::Mat& colour, const RgbdCameraRig& cameras,
+                const SegmentationOptions& options);
 
 // A plane n.x + offset = 0 with n pointing towards the camera side.
 struct SupportPlane {

@@ -251,8 +251,8 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
     wrist_step_ = hand.theta.head<6>() - theta_previous_.head<6>();
   hand_lost_previous_ = estimate.hand_lost;
   if (!estimate.hand_lost) {
-    estimate.hand_health = measureHandHealth(hand_, hand_.pose(hand.theta), input.points, depth_m, cameras_.depth,
-                                             options_.health_band_m);
+    PosedHand fitted = hand_.pose(hand.theta);
+    estimate.hand_health = measureHandHealth(hand_, fitted, input.points, depth_m, cameras_.depth, options_.health_band_m);
     auto unhealthy = [&](const HandHealth& h) {
       return h.explained_ratio < options_.min_explained_ratio || h.unsupported_ratio > options_.max_unsupported_ratio;
     };
@@ -263,9 +263,9 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
       frames_since_recovery_ = 0;
       const HandDetection found = detectHand(cloud, depth_m, frame.color, cameras_, hand_, plane_, options_.segment,
                                              options_.hand_icp, options_.detect, last_healthy_palm_);
-      const double tracked_score = estimate.hand_health.explained_ratio - estimate.hand_health.unsupported_ratio;
-      if (found.found && !unhealthy(found.health) && found.score > tracked_score) {
+      if (found.found && !unhealthy(found.health) && found.score() > estimate.hand_health.score()) {
         hand.theta = found.theta;
+        fitted = hand_.pose(hand.theta);
         estimate.hand_health = found.health;
         estimate.hand_tracking_lost = false;
         estimate.hand_recovered = true;
@@ -273,7 +273,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
         wrist_step_.setZero();
       }
     }
-    if (!estimate.hand_tracking_lost) last_healthy_palm_ = palmCentre(hand_, hand_.pose(hand.theta));
+    if (!estimate.hand_tracking_lost) last_healthy_palm_ = palmCentre(hand_, fitted);
   }
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;
