@@ -68,6 +68,7 @@ target_compile_options(hoi_core PRIVATE ${HOI_WARNINGS})
 add_library(hoi_sim
   sim/object_primitives.cpp
   sim/interaction_simulation.cpp
+  sim/skinned_hand.cpp
   sim/benchmark_split.cpp
   sim/benchmark_evaluation.cpp
 )

@@ -10,6 +10,7 @@
 #include "io/error.h"
 #include "io/sequence_folder.h"
 #include "synth/ground_truth.h"
+#include "sim/skinned_hand.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sensor_noise.h"
 #include "synth/sr300_cameras.h"
@@ -125,7 +126,7 @@ const std::vector<std::string>& benchmarkSplitNames() {
   return names;
 }
 
-std::string benchmarkGeneratorVersion() { return "hoi-bench-split/2"; }
+std::string benchmarkGeneratorVersion() { return "hoi-bench-split/3"; }
 
 std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split) {
   if (split != "dev" && split != "test")
@@ -170,6 +171,10 @@ std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split) {
       sim.object_yaw_rad = draw.uniform(-0.35, 0.35);
       sim.lift_m = draw.uniform(0.07, 0.12);
       sim.turn_rad = draw.uniform(-0.6, 0.6);
+      // The rendered skin's shape (drawn last, so that the draws above stay those of earlier splits).
+      s.skin.finger_flatness = draw.uniform(0.05, 0.2);
+      s.skin.forearm_flatness = draw.uniform(0.1, 0.25);
+      s.skin.forearm_taper = draw.uniform(0.1, 0.35);
       sim.frames = 120;
       sim.seed = s.seed;
       s.name = split + "-" + twoDigits(n + 1) + "-" + s.object + "-" + s.camera;
@@ -250,6 +255,8 @@ void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::fil
   const Iso world_from_color = world_from_camera * info.cameras.depth_to_color.inverse();
 
   // The scene that does not move: the table, a wall behind it, clutter, the other hand.
+  // The rendered hand: a skinned mesh on the simulated hand's chain (sim/skinned_hand.h).
+  const SkinnedHand skin = buildSkinnedHand(sim.hand, sim.hand_geoms, spec.skin);
   const double y = spec.interaction.table_height_y_m;
   std::vector<TriangleMesh> props;
   std::vector<Eigen::Vector3d> prop_albedo;
@@ -287,14 +294,9 @@ void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::fil
     wrist.linear().col(2) = Vec3(0, -1, 0);
     wrist.translation() = Vec3(0.23, y - 0.025, 0.42);
     setWristInTheta(theta, wrist, theta);
-    const PosedHand posed = sim.hand.pose(theta);
-    TriangleMesh left;
-    for (const SimHandGeom& g : sim.hand_geoms) {
-      ShapePrimitive p = g.shape;
-      p.pose = posed.joint_frames[g.joint] * p.pose;
-      left.append(tessellatePrimitive(p, 16));
-    }
+    TriangleMesh left = skin.posed(sim.hand.pose(theta));
     for (Vec3& v : left.vertices) v.x() = -v.x();
+    for (auto& f : left.faces) std::swap(f[1], f[2]);  // the mirror turns the winding inside out
     addProp(left, {0.5, 0.62, 0.85}, SceneLabel::kHand);
   }
   std::vector<std::vector<Eigen::Vector3d>> prop_normals;
@@ -329,12 +331,8 @@ void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::fil
   cv::Mat previous_depth;
   const int total = static_cast<int>(sim.frames.size());
   for (const SimulatedFrame& sf : sim.frames) {
-    TriangleMesh hand_mesh;
-    for (size_t g = 0; g < sim.hand_geoms.size(); ++g) {
-      ShapePrimitive p = sim.hand_geoms[g].shape;
-      p.pose = sf.hand_geom_poses[g];
-      hand_mesh.append(tessellatePrimitive(p, 20));
-    }
+    const PosedHand posed = sim.hand.pose(sf.theta);
+    const TriangleMesh hand_mesh = skin.posed(posed);
     const std::vector<Eigen::Vector3d> hand_normals = hand_mesh.vertexNormals();
     std::vector<MeshInstance> instances;
     for (size_t k = 0; k < props.size(); ++k)
@@ -364,7 +362,6 @@ void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::fil
     gt.theta = sf.theta;
     setWristInTheta(gt.theta, camera_from_world * wristFromTheta(sf.theta), sf.theta);
     const std::array<Vec3, kFingerCount> clicked = sim.clickedTips(sf);
-    const PosedHand posed = sim.hand.pose(sf.theta);
     for (int f = 0; f < kFingerCount; ++f) {
       const Vec3 tip = camera_from_world * clicked[f];
       gt.tips_m[f] = tip;

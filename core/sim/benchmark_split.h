@@ -1,7 +1,7 @@
 #pragma once
 // The independent benchmark's splits (docs/benchmarks.md): sequences simulated by MuJoCo
-// (sim/interaction_simulation), rendered with the simulated hand (not the tracker's sphere-mesh)
-// under SR300-like artefacts, from a third-person or an egocentric camera. `dev` is for choosing
+// (sim/interaction_simulation), rendered with a skinned mesh on the simulated hand's chain
+// (sim/skinned_hand; neither the tracker's sphere-mesh nor the simulator's capsules) under SR300-like artefacts, from a third-person or an egocentric camera. `dev` is for choosing
 // parameters, `test` for reporting: the two share no object and no seed.
 #include <filesystem>
 #include <functional>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/interaction_simulation.h"
+#include "sim/skinned_hand.h"
 
 namespace hoi {
 
@@ -23,6 +24,7 @@ struct BenchmarkSequenceSpec {
   bool other_hand = false;  // a second (left) hand resting in view
   unsigned seed = 1;        // the draws of this sequence and its sensor noise
   InteractionSpec interaction;
+  SkinnedHandOptions skin;  // the rendered hand's shape, drawn per sequence
 };
 
 const std::vector<std::string>& benchmarkSplitNames();  // dev, test

@@ -69,23 +69,23 @@ cv::Mat silhouette(const TriangleMesh& mesh) {
 TEST(BenchmarkSplit, TheRenderedHandIsNotTheTrackersHand) {
   const HandModel tracker = HandModel::makeDefaultRightHand();
   const HandPose theta = tracker.restPose();
-  const auto overlap = [&](const HandModel& hand, double width_scale) {
-    TriangleMesh simulated;
-    const PosedHand posed = hand.pose(theta);
-    for (const SimHandGeom& g : buildSimHandGeoms(hand, width_scale)) {
-      if (!g.collides) continue;  // the forearm is not part of the tracker's hand either
-      ShapePrimitive p = g.shape;
-      p.pose = posed.joint_frames[g.joint] * p.pose;
-      simulated.append(tessellatePrimitive(p));
-    }
-    const cv::Mat a = silhouette(simulated), b = silhouette(tessellateHand(tracker, tracker.pose(theta)).mesh);
+  // The rendered skin without its forearm (the tracker's sphere-mesh ends at the wrist).
+  const auto overlap = [&](const HandModel& hand, double width_scale, const SkinnedHandOptions& options) {
+    const SkinnedHand skin = buildSkinnedHand(hand, buildSimHandGeoms(hand, width_scale), options);
+    const TriangleMesh posed = skin.posed(hand.pose(theta));
+    TriangleMesh rendered;
+    rendered.vertices = posed.vertices;
+    for (const auto& f : posed.faces)
+      if (skin.parts[f[0]] != SkinnedHand::Part::kForearm) rendered.faces.push_back(f);
+    const cv::Mat a = silhouette(rendered), b = silhouette(tessellateHand(tracker, tracker.pose(theta)).mesh);
     return static_cast<double>(cv::countNonZero(a & b)) / cv::countNonZero(a | b);
   };
-  // Even at the tracker's own size the geometry differs (capsules, a box palm), and more so at the
-  // sizes the split draws.
-  EXPECT_LT(overlap(tracker, 1.0), 0.97);
-  const SimHandSpec spec = benchmarkSplit("test").front().interaction.hand;
-  EXPECT_LT(overlap(HandModel::makeDefaultRightHand(spec.hand_length_m, spec.palm_width_m), spec.width_scale), 0.9);
+  // Even at the tracker's own size the geometry differs (a skinned mesh with flattened fingers and
+  // a rounded palm), and more so at the sizes the split draws.
+  EXPECT_LT(overlap(tracker, 1.0, SkinnedHandOptions()), 0.97);
+  const BenchmarkSequenceSpec spec = benchmarkSplit("test").front();
+  const SimHandSpec& hand = spec.interaction.hand;
+  EXPECT_LT(overlap(HandModel::makeDefaultRightHand(hand.hand_length_m, hand.palm_width_m), hand.width_scale, spec.skin), 0.9);
 }
 
 TEST(BenchmarkSplit, AWrittenSequenceNamesItsSimulatorAndKeepsTheTrackersHand) {
