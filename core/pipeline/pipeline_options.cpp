@@ -162,6 +162,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("detect.max_distance_m", &t.detect.max_distance_m, 0.1, 10.0, "automatic start: blobs farther from the camera are not the hand (m)");
   r.addDouble("detect.object_reach_m", &t.detect.object_reach_m, 0.0, 0.5, "automatic start: the object is the other blob nearest to the fitted hand, within this (m)");
   r.addDouble("detect.recovery_radius_m", &t.detect.recovery_radius_m, 0.01, 2.0, "recovery: the hand's blob must reach this near the last healthy palm (m)");
+  r.addDouble("detect.seed_margin", &t.detect.seed_margin, 0.0, 2.0,
+              "recovery: a fresh hypothesis replaces the tracked (or last healthy) pose, refitted on the same blob, only when its health score is higher by more than this");
   r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
   r.addDouble("tracker.completion_growth_ratio", &t.completion.growth_ratio, 0.0, 10.0, "... by less than this fraction");
   r.addInt("tracker.completion_min_frames", &t.completion.min_frames, 1, 100000, "... after at least this many fused frames");

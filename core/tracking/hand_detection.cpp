@@ -21,6 +21,7 @@ void HandDetectionOptions::validate() const {
   requireInRange(object_reach_m, 0.0, 0.5, "detect.object_reach_m");
   requireInRange(min_object_points, 1, 1000000, "detect.min_object_points");
   requireInRange(recovery_radius_m, 0.01, 2.0, "detect.recovery_radius_m");
+  requireInRange(seed_margin, 0.0, 2.0, "detect.seed_margin");
 }
 
 std::string HandDetection::summary() const {
@@ -95,7 +96,8 @@ double borderDistancePx(const Eigen::Vector2i& pixel, int width, int height) {
 HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, const cv::Mat& colour,
                          const RgbdCameraRig& cameras, const HandModel& hand, const std::optional<SupportPlane>& plane,
                          const SegmentationOptions& segment, const HandIcpOptions& hand_icp,
-                         const HandDetectionOptions& options, const std::optional<Eigen::Vector3d>& near_palm) {
+                         const HandDetectionOptions& options, const std::optional<Eigen::Vector3d>& near_palm,
+                         const std::vector<HandPose>& seeds) {
   options.validate();
   HandDetection detection;
   const int width = cameras.depth.width, height = cameras.depth.height;
@@ -171,7 +173,18 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     high_border += borderDistancePx(cloud.pixels[static_cast<size_t>(along[along.size() - 1 - k].second)], width, height);
   }
   double hand_end = along.back().first;
-  if (high_border < low_border) {  // the high end touches the border: it is the arm
+  // The arm reaches in from the border. In recovery, an end farther than a hand length from the
+  // last good palm is not the hand when the other end is nearer (an arm pointing at the camera need
+  // not touch the border).
+  bool low_is_hand = high_border < low_border;
+  if (near_palm) {
+    const double reach = hand.handLengthM();
+    const double to_low = (mean + along.front().first * axis - *near_palm).norm();
+    const double to_high = (mean + along.back().first * axis - *near_palm).norm();
+    if (low_is_hand && to_low > reach && to_high < reach) low_is_hand = false;
+    if (!low_is_hand && to_high > reach && to_low < reach) low_is_hand = true;
+  }
+  if (low_is_hand) {  // the high end is the arm
     axis = -axis;
     hand_end = -along.front().first;
   }
@@ -196,8 +209,36 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     HandPose theta;
     std::vector<Eigen::Vector3f> hand_points, arm_points;
     HandHealth health;
+    bool seed = false;
   };
   std::vector<Hypothesis> hypotheses;
+  // The blob behind a wrist is the arm (the ICP's arm term), the rest the hand.
+  const auto splitAt = [&](Hypothesis& h, const Eigen::Vector3d& wrist) {
+    for (int i : blob) {
+      const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
+      if ((p.cast<double>() - wrist).dot(axis) < -0.01)
+        h.arm_points.push_back(p);
+      else if ((p.cast<double>() - hand_tip).dot(-axis) < 1.6 * length)
+        h.hand_points.push_back(p);
+    }
+  };
+  // A seed splits the blob along its own forearm: behind its wrist arm, in front (within reach) hand.
+  for (const HandPose& seed : seeds) {
+    Hypothesis h;
+    h.theta = seed;
+    h.seed = true;
+    const Eigen::Isometry3d forearm = hand.pose(seed).joint_frames[static_cast<size_t>(hand.forearmJoint())];
+    const Eigen::Vector3d towards_fingers = forearm.linear().col(1);
+    for (int i : blob) {
+      const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
+      const double ahead = (p.cast<double>() - forearm.translation()).dot(towards_fingers);
+      if (ahead < -0.01)
+        h.arm_points.push_back(p);
+      else if (ahead < 1.3 * length)
+        h.hand_points.push_back(p);
+    }
+    hypotheses.push_back(std::move(h));
+  }
   for (const double back : {0.75, 0.95}) {
     const Eigen::Vector3d wrist = hand_tip - back * length * axis;
     for (int k = 0; k < options.rotation_hypotheses; ++k) {
@@ -214,14 +255,7 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
       h.theta = rest;
       h.theta.segment<2>(6).setZero();
       setWristInTheta(h.theta, wrist_pose, rest);
-      // The blob behind this wrist is the arm (the ICP's arm term), the rest the hand.
-      for (int i : blob) {
-        const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
-        if ((p.cast<double>() - wrist).dot(axis) < -0.01)
-          h.arm_points.push_back(p);
-        else if ((p.cast<double>() - hand_tip).dot(-axis) < 1.6 * length)
-          h.hand_points.push_back(p);
-      }
+      splitAt(h, wrist);
       hypotheses.push_back(std::move(h));
     }
   }
@@ -241,12 +275,22 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
             [](const Hypothesis& a, const Hypothesis& b) { return a.health.score() > b.health.score(); });
   for (size_t k = 0; k < std::min<size_t>(2, hypotheses.size()); ++k)
     if (options.fit_iterations > coarse) refine(hypotheses[k], options.fit_iterations - coarse);
-  for (const Hypothesis& h : hypotheses)
-    if (!detection.found || h.health.score() > detection.score()) {
-      detection.found = true;
-      detection.theta = h.theta;
-      detection.health = h.health;
-    }
+  // The best; with seeds, a fresh hypothesis must beat the best seed by seed_margin.
+  const Hypothesis* best_seed = nullptr;
+  const Hypothesis* best_fresh = nullptr;
+  for (const Hypothesis& h : hypotheses) {
+    const Hypothesis*& best_of_kind = h.seed ? best_seed : best_fresh;
+    if (!best_of_kind || h.health.score() > best_of_kind->health.score()) best_of_kind = &h;
+  }
+  const Hypothesis* winner = best_seed;
+  if (best_fresh && (!best_seed || best_fresh->health.score() > best_seed->health.score() + options.seed_margin))
+    winner = best_fresh;
+  if (winner) {
+    detection.found = true;
+    detection.theta = winner->theta;
+    detection.health = winner->health;
+    detection.from_seed = winner->seed;
+  }
 
   // 5. The object: the other component nearest to the fitted hand (it is what the hand reaches for).
   const PosedHand posed = hand.pose(detection.theta);

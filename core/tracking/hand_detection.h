@@ -14,9 +14,13 @@
 //     no temporal term; the blob behind the wrist as arm points) and scored by its tracking health
 //     (explained minus unsupported, measureHandHealth); the best wins. With coarse_iterations each
 //     gets that many and only the two best the rest (faster, and on dev worse: docs/tracker.md);
+//     Recovery also fits its seeds (the tracked pose and the last healthy one) on the same blob;
+//     a fresh hypothesis replaces the best seed only when it scores more than seed_margin higher
+//     (a hand seen from its back scores alike turned over, and the track knows which side is up);
 //  5. the object is the other component nearest to the fitted hand, within object_reach_m.
 #include <optional>
 #include <string>
+#include <vector>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
@@ -41,6 +45,7 @@ struct HandDetectionOptions {
   double object_reach_m = 0.25;
   int min_object_points = 30;
   double recovery_radius_m = 0.15;  // recovery: the blob must have points this near the last good palm
+  double seed_margin = 0.25;        // recovery: a fresh hypothesis must beat the best seed by this score (dev)
   void validate() const;  // throws InputError naming "detect.<field>"
 };
 
@@ -54,15 +59,18 @@ struct HandDetection {
   bool object_found = false;
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // at the object points' centroid, camera axes
   int object_points = 0;
+  bool from_seed = false;       // the winner is one of the seeds, refitted
   std::string summary() const;  // one line for the CLI: what was found and how sure
 };
 
-// near_palm (may be empty): recovery around a last good pose. hand_icp: the tracker's ICP options
-// (iterations and the temporal term are overridden).
+// near_palm (may be empty): recovery around a last good pose; seeds: poses fitted and scored
+// beside the fresh hypotheses (recovery's tracked and last healthy poses). hand_icp: the tracker's
+// ICP options (iterations and the temporal term are overridden).
 HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, const cv::Mat& colour,
                          const RgbdCameraRig& cameras, const HandModel& hand, const std::optional<SupportPlane>& plane,
                          const SegmentationOptions& segment, const HandIcpOptions& hand_icp,
-                         const HandDetectionOptions& options, const std::optional<Eigen::Vector3d>& near_palm = {});
+                         const HandDetectionOptions& options, const std::optional<Eigen::Vector3d>& near_palm = {},
+                         const std::vector<HandPose>& seeds = {});
 
 // The palm's centre of a posed hand (the mean of the palm's spheres: those the wrist flexion moves).
 Eigen::Vector3d palmCentre(const HandModel& hand, const PosedHand& posed);

@@ -41,11 +41,11 @@ struct SegmentationOptions {
   double support_band_m = 0.004;      // the table's points within this of its plane (wider eats the object's bottom)
   // Without a near-horizontal table, the support plane may be any plane holding a third of the
   // points (the table seen from above by a head-mounted camera).
-  bool support_plane_any_tilt = false;  // on dev it tracked worse (docs/tracker.md)
+  bool support_plane_any_tilt = true;  // dev: 52.2 -> 44.7 mm (docs/tracker.md)
   // The forearm is cut at the wrist: a point farther than this behind the wrist, along the
   // predicted forearm (HandModel::forearmJoint's -y), is arm, not hand. The sphere-mesh ends at the
   // wrist; arm points labelled hand pull the palm up the arm frame after frame. Negative: no cut.
-  double forearm_cut_m = 0.01;
+  double forearm_cut_m = 0.0;  // dev: 94.7 -> 52.2 mm with the recovery seeds (docs/tracker.md)
   // Behind the cut, a point is arm when it lies within this of the forearm capsule (the hand
   // model's forearmRadiusM) and nearer to it than to the hand; farther, it is background (clutter).
   double forearm_band_m = 0.025;

@@ -76,6 +76,7 @@ void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d
   wrist_step_.setZero();
   hand_lost_previous_ = false;
   last_healthy_palm_.reset();
+  last_healthy_theta_.reset();
   frames_since_recovery_ = 1000;
   initialised_ = true;
 }
@@ -261,19 +262,25 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
     if (estimate.hand_tracking_lost && options_.recover && frames_since_recovery_ >= options_.recovery_interval) {
       // Recovery: the automatic start around the last healthy palm (or anywhere, before there was one).
       frames_since_recovery_ = 0;
+      // The tracked fit and the last healthy pose compete with the fresh hypotheses on the same blob.
+      std::vector<HandPose> seeds = {hand.theta};
+      if (last_healthy_theta_) seeds.push_back(*last_healthy_theta_);
       const HandDetection found = detectHand(cloud, depth_m, frame.color, cameras_, hand_, plane_, options_.segment,
-                                             options_.hand_icp, options_.detect, last_healthy_palm_);
+                                             options_.hand_icp, options_.detect, last_healthy_palm_, seeds);
       if (found.found && !unhealthy(found.health) && found.score() > estimate.hand_health.score()) {
         hand.theta = found.theta;
         fitted = hand_.pose(hand.theta);
         estimate.hand_health = found.health;
         estimate.hand_tracking_lost = false;
-        estimate.hand_recovered = true;
+        estimate.hand_recovered = !found.from_seed;  // a seed refitted on the blob is the track kept
         hand_lost_previous_ = true;  // no wrist velocity across the jump
         wrist_step_.setZero();
       }
     }
-    if (!estimate.hand_tracking_lost) last_healthy_palm_ = palmCentre(hand_, fitted);
+    if (!estimate.hand_tracking_lost) {
+      last_healthy_palm_ = palmCentre(hand_, fitted);
+      last_healthy_theta_ = hand.theta;
+    }
   }
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;

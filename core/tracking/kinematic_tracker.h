@@ -69,7 +69,9 @@ struct TrackerOptions {
   double min_explained_ratio = 0.5;
   double max_unsupported_ratio = 0.5;
   // Recovery: a lost frame runs the automatic start (detectHand) around the last healthy palm;
-  // a hypothesis healthier than the tracked fit replaces it. At most every recovery_interval frames.
+  // a hypothesis healthier than the tracked fit replaces it. The tracked and the last healthy poses
+  // are refitted beside the fresh hypotheses as seeds, which win ties (detect.seed_margin). At most
+  // every recovery_interval frames.
   HandDetectionOptions detect;
   // Depth wider than this is tracked at a reduced resolution (an integer factor: 640x480 at
   // 320x240); results stay 3D and in the sequence's own pixels. 0: always the full resolution.
@@ -174,6 +176,7 @@ class KinematicTracker {
   Eigen::Matrix<double, 6, 1> wrist_step_ = Eigen::Matrix<double, 6, 1>::Zero();  // last frame's wrist motion
   bool hand_lost_previous_ = false;
   std::optional<Eigen::Vector3d> last_healthy_palm_;
+  std::optional<HandPose> last_healthy_theta_;  // a seed of the recovery
   int frames_since_recovery_ = 1000;
   cv::Mat classes_;
 };

@@ -38,6 +38,39 @@ TEST(HandDetection, FindsTheHandAndTheObjectWithoutAStartingPose) {
   }
 }
 
+TEST(HandDetection, RecoveryKeepsASeedThatFitsAndDropsOneThatDoesNot) {
+  const Scenario s = buildScenario("movebox", 2);
+  RgbdCameraRig rig;
+  rig.depth = sr300CameraRig().depth;
+  rig.color = rig.depth;
+  const HandPose truth = s.frames[0].theta;
+  const test::RenderedFrame frame =
+      test::renderTrackingScene(rig.depth, &s.hand, truth, *s.object, s.frames[0].object_pose, s.table_height_y_m);
+  DepthPreprocessOptions preprocess;
+  preprocess.bilateral_radius_px = 0;
+  const DepthPointCloud cloud = backProjectDepth(frame.depth_m, rig.depth, preprocess);
+  const auto plane = fitSupportPlane(cloud, 0.004);
+  const Eigen::Vector3d true_palm = palmCentre(s.hand, s.hand.pose(truth));
+  const auto recover = [&](const HandPose& seed) {
+    return detectHand(cloud, frame.depth_m, frame.colour, rig, s.hand, plane, SegmentationOptions{}, HandIcpOptions{},
+                      HandDetectionOptions{}, true_palm, {seed});
+  };
+  // The tracked pose a few millimetres off: refitted, it is kept (fresh hypotheses tie at best).
+  HandPose near = truth;
+  near.head<3>() += Eigen::Vector3d(0.004, -0.003, 0.005);
+  const HandDetection kept = recover(near);
+  ASSERT_TRUE(kept.found);
+  EXPECT_TRUE(kept.from_seed) << kept.summary();
+  EXPECT_LT((palmCentre(s.hand, s.hand.pose(kept.theta)) - true_palm).norm(), 0.01);
+  // A tracked pose that slid 0.2 m off the hand explains nothing: a fresh hypothesis replaces it.
+  HandPose far = truth;
+  far.head<3>() += Eigen::Vector3d(0.2, 0.0, 0.0);
+  const HandDetection replaced = recover(far);
+  ASSERT_TRUE(replaced.found);
+  EXPECT_FALSE(replaced.from_seed) << replaced.summary();
+  EXPECT_LT((palmCentre(s.hand, s.hand.pose(replaced.theta)) - true_palm).norm(), 0.03);
+}
+
 TEST(HandDetection, AnEmptyViewHasNoHand) {
   RgbdCameraRig rig;
   rig.depth = sr300CameraRig().depth;

@@ -15,6 +15,15 @@ DepthPointCloud cloudOf(const cv::Mat& depth_m, const PinholeIntrinsics& camera)
   return backProjectDepth(depth_m, camera, options);
 }
 
+// Pixel (u, v) of a render shows a point in front of the posed hand's wrist plane (the forearm cut's
+// plane: the sphere-mesh's wrist spheres reach behind it, and there they count as forearm).
+bool inFrontOfTheWrist(const HandModel& hand, const PosedHand& posed, const cv::Mat& depth_m,
+                       const PinholeIntrinsics& camera, int u, int v) {
+  const Eigen::Isometry3d& forearm = posed.joint_frames[static_cast<size_t>(hand.forearmJoint())];
+  const Eigen::Vector3d p = camera.backProject(u, v, depth_m.at<float>(v, u));
+  return (p - forearm.translation()).dot(forearm.linear().col(1)) >= 0.0;
+}
+
 TEST(HandObjectSegmentation, SeparatesHandObjectAndTable) {
   const Scenario s = buildScenario("movebox", 2);
   RgbdCameraRig rig;
@@ -43,6 +52,9 @@ TEST(HandObjectSegmentation, SeparatesHandObjectAndTable) {
       for (int u = 0; u < frame.classes.cols; ++u) {
         const int truth = frame.classes.at<std::uint8_t>(v, u);
         if (truth == 0) continue;
+        if (truth == static_cast<int>(PixelClass::kHand) &&
+            !inFrontOfTheWrist(s.hand, s.hand.pose(theta), frame.depth_m, rig.depth, u, v))
+          continue;
         const int k = truth - 1;  // background, hand, object
         ++total[k];
         const int said = seg.classes.at<std::uint8_t>(v, u);
@@ -122,7 +134,8 @@ TEST(HandObjectSegmentation, TheHandRegionGrowsOverFingersThatMovedBeyondTheBand
     int found = 0, total = 0;
     for (int v = 0; v < frame.classes.rows; ++v)
       for (int u = 0; u < frame.classes.cols; ++u)
-        if (frame.classes.at<std::uint8_t>(v, u) == static_cast<int>(PixelClass::kHand)) {
+        if (frame.classes.at<std::uint8_t>(v, u) == static_cast<int>(PixelClass::kHand) &&
+            inFrontOfTheWrist(s.hand, s.hand.pose(theta), frame.depth_m, rig.depth, u, v)) {
           ++total;
           found += seg.classes.at<std::uint8_t>(v, u) == static_cast<int>(PixelClass::kHand);
         }

@@ -253,7 +253,7 @@ TEST(KinematicTracker, AMovingHandIsFollowedAndReacquiredAfterADropout) {
   const std::vector<double> followed = wristErrorsThroughADropout(defaults);
   const std::vector<double> lagging = wristErrorsThroughADropout(no_velocity);
   const std::vector<double> held_back = wristErrorsThroughADropout(no_reacquire);
-  EXPECT_LT(followed[9], 2.0);    // settled on the motion
+  EXPECT_LT(followed[9], 2.5);    // settled on the motion (the wrist's back, behind the forearm cut, unseen)
   EXPECT_GT(lagging[9], 10.0);    // without the prediction the hand falls behind, 1-2 mm a frame
   EXPECT_GT(followed[13], 10.0);  // the dropout: four frames of 3.6 mm unseen
   EXPECT_LT(followed[14], 1.5);   // re-acquired in the first frame back
