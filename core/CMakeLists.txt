@@ -41,6 +41,7 @@ add_library(hoi_core
   tracking/model_segmentation.cpp
   tracking/hand_object_segmentation.cpp
   tracking/segmentation_image.cpp
+  tracking/hand_calibration.cpp
   tracking/hand_detection.cpp
   tracking/object_icp.cpp
   tracking/hand_icp.cpp

@@ -33,6 +33,7 @@ struct BenchArguments {
   std::vector<std::string> assignments;
   int frames = 0;
   bool list = false;
+  bool calibrate_hand = false;
 };
 
 std::vector<RefinementMode> parseModes(const std::string& text) {
@@ -220,6 +221,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
   app.add_option("--cache", args->cache, "where the generated split is kept (default: $HOI_BENCH_CACHE, else ~/.cache/hoi/bench)");
   app.add_option("--frames", args->frames, "run only the first N frames of each sequence (quick checks)")
       ->check(CLI::Range(0, 100000));
+  app.add_flag("--calibrate-hand", args->calibrate_hand,
+               "the tracker's hand calibrated on each sequence's first calibrate.frames frames (hoi calibrate-hand)");
   app.add_flag("--list", args->list, "print the split's sequences as JSON and exit");
   return [args]() {
     const std::vector<BenchmarkSequenceSpec> specs = filterBenchmarkSplit(benchmarkSplit(args->split), args->filter);
@@ -279,7 +282,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       const SimulatedInteraction sim = simulateInteraction(spec.interaction);
       const Eigen::Isometry3d world_from_camera = benchmarkCameraPoseInWorld(spec, sim);
       std::vector<BenchmarkMetrics> metrics;
-      nlohmann::json mode_blocks;
+      nlohmann::json mode_blocks, calibration_json;
+      std::unique_ptr<HandModel> calibrated;  // once per sequence, for every mode
       const fs::path run_dir = out / "runs" / spec.name;
       fs::create_directories(run_dir);
       for (size_t k = 0; k < modes.size(); ++k) {
@@ -293,6 +297,25 @@ CommandRunner registerBenchCommand(CLI::App& app) {
           TrackerInputs inputs =
               loadTrackerInputs(folder, {}, {}, args->init == "auto" ? TrackerStart::kAutomatic : TrackerStart::kPoseOrTruth);
           if (inputs.initialisation.empty()) startAutomatically(inputs, options);
+          if (args->calibrate_hand) {
+            if (!calibrated) {
+              stage = "calibrating the hand on " + spec.name;
+              report(before);
+              const HandCalibration calibration = calibrateTrackerHand(inputs, options);
+              calibrated = std::make_unique<HandModel>(calibration.hand);
+              const HandModel true_hand = HandModel::load(folder / truth.true_hand_file);
+              calibration_json = {{"length_scale", calibration.length_scale},
+                                  {"width_scale", calibration.width_scale},
+                                  {"score", calibration.score},
+                                  {"unscaled_score", calibration.unscaled_score},
+                                  // the simulated hand's size against the tracker's own (before calibration)
+                                  {"true_length_scale",
+                                   true_hand.handLengthM() * calibration.length_scale / calibration.hand.handLengthM()},
+                                  {"true_width_scale",
+                                   true_hand.palmWidthM() * calibration.width_scale / calibration.hand.palmWidthM()}};
+            }
+            *inputs.hand = *calibrated;
+          }
           info = inputs.source->info();
           results = runTracker(inputs, options, modes[k], args->frames, progress);
           hand = std::move(inputs.hand);
@@ -319,6 +342,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
                            {"frames", spec.interaction.frames},
                            {"seed", spec.seed},
                            {"modes", mode_blocks}});
+      if (!calibration_json.is_null()) sequences.back()["hand_calibration"] = calibration_json;
       per_sequence.push_back(std::move(metrics));
       truths.push_back(truth);
     }
@@ -333,6 +357,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       mode_means[mode_names[k]] = benchmarkMetricsJson(means.back());
     }
     const nlohmann::json report_json = {{"split", args->split},       {"kinematics", args->kinematics}, {"init", args->init},
+                                        {"calibrate_hand", args->calibrate_hand},
                                         {"generator", benchmarkGeneratorVersion()}, {"simulator", simulator},
                                         {"parameters", registry.toJson()}, {"sequences", sequences},
                                         {"modes", mode_means}};

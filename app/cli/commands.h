@@ -15,6 +15,7 @@ CommandRunner registerEvalCommand(CLI::App& app);
 CommandRunner registerParamsCommand(CLI::App& app);
 CommandRunner registerLabelsCommand(CLI::App& app);
 CommandRunner registerBenchCommand(CLI::App& app);
+CommandRunner registerCalibrateHandCommand(CLI::App& app);
 
 // Exit codes of the CLI.
 inline constexpr int kExitOk = 0;

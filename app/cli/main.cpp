@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   add("labels", "Validate fingertip labels, convert them to and from COCO keypoints", hoi::cli::registerLabelsCommand);
   add("bench", "The independent benchmark: MuJoCo-simulated dev/test splits, every mode run and scored",
       hoi::cli::registerBenchCommand);
+  add("calibrate-hand", "Fit the hand model's size to the first frames of a sequence, write hand.json",
+      hoi::cli::registerCalibrateHandCommand);
   add("params", "List every parameter of the registry with its default and range", hoi::cli::registerParamsCommand);
 
   try {

@@ -246,6 +246,22 @@ HandModel HandModel::makeDefaultRightHand(double L, double W) {
   return hand;
 }
 
+HandModel HandModel::scaled(double length_scale, double width_scale) const {
+  if (!(length_scale > 0.5 && length_scale < 2.0)) throw InputError("length_scale", "must be in (0.5, 2)");
+  if (!(width_scale > 0.5 && width_scale < 2.0)) throw InputError("width_scale", "must be in (0.5, 2)");
+  HandModel hand = *this;
+  const Vec3 scale(width_scale, length_scale, width_scale);
+  for (HandJoint& joint : hand.joints_) joint.offset.translation() = joint.offset.translation().cwiseProduct(scale);
+  for (HandSphere& sphere : hand.spheres_) {
+    sphere.centre = sphere.centre.cwiseProduct(scale);
+    sphere.radius *= width_scale;
+  }
+  hand.hand_length_m_ *= length_scale;
+  hand.palm_width_m_ *= width_scale;
+  hand.forearm_radius_m_ *= width_scale;
+  return hand;
+}
+
 HandPose HandModel::restPose() const {
   HandPose theta = HandPose::Zero();
   theta.head<3>() = Vec3(0.0, 0.06, 0.45);

@@ -97,6 +97,11 @@ class HandModel {
   double forearmRadiusM() const { return forearm_radius_m_ > 0.0 ? forearm_radius_m_ : 0.3 * palm_width_m_; }
   void setForearmRadiusM(double radius_m) { forearm_radius_m_ = radius_m; }
 
+  // The same hand scaled (hand calibration, tracking/hand_calibration.h): every joint offset and
+  // sphere centre by length_scale along its frame's y (along the fingers) and by width_scale across
+  // (x) and through (z), the radii and the forearm by width_scale. Throws InputError outside (0.5, 2).
+  HandModel scaled(double length_scale, double width_scale) const;
+
   // Forward kinematics. Throws InputError naming "theta[i]" when theta holds NaN or infinity.
   PosedHand pose(const HandPose& theta) const;
   // d(point)/d(theta) of a point fixed in joint `joint`'s frame, given at its world position.

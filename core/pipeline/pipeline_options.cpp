@@ -33,6 +33,7 @@ void PipelineOptions::validate() const {
   slide.validate();
   ik.validate();
   eval.validate();
+  calibrate.validate();
   perturb.validate();
   tracker.validate();
 }
@@ -162,6 +163,12 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("detect.max_distance_m", &t.detect.max_distance_m, 0.1, 10.0, "automatic start: blobs farther from the camera are not the hand (m)");
   r.addDouble("detect.object_reach_m", &t.detect.object_reach_m, 0.0, 0.5, "automatic start: the object is the other blob nearest to the fitted hand, within this (m)");
   r.addDouble("detect.recovery_radius_m", &t.detect.recovery_radius_m, 0.01, 2.0, "recovery: the hand's blob must reach this near the last healthy palm (m)");
+  r.addInt("calibrate.frames", &o.calibrate.frames, 1, 1000, "hand calibration: frames tracked per candidate size");
+  r.addDouble("calibrate.max_scale_change", &o.calibrate.max_scale_change, 0.01, 0.4,
+              "hand calibration: candidate length and width scales within 1 +- this");
+  r.addInt("calibrate.steps", &o.calibrate.steps, 1, 20, "hand calibration: candidates on each side of 1, per scale");
+  r.addDouble("calibrate.band_m", &o.calibrate.band_m, 0.001, 0.02,
+              "hand calibration: a hand point this near the model is explained, a model point with depth this far behind unsupported (m)");
   r.addDouble("detect.seed_margin", &t.detect.seed_margin, 0.0, 2.0,
               "recovery: a fresh hypothesis replaces the tracked (or last healthy) pose, refitted on the same blob, only when its health score is higher by more than this");
   r.addInt("tracker.completion_window_frames", &t.completion.window_frames, 1, 100000, "object complete when the model grew little over this many frames");

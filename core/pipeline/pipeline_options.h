@@ -6,6 +6,7 @@
 #include "physics/tip_ik.h"
 #include "pipeline/parameter_registry.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/hand_calibration.h"
 #include "tracking/kinematic_tracker.h"
 
 namespace hoi {
@@ -51,6 +52,7 @@ struct PipelineOptions {
   ContactEvaluationOptions eval;
   PerturbationOptions perturb;
   TrackerOptions tracker;  // Stage I: segment.*, object_icp.*, hand_icp.*, tsdf.*, tracker.*
+  HandCalibrationOptions calibrate;  // `hoi calibrate-hand`, `hoi bench --calibrate-hand`
   void validate() const;
 };
 

@@ -139,6 +139,25 @@ void startAutomatically(TrackerInputs& inputs, const PipelineOptions& options) {
   inputs.initialisation = "automatic start on frame " + std::to_string(inputs.first_frame) + ": " + found.summary();
 }
 
+HandCalibration calibrateTrackerHand(TrackerInputs& inputs, const PipelineOptions& options) {
+  const SequenceInfo& info = inputs.source->info();
+  const int count = std::min(options.calibrate.frames, info.frame_count - inputs.first_frame);
+  if (count < 1)
+    throw InputError(info.name, "has no frame from the start frame on to calibrate the hand with",
+                     "give a sequence with frames, or a lower calibrate.frames");
+  std::vector<Frame> frames;
+  for (int k = 0; k < count; ++k) frames.push_back(inputs.source->read(inputs.first_frame + k));
+  try {
+    HandCalibration calibration =
+        calibrateHandSize(*inputs.hand, frames, info.depth_scale_m, info.cameras, inputs.initial_theta,
+                          inputs.initial_object_pose, options.preprocess, options.tracker, options.calibrate);
+    *inputs.hand = calibration.hand;
+    return calibration;
+  } catch (const InputError& e) {
+    throw InputError(info.name + ": " + e.where(), e.problem(), e.remedy());
+  }
+}
+
 namespace {
 
 // An object model's mesh as the physics queries it: exactly when asked and its surface is closed,

@@ -76,6 +76,11 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
 // naming the frame when no hand can be found.
 void startAutomatically(TrackerInputs& inputs, const PipelineOptions& options);
 
+// Hand calibration (tracking/hand_calibration.h) on the first options.calibrate.frames frames from
+// the start pose: inputs.hand becomes the calibrated hand. Throws InputError naming the sequence
+// when it has too few frames or the hand is never seen.
+HandCalibration calibrateTrackerHand(TrackerInputs& inputs, const PipelineOptions& options);
+
 // The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
 // fused object is complete and its refined pose initialises the tracker's next frame (the paper's
 // feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth. fused_model and

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "io/sequence_folder.h"
+#include "hand/hand_model.h"
 #include "synth/ground_truth.h"
 
 namespace {
@@ -217,6 +218,28 @@ TEST_F(CliTest, RunStartsAutomaticallyAndSavesItsSegmentation) {
   EXPECT_NE(none.err.find("depth frame 0"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("shows no hand"), std::string::npos) << none.err;
   EXPECT_FALSE(fs::exists(dir_ / "none.json"));
+}
+
+TEST_F(CliTest, CalibrateHandWritesAHandTheRunTracksWith) {
+  const std::string seq = (dir_ / "mbc").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 3 --out " + seq).exit_code, 0);
+  const std::string hand = (dir_ / "calibrated-hand.json").string();
+  const CliResult r = run("calibrate-hand " + seq + " --frames 0:2 --out " + hand);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("calibrate-hand: hand length"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("over 3 frames"), std::string::npos) << r.out;
+  const hoi::HandModel calibrated = hoi::HandModel::load(hand);
+  EXPECT_GT(calibrated.handLengthM(), 0.15);
+  EXPECT_LT(calibrated.handLengthM(), 0.21);
+  EXPECT_EQ(run("run " + seq + " --mode bl --hand " + hand + " --out " + (dir_ / "c.json").string()).exit_code, 0);
+  // A range that does not start at the start pose's frame, and one that is no range: exit 2 naming it.
+  const CliResult later = run("calibrate-hand " + seq + " --frames 1:2 --out " + (dir_ / "h2.json").string());
+  EXPECT_EQ(later.exit_code, 2);
+  EXPECT_NE(later.err.find("--init auto"), std::string::npos) << later.err;
+  const CliResult bad = run("calibrate-hand " + seq + " --frames 2:1 --out " + (dir_ / "h3.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--frames 2:1"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "h3.json"));
 }
 
 TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {

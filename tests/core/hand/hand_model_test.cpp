@@ -35,6 +35,25 @@ TEST(HandModel, DefaultHandHasTheRequestedLength) {
   EXPECT_NEAR(big_posed.centres[big.fingertipSphere(2)].y() + big.spheres()[big.fingertipSphere(2)].radius, 0.20, 1e-9);
 }
 
+TEST(HandModel, AScaledHandIsLongerAndWiderByItsScales) {
+  const HandModel hand = HandModel::makeDefaultRightHand(0.18, 0.085);
+  const HandModel scaled = hand.scaled(1.1, 0.9);
+  EXPECT_NEAR(scaled.handLengthM(), 0.198, 1e-12);
+  EXPECT_NEAR(scaled.palmWidthM(), 0.0765, 1e-12);
+  EXPECT_NEAR(scaled.forearmRadiusM(), 0.9 * hand.forearmRadiusM(), 1e-12);
+  const PosedHand a = hand.pose(HandPose::Zero()), b = scaled.pose(HandPose::Zero());
+  const int middle = hand.fingertipSphere(2), index = hand.fingertipSphere(1), pinky = hand.fingertipSphere(4);
+  // The middle finger runs along the palm's y: its tip's centre is 1.1 times as far from the wrist.
+  EXPECT_NEAR(b.centres[middle].y(), 1.1 * a.centres[middle].y(), 1e-9);
+  // Across the palm the index and pinky are 0.9 times as far apart; the radii are 0.9 times as thick.
+  EXPECT_NEAR(b.centres[index].x() - b.centres[pinky].x(), 0.9 * (a.centres[index].x() - a.centres[pinky].x()), 1e-9);
+  EXPECT_NEAR(scaled.spheres()[middle].radius, 0.9 * hand.spheres()[middle].radius, 1e-12);
+  // Scales of one change nothing; out-of-range scales are refused by name.
+  const PosedHand same = hand.scaled(1.0, 1.0).pose(HandPose::Zero());
+  for (size_t s = 0; s < a.centres.size(); ++s) EXPECT_LT((same.centres[s] - a.centres[s]).norm(), 1e-12);
+  EXPECT_THROW(hand.scaled(0.3, 1.0), InputError);
+}
+
 TEST(HandModel, FlexionCurlsTowardsThePalm) {
   const HandModel hand = HandModel::makeDefaultRightHand();
   HandPose theta = HandPose::Zero();
