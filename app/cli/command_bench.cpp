@@ -301,18 +301,18 @@ CommandRunner registerBenchCommand(CLI::App& app) {
             if (!calibrated) {
               stage = "calibrating the hand on " + spec.name;
               report(before);
+              const HandModel true_hand = HandModel::load(folder / truth.true_hand_file);
+              // The simulated hand's size against the tracker's own, before calibration.
+              const double true_length_scale = true_hand.handLengthM() / inputs.hand->handLengthM();
+              const double true_width_scale = true_hand.palmWidthM() / inputs.hand->palmWidthM();
               const HandCalibration calibration = calibrateTrackerHand(inputs, options);
               calibrated = std::make_unique<HandModel>(calibration.hand);
-              const HandModel true_hand = HandModel::load(folder / truth.true_hand_file);
               calibration_json = {{"length_scale", calibration.length_scale},
                                   {"width_scale", calibration.width_scale},
                                   {"score", calibration.score},
                                   {"unscaled_score", calibration.unscaled_score},
-                                  // the simulated hand's size against the tracker's own (before calibration)
-                                  {"true_length_scale",
-                                   true_hand.handLengthM() * calibration.length_scale / calibration.hand.handLengthM()},
-                                  {"true_width_scale",
-                                   true_hand.palmWidthM() * calibration.width_scale / calibration.hand.palmWidthM()}};
+                                  {"true_length_scale", true_length_scale},
+                                  {"true_width_scale", true_width_scale}};
             }
             *inputs.hand = *calibrated;
           }

@@ -19,7 +19,7 @@ void HandCalibrationOptions::validate() const {
 std::string HandCalibration::summary() const {
   char text[320];
   std::snprintf(text, sizeof(text),
-                "hand length %.1f mm (x%.3f), palm width %.1f mm (x%.3f); health score %.3f against %.3f at the "
+                "hand length %.1f mm (x%.3f), palm width %.1f mm (x%.3f); fit score %.3f against %.3f at the "
                 "model's own size, over %d frames and %zu candidates",
                 1000.0 * hand.handLengthM(), length_scale, 1000.0 * hand.palmWidthM(), width_scale, score,
                 unscaled_score, frames, candidates.size());
@@ -38,7 +38,7 @@ HandCalibration calibrateHandSize(const HandModel& hand, const std::vector<Frame
   HandCalibration result;
   result.hand = hand;
   result.frames = used;
-  // The mean health of one size over the frames, tracked from the start.
+  // The mean fit score of one size over the frames, tracked from the start (see the header).
   const auto scoreOf = [&](double length_scale, double width_scale) {
     for (const HandSizeCandidate& c : result.candidates)
       if (c.length_scale == length_scale && c.width_scale == width_scale) return c.score;
@@ -52,7 +52,7 @@ HandCalibration calibrateHandSize(const HandModel& hand, const std::vector<Frame
         sum -= 1.0;
         continue;
       }
-      // The health in a band tighter than the tracker's: at 10 mm a size 10 % off still explains
+      // In a band tighter than the tracker's health band: at 10 mm a size 10 % off still explains
       // every point.
       const cv::Mat& classes = fit.pixelClasses();
       const cv::Mat& depth = fit.filteredDepthMetres();

@@ -212,31 +212,25 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
     bool seed = false;
   };
   std::vector<Hypothesis> hypotheses;
-  // The blob behind a wrist is the arm (the ICP's arm term), the rest the hand.
-  const auto splitAt = [&](Hypothesis& h, const Eigen::Vector3d& wrist) {
+  // Behind a wrist (along towards_fingers) the blob is the arm (the ICP's arm term), in front of it,
+  // within reach, the hand.
+  const auto splitAt = [&](Hypothesis& h, const Eigen::Vector3d& wrist, const Eigen::Vector3d& towards_fingers) {
     for (int i : blob) {
       const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
-      if ((p.cast<double>() - wrist).dot(axis) < -0.01)
-        h.arm_points.push_back(p);
-      else if ((p.cast<double>() - hand_tip).dot(-axis) < 1.6 * length)
-        h.hand_points.push_back(p);
-    }
-  };
-  // A seed splits the blob along its own forearm: behind its wrist arm, in front (within reach) hand.
-  for (const HandPose& seed : seeds) {
-    Hypothesis h;
-    h.theta = seed;
-    h.seed = true;
-    const Eigen::Isometry3d forearm = hand.pose(seed).joint_frames[static_cast<size_t>(hand.forearmJoint())];
-    const Eigen::Vector3d towards_fingers = forearm.linear().col(1);
-    for (int i : blob) {
-      const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
-      const double ahead = (p.cast<double>() - forearm.translation()).dot(towards_fingers);
+      const double ahead = (p.cast<double>() - wrist).dot(towards_fingers);
       if (ahead < -0.01)
         h.arm_points.push_back(p);
       else if (ahead < 1.3 * length)
         h.hand_points.push_back(p);
     }
+  };
+  // A seed splits the blob along its own forearm.
+  for (const HandPose& seed : seeds) {
+    Hypothesis h;
+    h.theta = seed;
+    h.seed = true;
+    const Eigen::Isometry3d forearm = hand.pose(seed).joint_frames[static_cast<size_t>(hand.forearmJoint())];
+    splitAt(h, forearm.translation(), forearm.linear().col(1));
     hypotheses.push_back(std::move(h));
   }
   for (const double back : {0.75, 0.95}) {
@@ -255,7 +249,7 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
       h.theta = rest;
       h.theta.segment<2>(6).setZero();
       setWristInTheta(h.theta, wrist_pose, rest);
-      splitAt(h, wrist);
+      splitAt(h, wrist, axis);  // every point in front lies within back * length of the hand's end
       hypotheses.push_back(std::move(h));
     }
   }

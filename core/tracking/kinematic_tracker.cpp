@@ -75,7 +75,6 @@ void KinematicTracker::initialise(const HandPose& theta, const Eigen::Isometry3d
   reacquire_left_ = 0;
   wrist_step_.setZero();
   hand_lost_previous_ = false;
-  last_healthy_palm_.reset();
   last_healthy_theta_.reset();
   frames_since_recovery_ = 1000;
   initialised_ = true;
@@ -252,8 +251,8 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
     wrist_step_ = hand.theta.head<6>() - theta_previous_.head<6>();
   hand_lost_previous_ = estimate.hand_lost;
   if (!estimate.hand_lost) {
-    PosedHand fitted = hand_.pose(hand.theta);
-    estimate.hand_health = measureHandHealth(hand_, fitted, input.points, depth_m, cameras_.depth, options_.health_band_m);
+    estimate.hand_health =
+        measureHandHealth(hand_, hand_.pose(hand.theta), input.points, depth_m, cameras_.depth, options_.health_band_m);
     auto unhealthy = [&](const HandHealth& h) {
       return h.explained_ratio < options_.min_explained_ratio || h.unsupported_ratio > options_.max_unsupported_ratio;
     };
@@ -264,12 +263,15 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
       frames_since_recovery_ = 0;
       // The tracked fit and the last healthy pose compete with the fresh hypotheses on the same blob.
       std::vector<HandPose> seeds = {hand.theta};
-      if (last_healthy_theta_) seeds.push_back(*last_healthy_theta_);
+      std::optional<Eigen::Vector3d> last_healthy_palm;
+      if (last_healthy_theta_) {
+        seeds.push_back(*last_healthy_theta_);
+        last_healthy_palm = palmCentre(hand_, hand_.pose(*last_healthy_theta_));
+      }
       const HandDetection found = detectHand(cloud, depth_m, frame.color, cameras_, hand_, plane_, options_.segment,
-                                             options_.hand_icp, options_.detect, last_healthy_palm_, seeds);
+                                             options_.hand_icp, options_.detect, last_healthy_palm, seeds);
       if (found.found && !unhealthy(found.health) && found.score() > estimate.hand_health.score()) {
         hand.theta = found.theta;
-        fitted = hand_.pose(hand.theta);
         estimate.hand_health = found.health;
         estimate.hand_tracking_lost = false;
         estimate.hand_recovered = !found.from_seed;  // a seed refitted on the blob is the track kept
@@ -277,10 +279,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
         wrist_step_.setZero();
       }
     }
-    if (!estimate.hand_tracking_lost) {
-      last_healthy_palm_ = palmCentre(hand_, fitted);
-      last_healthy_theta_ = hand.theta;
-    }
+    if (!estimate.hand_tracking_lost) last_healthy_theta_ = hand.theta;
   }
   estimate.hand_ms = millisecondsSince(step);
   estimate.hand_rms_mm = hand.data_rms_mm;

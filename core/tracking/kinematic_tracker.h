@@ -175,8 +175,7 @@ class KinematicTracker {
   int reacquire_left_ = 0;  // frames still to re-acquire the hand after it was lost
   Eigen::Matrix<double, 6, 1> wrist_step_ = Eigen::Matrix<double, 6, 1>::Zero();  // last frame's wrist motion
   bool hand_lost_previous_ = false;
-  std::optional<Eigen::Vector3d> last_healthy_palm_;
-  std::optional<HandPose> last_healthy_theta_;  // a seed of the recovery
+  std::optional<HandPose> last_healthy_theta_;  // recovery searches around its palm and refits it as a seed
   int frames_since_recovery_ = 1000;
   cv::Mat classes_;
 };
