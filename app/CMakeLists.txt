@@ -8,6 +8,7 @@ add_executable(hoi
   cli/command_labels.cpp
   cli/command_bench.cpp
   cli/command_calibrate_hand.cpp
+  cli/command_learn_pose_prior.cpp
 )
 target_include_directories(hoi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hoi PRIVATE hoi_sim hoi_core CLI11::CLI11 fmt::fmt)

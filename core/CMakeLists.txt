@@ -1,4 +1,10 @@
 # hoi_core: everything that computes. Headless: no Qt, no VTK.
+# The shipped finger-pose prior (resources/hand_pose_prior.json) is compiled in, so that the
+# programs need no resource path at run time.
+set(HOI_POSE_PRIOR_JSON ${PROJECT_SOURCE_DIR}/resources/hand_pose_prior.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HOI_POSE_PRIOR_JSON})
+file(READ ${HOI_POSE_PRIOR_JSON} HOI_POSE_PRIOR_CONTENT)
+configure_file(tracking/hand_pose_prior_resource.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/hand_pose_prior_resource.cpp @ONLY)
 add_library(hoi_core
   geometry/camera.cpp
   geometry/rigid_transform.cpp
@@ -44,6 +50,8 @@ add_library(hoi_core
   tracking/hand_calibration.cpp
   tracking/hand_detection.cpp
   tracking/object_icp.cpp
+  tracking/hand_pose_prior.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/hand_pose_prior_resource.cpp
   tracking/hand_icp.cpp
   tracking/kinematic_tracker.cpp
   synth/primitive_scene.cpp

@@ -28,6 +28,7 @@ add_executable(hoi_core_tests
   core/tracking/hand_icp_test.cpp
   core/tracking/hand_detection_test.cpp
   core/tracking/hand_calibration_test.cpp
+  core/tracking/hand_pose_prior_test.cpp
   core/tracking/kinematic_tracker_test.cpp
   core/object/tsdf_volume_test.cpp
   core/synth/primitive_scene_test.cpp

@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BenchArguments {
-  std::string split, out, kinematics = "tracker", modes = "bl,full", filter, config, cache, init = "truth";
+  std::string split, out, kinematics = "tracker", modes = "bl,full", filter, config, cache, init = "truth", pose_prior;
   std::vector<std::string> assignments;
   int frames = 0;
   bool list = false;
@@ -223,6 +223,9 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       ->check(CLI::Range(0, 100000));
   app.add_flag("--calibrate-hand", args->calibrate_hand,
                "the tracker's hand calibrated on each sequence's first calibrate.frames frames (hoi calibrate-hand)");
+  app.add_option("--pose-prior", args->pose_prior,
+                 "the hand ICP's finger-pose prior (hoi learn-pose-prior) instead of the shipped one; acts with "
+                 "--set hand_icp.pose_prior_weight=W");
   app.add_flag("--list", args->list, "print the split's sequences as JSON and exit");
   return [args]() {
     const std::vector<BenchmarkSequenceSpec> specs = filterBenchmarkSplit(benchmarkSplit(args->split), args->filter);
@@ -236,6 +239,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
     if (!args->config.empty()) registry.applyJson(readJsonFile(args->config), args->config);
     for (const auto& a : args->assignments) registry.applyAssignment(a);
     options.validate();
+    const std::shared_ptr<const HandPosePrior> pose_prior =
+        args->pose_prior.empty() ? nullptr : loadPosePrior(args->pose_prior, options);
     const std::vector<RefinementMode> modes = parseModes(args->modes);
     std::vector<std::string> mode_names;
     for (RefinementMode m : modes) mode_names.push_back(refinementModeName(m));
@@ -316,6 +321,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
             }
             *inputs.hand = *calibrated;
           }
+          inputs.pose_prior = pose_prior;
           info = inputs.source->info();
           results = runTracker(inputs, options, modes[k], args->frames, progress);
           hand = std::move(inputs.hand);
@@ -358,6 +364,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
     }
     const nlohmann::json report_json = {{"split", args->split},       {"kinematics", args->kinematics}, {"init", args->init},
                                         {"calibrate_hand", args->calibrate_hand},
+                                        {"pose_prior", pose_prior ? args->pose_prior + " (" + pose_prior->source() + ")" : "shipped"},
                                         {"generator", benchmarkGeneratorVersion()}, {"simulator", simulator},
                                         {"parameters", registry.toJson()}, {"sequences", sequences},
                                         {"modes", mode_means}};

@@ -44,7 +44,7 @@ std::string unseenSurfaceReport(double fraction, double hidden_depth_m) {
 
 struct RunArguments {
   std::string sequence, mode = "full", kinematics = "tracker", out, config, hand, init_pose, save_model, object_model,
-      save_segmentation, init = "default";
+      save_segmentation, init = "default", pose_prior;
   std::vector<std::string> assignments;
   int frames = 0;
 };
@@ -72,6 +72,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--object-model", args->object_model,
                  "a known object mesh (PLY or OBJ, metres, the object's canonical frame) for the tracker instead of "
                  "fusing one; complete from the first frame");
+  app.add_option("--pose-prior", args->pose_prior,
+                 "the hand ICP's finger-pose prior (hoi learn-pose-prior) instead of the shipped one; acts with "
+                 "--set hand_icp.pose_prior_weight=W");
   app.add_option("--save-model", args->save_model,
                  "where the tracker's fused object surface goes (PLY, canonical frame, m); default: OUT.object.ply");
   app.add_option("--save-segmentation", args->save_segmentation,
@@ -117,6 +120,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
           inputs.known_object = loadKnownObjectModel(args->object_model, options.tracker.tsdf.voxelSizeM());
           fmt::print("tracker: known object model {} ({} vertices), no fusion\n", args->object_model,
                      inputs.known_object->mesh().vertices.size());
+        }
+        if (!args->pose_prior.empty()) {
+          inputs.pose_prior = loadPosePrior(args->pose_prior, options);
+          fmt::print("tracker: finger-pose prior {} ({} poses of {})\n", args->pose_prior, inputs.pose_prior->frames(),
+                     inputs.pose_prior->source());
         }
         std::shared_ptr<const ObjectShape> fused;
         double unseen_surface = 0.0;

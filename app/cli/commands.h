@@ -16,6 +16,7 @@ CommandRunner registerParamsCommand(CLI::App& app);
 CommandRunner registerLabelsCommand(CLI::App& app);
 CommandRunner registerBenchCommand(CLI::App& app);
 CommandRunner registerCalibrateHandCommand(CLI::App& app);
+CommandRunner registerLearnPosePriorCommand(CLI::App& app);
 
 // Exit codes of the CLI.
 inline constexpr int kExitOk = 0;

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
       hoi::cli::registerBenchCommand);
   add("calibrate-hand", "Fit the hand model's size to the first frames of a sequence, write hand.json",
       hoi::cli::registerCalibrateHandCommand);
+  add("learn-pose-prior", "Learn the hand ICP's finger-pose prior (PCA) from recorded hand motion or ground truth",
+      hoi::cli::registerLearnPosePriorCommand);
   add("params", "List every parameter of the registry with its default and range", hoi::cli::registerParamsCommand);
 
   try {

@@ -180,30 +180,42 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   const CoefficientMatrix JtJ = wrench.J.transpose() * wrench.J;
   const CoefficientVector Jtb = wrench.J.transpose() * wrench.b;
 
-  // 1. The best contact set. Eq. 5 is not convex: a tip either comes into contact (d~ near 0, at a
-  // cost of up to w_smo d^2) or stays where it is and pushes nothing, and a local method keeps
-  // whichever it starts with. For every set of the tips more than one unit off the surface (the
-  // nearer ones always take part: each costs at most w_smo), the exact least forces with that set
-  // in contact (ridge w_reg), scored by Eq. 5 itself.
-  std::vector<int> off_surface;
-  std::array<bool, kFingerCount> touching{};
-  for (int i = 0; i < kFingerCount; ++i) {
-    touching[i] = eligible[i] && d[i] <= 1.0;
-    if (eligible[i] && !touching[i]) off_surface.push_back(i);
-  }
   std::array<double, kFingerCount> ridge;
   ridge.fill(options.weight_regularization);
   Eigen::VectorXd f = Eigen::VectorXd::Zero(kCoefficientCount);
   double energy = reducedEnergy(wrench, f, d, options);
-  for (unsigned set = 0; set < (1u << off_surface.size()); ++set) {
-    std::array<bool, kFingerCount> pushing = touching;
-    for (std::size_t k = 0; k < off_surface.size(); ++k) pushing[off_surface[k]] = (set >> k) & 1u;
-    const Eigen::VectorXd forces = leastForces(JtJ, Jtb, ridge, pushing);
-    const double forces_energy = reducedEnergy(wrench, forces, d, options);
-    if (forces_energy < energy) {
-      energy = forces_energy;
-      f = forces;
+  int iterations = 0;
+  if (options.contact_set_search) {
+    // 1. The best contact set. Eq. 5 is not convex: a tip either comes into contact (d~ near 0, at a
+    // cost of up to w_smo d^2) or stays where it is and pushes nothing, and a local method keeps
+    // whichever it starts with. For every set of the tips more than one unit off the surface (the
+    // nearer ones always take part: each costs at most w_smo), the exact least forces with that set
+    // in contact (ridge w_reg), scored by Eq. 5 itself.
+    std::vector<int> off_surface;
+    std::array<bool, kFingerCount> touching{};
+    for (int i = 0; i < kFingerCount; ++i) {
+      touching[i] = eligible[i] && d[i] <= 1.0;
+      if (eligible[i] && !touching[i]) off_surface.push_back(i);
     }
+    for (unsigned set = 0; set < (1u << off_surface.size()); ++set) {
+      std::array<bool, kFingerCount> pushing = touching;
+      for (std::size_t k = 0; k < off_surface.size(); ++k) pushing[off_surface[k]] = (set >> k) & 1u;
+      const Eigen::VectorXd forces = leastForces(JtJ, Jtb, ridge, pushing);
+      const double forces_energy = reducedEnergy(wrench, forces, d, options);
+      if (forces_energy < energy) {
+        energy = forces_energy;
+        f = forces;
+      }
+    }
+  } else {
+    // 1. The paper's solve: Levenberg-Marquardt from the kinematic state, f = 0 (and so d~ = d). It
+    // keeps the contacts the kinematics suggest: a tip far off the surface meets a ridge of
+    // w_tac d^2 and pushes little.
+    std::array<Eigen::Vector4d, kFingerCount> start;
+    for (auto& s : start) s.setZero();
+    iterations = finishWithLevenbergMarquardt(wrench, d, eligible, options, start);
+    for (int i = 0; i < kFingerCount; ++i) f.segment<4>(4 * i) = start[i].cwiseMax(0.0);
+    energy = reducedEnergy(wrench, f, d, options);
   }
 
   // 2. Alternate the exact d~ for the forces and the exact forces for the d~ (E_tac is then a ridge
@@ -231,7 +243,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   // (docs/method.md, "Solving Eq. 5").
   std::array<Eigen::Vector4d, kFingerCount> tip_forces;
   for (int i = 0; i < kFingerCount; ++i) tip_forces[i] = f.segment<4>(4 * i);
-  const int iterations = settled ? 0 : finishWithLevenbergMarquardt(wrench, d, eligible, options, tip_forces);
+  if (!settled) iterations += finishWithLevenbergMarquardt(wrench, d, eligible, options, tip_forces);
 
   ContactOptimizationResult result;
   result.alternations = alternations;

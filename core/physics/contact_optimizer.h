@@ -3,11 +3,13 @@
 // distances d~_i >= 0 of the five fingertips, minimise
 //   w_f |sum A_i f_i + m g - m dv/dt|^2 + w_m |sum (p_i - c) x A_i f_i - tau|^2
 //   + w_reg sum |f_i|^2 + w_tac sum |d~_i f_i|^2 + w_smo sum (d~_i - d_i)^2
-// with each d~_i at its exact minimum for the f_i (a closed form in [0, d_i]), so over the f_i alone:
-// the best set of tips in contact, each set's forces the exact minimiser over f >= 0
-// (physics/nonnegative_quadratic.h); then alternations of the exact d~ and the exact forces until
-// the energy settles; then Levenberg-Marquardt (Ceres, analytic derivatives, bounds f >= 0) only
-// where they did not. docs/method.md ("Solving Eq. 5") says why.
+// with each d~_i at its exact minimum for the f_i (a closed form in [0, d_i]), so over the f_i alone.
+// By default as the paper: Levenberg-Marquardt (Ceres, analytic derivatives, bounds f >= 0) from
+// the kinematic state f = 0, d~ = d; then alternations of the exact d~ and the exact forces
+// (physics/nonnegative_quadratic.h) until the energy settles. With contact_set_search: first the
+// best set of tips in contact, each set's forces the exact minimiser over f >= 0, then the
+// alternations, then Levenberg-Marquardt only where they did not settle. docs/method.md
+// ("Solving Eq. 5") compares the two.
 #include <array>
 
 #include "hand/hand_model.h"

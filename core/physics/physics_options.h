@@ -41,8 +41,12 @@ struct ContactOptimizerOptions {
   // Tips farther than this from the surface take no part (f_i = 0, d~_i = d_i): a hand approaching
   // an object resting on a table is not pulled onto it from afar.
   double max_candidate_distance_m = 0.05;
-  // The solve (docs/method.md): the best contact set, then alternations of the exact d~ and the exact
-  // forces until the energy settles, then Levenberg-Marquardt only if it did not.
+  // The solve (docs/method.md, "Solving Eq. 5"). false (the paper's): Levenberg-Marquardt from the
+  // kinematic state (f = 0, d~ = d), then alternations of the exact d~ and the exact forces until the
+  // energy settles. true: first the best contact set over every subset of the tips off the surface
+  // (exact least forces per subset), then the alternations, then Levenberg-Marquardt only if they
+  // did not settle.
+  bool contact_set_search = false;
   int max_alternations = 50;
   int max_iterations = 15;  // Levenberg-Marquardt
   void validate() const;
@@ -51,6 +55,11 @@ struct ContactOptimizerOptions {
 struct ConfidenceOptions {
   int saturation_points = 75;        // Eq. 12: N_s = 75
   double surface_band_m = 0.003;     // Eq. 12: points within 3 mm of the tip sphere's surface
+  // true: with the depth tracker, N counts only the points the segmentation labels as hand (the
+  // object's surface under a touching tip is no evidence of where the finger is). false (the
+  // paper's): every depth point. perturbed-gt and the workbench's re-solve of one frame have no
+  // segmentation and count every point. docs/method.md: a tie on the dev split.
+  bool hand_points_only = false;
   void validate() const;
 };
 

@@ -65,11 +65,14 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("optimizer.distance_unit_m", &o.optimizer.distance_unit_m, 1e-6, 1.0, "unit of distances inside E_tac, E_smo (m)");
   r.addDouble("optimizer.max_candidate_distance_m", &o.optimizer.max_candidate_distance_m, 0.0, 1.0,
               "tips farther from the surface take no part in Eqs. 5-11 (m)");
+  r.addBool("optimizer.contact_set_search", &o.optimizer.contact_set_search,
+            "Eq. 5: search every contact set first (false: Levenberg-Marquardt from the kinematic state, as the paper)");
   r.addInt("optimizer.max_alternations", &o.optimizer.max_alternations, 1, 1000,
            "Eqs. 5-11: alternations of the exact d~ and the exact forces from the best contact set");
   r.addInt("optimizer.max_iterations", &o.optimizer.max_iterations, 1, 1000,
            "Eqs. 5-11: Levenberg-Marquardt iterations when the alternations did not settle");
   r.addInt("confidence.saturation_points", &o.confidence.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
+  r.addBool("confidence.hand_points_only", &o.confidence.hand_points_only, "Eq. 12: count only the depth points the tracker segments as hand (false: every point)");
   r.addDouble("confidence.surface_band_m", &o.confidence.surface_band_m, 1e-5, 0.1, "Eq. 12: band around the tip sphere (paper 3 mm)");
   r.addDouble("slide.alpha", &o.slide.alpha, 0.0, 100.0, "Eq. 14: loaded if F_N >= alpha G_o (paper 0.3)");
   r.addDouble("slide.beta_m", &o.slide.beta_m, 0.0, 1.0, "Eq. 14: beta (paper 5 mm)");
@@ -134,6 +137,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("hand_icp.silhouette_weight", &t.hand_icp.silhouette_weight, 0.0, 1e6, "Stage I: weight of the model-to-silhouette term");
   r.addDouble("hand_icp.limit_weight", &t.hand_icp.limit_weight, 0.0, 1e8, "Stage I: weight of the joint limits");
   r.addDouble("hand_icp.temporal_weight", &t.hand_icp.temporal_weight, 0.0, 1e6, "Stage I: weight of the temporal smoothness");
+  r.addDouble("hand_icp.pose_prior_weight", &t.hand_icp.pose_prior_weight, 0.0, 1e6, "Stage I: weight of the learned finger-pose prior (resources/hand_pose_prior.json; 0: off)");
+  r.addInt("hand_icp.pose_prior_hidden_points", &t.hand_icp.pose_prior_hidden_points, 0, 100000, "Stage I: the prior moves only fingers with fewer hand points than this near them (the hidden ones)");
   r.addDouble("hand_icp.collision_weight", &t.hand_icp.collision_weight, 0.0, 1e6, "Stage I: weight of the finger-finger collision term");
   r.addDouble("hand_icp.penetration_weight", &t.hand_icp.penetration_weight, 0.0, 1e6, "Stage I: weight of the hand-object non-penetration term");
   r.addBool("hand_icp.penetration_in_hull", &t.hand_icp.penetration_in_hull,

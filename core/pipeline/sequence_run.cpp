@@ -172,6 +172,13 @@ std::shared_ptr<const ObjectShape> objectModelShape(TriangleMesh mesh, double sp
 
 }  // namespace
 
+std::shared_ptr<const HandPosePrior> loadPosePrior(const std::filesystem::path& path, const PipelineOptions& options) {
+  if (!(options.tracker.hand_icp.pose_prior_weight > 0.0))
+    throw InputError("--pose-prior " + path.string(), "would not act: hand_icp.pose_prior_weight is 0",
+                     "give its weight too, e.g. --set hand_icp.pose_prior_weight=1");
+  return std::make_shared<const HandPosePrior>(HandPosePrior::load(path));
+}
+
 std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m) {
   TriangleMesh mesh = subdivideToEdgeLength(loadTriangleMesh(path), spacing_m);
   mesh.validate(path.string());
@@ -193,6 +200,7 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   TrackingPipeline pipeline(*inputs.hand, info.cameras, info.fps, options, mode, inputs.initial_theta,
                             inputs.initial_object_pose);
   if (inputs.known_object) pipeline.useKnownObject(inputs.known_object);
+  if (inputs.pose_prior) pipeline.usePosePrior(inputs.pose_prior);
   const int available = info.frame_count - inputs.first_frame;
   const int total = frames > 0 ? std::min(frames, available) : available;
   std::vector<FrameResult> results;

@@ -13,6 +13,7 @@
 #include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
 #include "synth/ground_truth.h"
+#include "tracking/hand_pose_prior.h"
 
 namespace hoi {
 
@@ -47,7 +48,13 @@ struct TrackerInputs {
   int first_frame = 0;
   std::string initialisation;  // "ground truth of frame 0" or "pose file P" (the CLI prints it)
   std::shared_ptr<const ObjectShape> known_object;  // set: the tracker uses it instead of fusing (loadKnownObjectModel)
+  std::shared_ptr<const HandPosePrior> pose_prior;  // set: the hand ICP's prior instead of the shipped one (loadPosePrior)
 };
+
+// A finger-pose prior for the tracker (`--pose-prior FILE`, written by `hoi learn-pose-prior`).
+// It acts only with hand_icp.pose_prior_weight > 0: with the weight at 0 this is an InputError
+// naming --pose-prior, so that a prior given is never silently unused. Throws InputError naming the file.
+std::shared_ptr<const HandPosePrior> loadPosePrior(const std::filesystem::path& path, const PipelineOptions& options);
 
 // A known object model for the tracker (`hoi run --object-model FILE`): a closed mesh (PLY or OBJ,
 // metres) in the object's canonical frame, whose origin is what the initial object pose places.

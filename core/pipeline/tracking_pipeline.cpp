@@ -31,8 +31,10 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
   // the physics waits while the object or the hand is lost and for two frames after the object was.
   frames_since_object_lost_ = estimate_.object_lost ? 0 : std::min(frames_since_object_lost_ + 1, 1000);
   const bool tracked = !estimate_.hand_lost && frames_since_object_lost_ > 2;
-  // The confidence (Eq. 12) counts raw depth points, as resolveFrame and perturbed-gt runs do.
-  FrameResult result = refiner_->process(frame.index, estimate_.theta, estimate_.object_pose, tracker_.depthMetres(),
+  // The confidence (Eq. 12) counts the raw depth points the segmentation labels as hand
+  // (ConfidenceOptions::hand_points_only), or every raw point.
+  const cv::Mat confidence_depth = options_.confidence.hand_points_only ? tracker_.handDepthMetres() : tracker_.depthMetres();
+  FrameResult result = refiner_->process(frame.index, estimate_.theta, estimate_.object_pose, confidence_depth,
                                          estimate_.object_complete && tracked);
   result.kinematic_ms = estimate_.total_ms;
   result.object_lost = estimate_.object_lost;

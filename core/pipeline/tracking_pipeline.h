@@ -24,6 +24,8 @@ class TrackingPipeline {
   void forceObjectComplete() { tracker_.forceObjectComplete(); }
   // A known object model instead of the fused one (KinematicTracker::useKnownObject); before the first frame.
   void useKnownObject(std::shared_ptr<const ObjectShape> object) { tracker_.useKnownObject(std::move(object)); }
+  // The hand ICP's finger-pose prior (KinematicTracker::usePosePrior).
+  void usePosePrior(std::shared_ptr<const HandPosePrior> prior) { tracker_.usePosePrior(std::move(prior)); }
   const KinematicTracker& tracker() const { return tracker_; }
   // The tracker's current object model (null before the first frame).
   std::shared_ptr<const ObjectShape> objectModel() const { return tracker_.sharedObjectModel(); }

@@ -149,13 +149,65 @@ SkinnedModel loadSkinnedModel(const fs::path& folder, const std::string& prefix)
   return model;
 }
 
-int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options, const fs::path& out,
-                         const std::function<void(int, int)>& progress) {
+namespace {
+
+// The hand's surface without the forearm (the sphere-mesh ends at the wrist): what the sphere-mesh
+// hand is fitted to. Bone 0 is the lower arm.
+std::vector<int> handSurfaceWithoutForearm(const SkinnedModel& hand) {
+  std::vector<int> surface;
+  for (size_t v = 0; v < hand.weights.size(); ++v) {
+    double forearm = 0.0;
+    for (const auto& [bone, w] : hand.weights[v])
+      if (bone == 0) forearm += w;
+    if (forearm <= 0.5) surface.push_back(static_cast<int>(v));
+  }
+  return surface;
+}
+
+fs::path recordedSequenceFolder(const fs::path& dir, int sequence) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir.string(), "ijcv16 folder not found", "give the folder holding Models/");
-  const fs::path models = dir / "Models" / std::to_string(options.sequence);
+  fs::path models = dir / "Models" / std::to_string(sequence);
+  if (sequence >= 0 && sequence < 10 && !fs::is_directory(models, ec))
+    models = dir / "Models" / ("0" + std::to_string(sequence));  // the hand-only sequences are named 08, 09
   if (!fs::is_directory(models, ec))
-    throw InputError(models.string(), "sequence folder not found", "available: 15 (ball), 20 (cube)");
+    throw InputError(models.string(), "sequence folder not found", "available: 8-14 (hand alone), 15 (ball), 20 (cube)");
+  return models;
+}
+
+}  // namespace
+
+std::vector<HandPose> fitRecordedHandMotion(const fs::path& dir, int sequence, int frame_count,
+                                            const std::function<void(int, int)>& progress) {
+  const fs::path models = recordedSequenceFolder(dir, sequence);
+  const SkinnedModel hand = loadSkinnedModel(models, "Model_Hand_R");
+  const std::vector<int> tip_vertices = readFingertipVertices(models / "Model_Hand_R.VOI", static_cast<int>(hand.rest_mesh.vertices.size()));
+  const std::vector<int> hand_surface = handSurfaceWithoutForearm(hand);
+  const int recorded = hand.frameCount() - 1;  // frame 0 is the rest pose
+  const int frames = frame_count > 0 ? std::min(frame_count, recorded) : recorded;
+  std::vector<HandPose> poses;
+  std::optional<SphereMeshFit> fit;
+  for (int i = 0; i < frames; ++i) {
+    const std::vector<Eigen::Vector3d> vertices = hand.posedVertices(i + 1);
+    std::vector<Eigen::Vector3f> surface;
+    surface.reserve(hand_surface.size());
+    for (int v : hand_surface) surface.push_back(vertices[v].cast<float>());
+    if (!fit) {
+      std::array<Eigen::Vector3d, kFingerCount> ends;
+      for (int f = 0; f < kFingerCount; ++f) ends[f] = vertices[tip_vertices[f]];
+      fit = fitSphereMeshHand(surface, ends);
+    } else {
+      fit = refitSphereMeshHand(fit->hand, fit->theta, surface);
+    }
+    poses.push_back(fit->theta);
+    if (progress) progress(i + 1, frames);
+  }
+  return poses;
+}
+
+int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options, const fs::path& out,
+                         const std::function<void(int, int)>& progress) {
+  const fs::path models = recordedSequenceFolder(dir, options.sequence);
   std::string object_prefix;
   for (const auto& entry : fs::directory_iterator(models)) {
     const std::string file = entry.path().filename().string();
@@ -195,15 +247,7 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
         pads[f].push_back(static_cast<int>(v));
   const double object_radius = object_shape->boundingRadius();
 
-  // The hand's surface without the forearm (the sphere-mesh ends at the wrist): what the sphere-mesh
-  // hand is fitted to.
-  std::vector<int> hand_surface;
-  for (size_t v = 0; v < hand.weights.size(); ++v) {
-    double forearm = 0.0;
-    for (const auto& [bone, w] : hand.weights[v])
-      if (bone == 0) forearm += w;
-    if (forearm <= 0.5) hand_surface.push_back(static_cast<int>(v));
-  }
+  const std::vector<int> hand_surface = handSurfaceWithoutForearm(hand);
   std::optional<SphereMeshFit> fit;
 
   GroundTruth truth;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hand/hand_model.h"
 #include "object/triangle_mesh.h"
 
 namespace hoi {
@@ -41,6 +42,12 @@ struct Ijcv16ImportOptions {
   // recorded ones. About 0.25 s a frame.
   bool fit_hand = true;
 };
+
+// theta of the project's sphere-mesh hand fitted to every recorded frame (the first frame_count,
+// 0: all) of sequence `sequence` (8-14: the hand alone, 15, 20: with an object); what
+// `hoi learn-pose-prior` learns the finger prior from. About 0.25 s a frame.
+std::vector<HandPose> fitRecordedHandMotion(const std::filesystem::path& ijcv16_dir, int sequence, int frame_count = 0,
+                                            const std::function<void(int, int)>& progress = {});
 
 // Writes the sequence folder; returns the number of frames written.
 int importIjcv16Sequence(const std::filesystem::path& ijcv16_dir, const Ijcv16ImportOptions& options,

@@ -1,7 +1,9 @@
 #include "tracking/hand_icp.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "io/error.h"
@@ -21,6 +23,8 @@ void HandIcpOptions::validate() const {
   requireInRange(limit_weight, 0.0, 1e8, "hand_icp.limit_weight");
   requireInRange(temporal_weight, 0.0, 1e6, "hand_icp.temporal_weight");
   requireInRange(collision_weight, 0.0, 1e6, "hand_icp.collision_weight");
+  requireInRange(pose_prior_weight, 0.0, 1e6, "hand_icp.pose_prior_weight");
+  requireInRange(pose_prior_hidden_points, 0, 100000, "hand_icp.pose_prior_hidden_points");
   requireInRange(penetration_weight, 0.0, 1e6, "hand_icp.penetration_weight");
   requireInRange(penetration_tolerance_mm, 0.0, 100.0, "hand_icp.penetration_tolerance_mm");
   requireInRange(initial_damping, 1e-9, 1e6, "hand_icp.initial_damping");
@@ -87,6 +91,31 @@ class HandEnergy {
   }
   int pointsUsed() const { return static_cast<int>(points_.size()); }
 
+  // E_prior acts on the fingers the data does not hold: those with fewer than
+  // pose_prior_hidden_points of the hand points nearest to their spheres (knuckles left out) at
+  // `start`. The seen fingers are the condition: the prior moves only the hidden ones, towards
+  // their most likely pose given the seen ones (the Gaussian's conditional mean).
+  void markHiddenFingers(const HandPose& start) {
+    hidden_.fill(false);
+    if (options_.pose_prior_weight <= 0.0) return;
+    const PosedHand posed = hand_.pose(start);
+    std::array<int, kFingerCount> counts{};
+    for (const Eigen::Vector3d& p : points_) {
+      double nearest = std::numeric_limits<double>::infinity();
+      int finger = -1;
+      for (size_t s = 0; s < hand_.spheres().size(); ++s) {
+        const double d = (p - posed.centres[s]).norm() - hand_.spheres()[s].radius;
+        if (d < nearest) {
+          nearest = d;
+          finger = isKnuckle(s) ? -1 : finger_of_sphere_[s];
+        }
+      }
+      if (finger >= 0) ++counts[finger];
+    }
+    for (int f = 0; f < kFingerCount; ++f) hidden_[f] = counts[f] < options_.pose_prior_hidden_points;
+  }
+  const std::array<bool, kFingerCount>& hiddenFingers() const { return hidden_; }
+
   NormalEquations evaluate(const HandPose& theta) const {
     NormalEquations eq;
     const PosedHand posed = hand_.pose(theta);
@@ -97,6 +126,7 @@ class HandEnergy {
     addTemporal(theta, eq);
     addCollisions(posed, eq);
     addPenetration(posed, eq);
+    addPosePrior(theta, eq);
     return eq;
   }
 
@@ -208,6 +238,20 @@ class HandEnergy {
     }
   }
 
+  // E_prior = |U (theta_f - mean)|^2 (tracking/hand_pose_prior.h), one residual per finger DOF.
+  void addPosePrior(const HandPose& theta, NormalEquations& eq) const {
+    if (options_.pose_prior_weight <= 0.0 || std::none_of(hidden_.begin(), hidden_.end(), [](bool h) { return h; })) return;
+    const HandPosePrior& prior = input_.pose_prior ? *input_.pose_prior : shippedHandPosePrior();
+    const FingerPose residuals = prior.whitening() * (fingerPose(theta) - prior.meanRad());
+    const double weight = options_.pose_prior_weight / kFingerDofCount;
+    for (int i = 0; i < kFingerDofCount; ++i) {
+      RowJacobian J = RowJacobian::Zero();
+      for (int f = 0; f < kFingerCount; ++f)  // derivatives for the hidden fingers' DOFs only
+        if (hidden_[f]) J.segment<4>(fingerDofBase(f)) = prior.whitening().row(i).segment<4>(4 * f);
+      eq.add(residuals[i], J, weight);
+    }
+  }
+
   void addCollisions(const PosedHand& posed, NormalEquations& eq) const {
     if (options_.collision_weight <= 0.0) return;
     const double weight = options_.collision_weight / std::max<size_t>(1, collision_pairs_.size()) * 10.0;
@@ -253,6 +297,7 @@ class HandEnergy {
   std::vector<Eigen::Vector3d> arm_points_;
   std::vector<int> finger_of_sphere_;
   std::vector<std::pair<int, int>> collision_pairs_;
+  std::array<bool, kFingerCount> hidden_{};
 };
 
 }  // namespace
@@ -291,6 +336,8 @@ HandIcpResult trackHand(const HandModel& hand, const HandPose& initial, const Ha
   HandIcpResult result;
   result.points_used = energy.pointsUsed();
   HandPose theta = hand.limits().clamp(initial);
+  energy.markHiddenFingers(theta);
+  result.prior_fingers = energy.hiddenFingers();
   NormalEquations current = energy.evaluate(theta);
   result.energy_before = current.energy;
   double lambda = options.initial_damping;

@@ -10,6 +10,9 @@
 //  E_limit       joint limits (radians beyond a bound; the step is also clamped into the limits);
 //  E_temporal    stay near the previous frame's pose (radians, mm for the wrist translation);
 //  E_collision   spheres of different fingers may not overlap (mm);
+//  E_prior       the finger joints' Mahalanobis distance under the pose prior learned from recorded
+//                hands (tracking/hand_pose_prior.h), minimised over the fingers no data holds only:
+//                they follow the seen ones along the correlations of real hands;
 //  E_arm         arm-to-forearm: the distance of each arm point (behind the wrist, see the
 //                segmentation's forearm cut) to the forearm capsule (HandModel::forearmRadiusM along
 //                the forearm joint's -y), mm, Huber. The arm fixes the wrist's position and the
@@ -23,6 +26,7 @@
 //                coming from outside, while deep inside it is flat and pushes nothing. Asking only
 //                the voxels a view reached, the term never acted on the hidden fingers.
 // Each term is normalised by its count, so that the weights are comparable.
+#include <array>
 #include <vector>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -31,6 +35,7 @@
 #include "geometry/camera.h"
 #include "hand/hand_model.h"
 #include "object/tsdf_volume.h"
+#include "tracking/hand_pose_prior.h"
 
 namespace hoi {
 
@@ -51,6 +56,10 @@ struct HandIcpOptions {
   double limit_weight = 100.0;
   double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
   double collision_weight = 1.0;
+  double pose_prior_weight = 0.0;    // E_prior, per squared standard deviation (0: off)
+  // E_prior moves only the fingers with fewer of the (subsampled) hand points nearest to them than
+  // this (the hidden ones), given the others.
+  int pose_prior_hidden_points = 20;
   double penetration_weight = 0.05;
   double penetration_tolerance_mm = 3.0;  // the fused model's own error: shallower overlaps are free
   bool penetration_in_hull = true;  // ask the fused hull (TsdfVolume::hullDistance), not only the voxels a view reached
@@ -65,6 +74,7 @@ struct HandIcpInput {
   cv::Mat depth_m;                      // CV_32FC1 (for the silhouette's occlusion test)
   PinholeIntrinsics intrinsics;
   const TsdfVolume* object = nullptr;   // may be null: no penetration term
+  const HandPosePrior* pose_prior = nullptr;  // null: the shipped prior (E_prior runs only with a weight)
   Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();
 };
 
@@ -75,6 +85,7 @@ struct HandIcpResult {
   double energy_after = 0.0;
   double data_rms_mm = 0.0;
   int points_used = 0;
+  std::array<bool, kFingerCount> prior_fingers{};  // the fingers E_prior moved (the hidden ones)
 };
 
 // Nearest-hand-pixel lookup of E_sil: for every pixel the coordinates of the nearest mask pixel.

@@ -1,6 +1,7 @@
 #include "tracking/kinematic_tracker.h"
 
 #include <chrono>
+#include <opencv2/imgproc.hpp>
 
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
@@ -87,6 +88,16 @@ void KinematicTracker::feedback(const HandPose& refined_theta) {
     theta_.tail<kHandDofCount - fingerDofBase(0)>() = refined.tail<kHandDofCount - fingerDofBase(0)>();
   else
     theta_ = refined;
+}
+
+cv::Mat KinematicTracker::handDepthMetres() const {
+  const cv::Mat& depth = depthMetres();
+  cv::Mat hand(depth.size(), CV_32FC1, cv::Scalar(0.0f));
+  if (classes_.empty() || depth.empty()) return hand;
+  cv::Mat mask = classes_ == static_cast<int>(PixelClass::kHand);
+  if (mask.size() != depth.size()) cv::resize(mask, mask, depth.size(), 0.0, 0.0, cv::INTER_NEAREST);
+  depth.copyTo(hand, mask);
+  return hand;
 }
 
 void KinematicTracker::forceObjectComplete() {
@@ -225,6 +236,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   input.depth_m = depth_m;
   input.intrinsics = cameras_.depth;
   input.object = volume_.get();
+  input.pose_prior = pose_prior_.get();
   input.camera_from_object = object_pose;
   // Start from where the physics left the hand; the temporal prior is the tracker's own last
   // estimate (or the start, see TrackerOptions::temporal_prior_from_kinematics).

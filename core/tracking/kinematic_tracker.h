@@ -45,11 +45,11 @@ struct TrackerOptions {
   // while the tip IK moves it by millimetres a frame to reach its targets; fed back, those steps
   // accumulate (movebox: the wrist 47 mm off after 150 frames of cso). true: only the finger joints
   // are fed back.
-  bool feedback_fingers_only = true;
+  bool feedback_fingers_only = false;
   // The hand ICP starts from the fed-back pose; its temporal term pulls towards the tracker's own
   // previous estimate (true) or towards that start (false). With false the IK's corrections of
   // hidden fingers, which no data contradicts, accumulate frame after frame.
-  bool temporal_prior_from_kinematics = true;
+  bool temporal_prior_from_kinematics = false;
   // The hand's prediction moves the wrist (DOFs 0-5) on by its last frame's motion, as the object's
   // does at constant velocity; false: the hand starts where the last frame left it.
   bool hand_constant_velocity = true;
@@ -125,6 +125,9 @@ class KinematicTracker {
   // initialise() keeps it.
   void useKnownObject(std::shared_ptr<const ObjectShape> object);
   bool usesKnownObject() const { return known_object_ != nullptr; }
+  // The finger-pose prior of the hand ICP (E_prior, with hand_icp.pose_prior_weight > 0); null: the
+  // shipped one (tracking/hand_pose_prior.h).
+  void usePosePrior(std::shared_ptr<const HandPosePrior> prior) { pose_prior_ = std::move(prior); }
 
   bool objectComplete() const { return complete_; }
   // The fused surface as an ObjectShape for the physics (rebuilt while fusing, see track()); null
@@ -137,6 +140,9 @@ class KinematicTracker {
   double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
   // The last frame in metres, unfiltered, at the sequence's own resolution (the physics' Eq. 12).
   const cv::Mat& depthMetres() const { return factor_ > 1 ? full_metres_ : preprocessor_.depthMetres(); }
+  // depthMetres() where the last frame's segmentation saw the hand, 0 elsewhere (Eq. 12 with
+  // ConfidenceOptions::hand_points_only).
+  cv::Mat handDepthMetres() const;
   // The depth camera the tracker works in: the sequence's, or reduced (max_tracking_width_px).
   // filteredDepthMetres and pixelClasses are in its pixels.
   const PinholeIntrinsics& trackingIntrinsics() const { return cameras_.depth; }
@@ -166,6 +172,7 @@ class KinematicTracker {
   std::unique_ptr<TsdfVolume> volume_;
   std::shared_ptr<const ObjectShape> model_;
   std::shared_ptr<const ObjectShape> known_object_;  // set: no fusion
+  std::shared_ptr<const HandPosePrior> pose_prior_;  // null: the shipped prior
   bool model_changed_ = false;
   double unseen_surface_fraction_ = 0.0;
   std::optional<SupportPlane> plane_;

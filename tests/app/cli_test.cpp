@@ -242,6 +242,34 @@ TEST_F(CliTest, CalibrateHandWritesAHandTheRunTracksWith) {
   EXPECT_FALSE(fs::exists(dir_ / "h3.json"));
 }
 
+TEST_F(CliTest, LearnPosePriorWritesAPriorTheTrackerUses) {
+  const std::string seq = (dir_ / "mbp").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 4 --out " + seq).exit_code, 0);
+  const std::string prior = (dir_ / "prior.json").string();
+  const CliResult r = run("learn-pose-prior --truth " + seq + " --components 2 --out " + prior);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("learn-pose-prior: 4 poses, 2 components keep"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(prior).find("\"format\": \"hoi-hand-pose-prior/1\""), std::string::npos);
+  // The run tracks with the shipped prior switched on, and with the one just learned.
+  EXPECT_EQ(run("run " + seq + " --mode bl --frames 2 --set hand_icp.pose_prior_weight=1 --out " + (dir_ / "p.json").string()).exit_code, 0);
+  const CliResult own = run("run " + seq + " --mode bl --frames 2 --pose-prior " + prior +
+                            " --set hand_icp.pose_prior_weight=1 --out " + (dir_ / "q.json").string());
+  EXPECT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NE(own.out.find("tracker: finger-pose prior " + prior + " (4 poses of ground truth"), std::string::npos) << own.out;
+  // A prior without its weight would not act: exit 2, naming the weight.
+  const CliResult unweighted = run("run " + seq + " --mode bl --frames 2 --pose-prior " + prior + " --out " + (dir_ / "r.json").string());
+  EXPECT_EQ(unweighted.exit_code, 2);
+  EXPECT_NE(unweighted.err.find("hand_icp.pose_prior_weight"), std::string::npos) << unweighted.err;
+  // Nothing to learn from, too few poses for the components: exit 2, saying so.
+  const CliResult none = run("learn-pose-prior --out " + (dir_ / "p2.json").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("--ijcv16"), std::string::npos) << none.err;
+  const CliResult few = run("learn-pose-prior --truth " + seq + " --out " + (dir_ / "p3.json").string());
+  EXPECT_EQ(few.exit_code, 2);
+  EXPECT_NE(few.err.find("fewer than components + 1"), std::string::npos) << few.err;
+  EXPECT_FALSE(fs::exists(dir_ / "p3.json"));
+}
+
 TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   const std::string seq = (dir_ / "mb").string();
   ASSERT_EQ(run("synth --scenario movebox --frames 6 --out " + seq).exit_code, 0);

@@ -190,6 +190,14 @@ void BM_PhysicsFrameWithoutJointConfidences(benchmark::State& state) {
   runPhysicsFrames(state, options);
 }
 BENCHMARK(BM_PhysicsFrameWithoutJointConfidences)->Unit(benchmark::kMillisecond);
+// The same with Eq. 5 solved by the contact set search (optimizer.contact_set_search) instead of the
+// paper's Levenberg-Marquardt from the kinematic state.
+void BM_PhysicsFrameContactSetSearch(benchmark::State& state) {
+  PipelineOptions options;
+  options.optimizer.contact_set_search = true;
+  runPhysicsFrames(state, options);
+}
+BENCHMARK(BM_PhysicsFrameContactSetSearch)->Unit(benchmark::kMillisecond);
 // The same with the box given as its triangle mesh (as a recorded object is): every distance query
 // goes through the face hierarchy of object/triangle_mesh_distance.
 void BM_PhysicsFrameMeshObject(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions(), true); }

@@ -157,14 +157,18 @@ TEST(ContactOptimizer, ANeededTipComesInEvenFromFarAndTheForcesBalance) {
 
 // The solution is a minimum of Eq. 5: no cone coefficient moved by +-1e-4 (within f >= 0) lowers the
 // energy, and the energy reported is Eq. 5's. Random grasps of a box, with a carried object's wrench.
-// With one alternation, Levenberg-Marquardt takes over and ends on a minimum too, to its function
+// After the contact set search the alternations end on a minimum to 1e-9 of the energy. The
+// paper's Levenberg-Marquardt from the kinematic state (the default), and the search with one
+// alternation and Levenberg-Marquardt to finish, end on a minimum to the solver's function
 // tolerance (a move of 1e-4 then lowers the energy by up to 1e-5 of itself).
 TEST(ContactOptimizer, TheSolutionIsAMinimumOfEquationFive) {
-  ContactOptimizerOptions finished_by_lm;
+  ContactOptimizerOptions searched;
+  searched.contact_set_search = true;
+  ContactOptimizerOptions finished_by_lm = searched;
   finished_by_lm.max_alternations = 1;
   finished_by_lm.max_iterations = 200;
-  for (const ContactOptimizerOptions& options : {ContactOptimizerOptions(), finished_by_lm}) {
-    const double tolerance = options.max_alternations == 1 ? 2e-5 : 1e-9;
+  for (const ContactOptimizerOptions& options : {ContactOptimizerOptions(), searched, finished_by_lm}) {
+    const double tolerance = options.contact_set_search && options.max_alternations > 1 ? 1e-9 : 2e-5;
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     int not_minimal = 0;
@@ -186,7 +190,7 @@ TEST(ContactOptimizer, TheSolutionIsAMinimumOfEquationFive) {
             if (equationFiveEnergy(c, d, options, moved) < energy - tolerance * (1.0 + energy)) ++not_minimal;
           }
     }
-    EXPECT_EQ(not_minimal, 0) << options.max_alternations << " alternations";
+    EXPECT_EQ(not_minimal, 0) << options.max_alternations << " alternations, search " << options.contact_set_search;
   }
 }
 

@@ -33,6 +33,24 @@ TEST(Ijcv16Import, SkinnedHandFollowsTheRecordedMotion) {
   }
 }
 
+// The hand-only sequences (named 08 .. 14) are what the shipped pose prior is learned from.
+TEST(Ijcv16Import, FitsTheSphereMeshHandToRecordedHandOnlyMotion) {
+  if (!fs::exists(ijcv16Dir() / "Models" / "08")) GTEST_SKIP() << "reference data not found at " << ijcv16Dir();
+  int reported = 0;
+  const std::vector<HandPose> poses = fitRecordedHandMotion(ijcv16Dir(), 8, 4, [&](int done, int) { reported = done; });
+  ASSERT_EQ(poses.size(), 4u);
+  EXPECT_EQ(reported, 4);
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  for (const HandPose& theta : poses) {
+    EXPECT_TRUE(theta.allFinite());
+    EXPECT_TRUE(hand.limits().contains(theta, 1e-6));
+    EXPECT_GT(theta[2], 0.3);  // in front of the Kinect
+  }
+  // One frame to the next the recorded hand moves a little, not a jump.
+  EXPECT_LT((poses[1].head<3>() - poses[0].head<3>()).norm(), 0.03);
+  EXPECT_THROW(fitRecordedHandMotion(ijcv16Dir(), 7, 1), InputError);
+}
+
 TEST(Ijcv16Import, RendersASequenceWithContactsAndGroundTruth) {
   if (!fs::exists(ijcv16Dir() / "Models" / "20")) GTEST_SKIP() << "reference data not found at " << ijcv16Dir();
   test::TempDir dir;
