@@ -31,6 +31,7 @@
 #include "io/json_io.h"
 #include <nlohmann/json.hpp>
 #include "physics/friction_cone.h"
+#include "widgets/contact_choice_text.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
 #include "widgets/image_view.h"
@@ -521,6 +522,7 @@ void MainWindow::showInspector() {
                 .arg(slideBranchName(t.slide.branch)).arg(t.in_contact ? tr("yes") : tr("no"));
   }
   html += "</table>";
+  html += contactChoiceHtml(*r, session_->options().optimizer, inspected_finger_);
   if (inspected_finger_ >= 0) html += tr("<br>(picked in 3D; click empty space in the 3D view to show all five)");
   inspector_->setHtml(html);
 }

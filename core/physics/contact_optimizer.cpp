@@ -157,7 +157,8 @@ int finishWithLevenbergMarquardt(const WrenchSystem& wrench, const std::array<do
 }  // namespace
 
 ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,
-                                           const ObjectDynamics& dynamics, const ContactOptimizerOptions& options) {
+                                           const ObjectDynamics& dynamics, const ContactOptimizerOptions& options,
+                                           const std::array<bool, kFingerCount>* left_out) {
   for (int i = 0; i < kFingerCount; ++i)
     if (!candidates[i].surface_point.allFinite() || !candidates[i].push_normal.allFinite() ||
         !std::isfinite(candidates[i].distance_m))
@@ -174,7 +175,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
     cones[i] = frictionConeBasis(candidates[i].push_normal, options.friction_mu);
     levers[i] = candidates[i].surface_point - dynamics.centre_of_mass;
     d[i] = candidates[i].distance_m / unit;
-    eligible[i] = candidates[i].distance_m <= options.max_candidate_distance_m;
+    eligible[i] = candidates[i].distance_m <= options.max_candidate_distance_m && !(left_out && (*left_out)[i]);
   }
   const WrenchSystem wrench = wrenchSystem(cones, levers, dynamics, options);
   const CoefficientMatrix JtJ = wrench.J.transpose() * wrench.J;
@@ -270,6 +271,19 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   result.energies.force = options.weight_force * result.residual_force.squaredNorm();
   result.energies.torque = options.weight_torque * result.residual_torque.squaredNorm();
   return result;
+}
+
+std::array<TipChoice, kFingerCount> explainContactChoice(const std::array<TipContactCandidate, kFingerCount>& candidates,
+                                                         const ObjectDynamics& dynamics, const ContactOptimizerOptions& options) {
+  const ContactEnergies solution = optimizeContacts(candidates, dynamics, options).energies;
+  std::array<TipChoice, kFingerCount> choices;
+  for (int i = 0; i < kFingerCount; ++i) {
+    std::array<bool, kFingerCount> left_out{};
+    left_out[i] = true;
+    choices[i].with_tip = solution;
+    choices[i].without_tip = optimizeContacts(candidates, dynamics, options, &left_out).energies;
+  }
+  return choices;
 }
 
 }  // namespace hoi

@@ -42,7 +42,21 @@ struct ContactOptimizationResult {
   int iterations = 0;    // of Levenberg-Marquardt (0: the alternations settled)
 };
 
+// left_out (may be null): tips held out of contact, f_i = 0 and d~_i = d_i, as those beyond
+// max_candidate_distance_m are.
 ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,
-                                           const ObjectDynamics& dynamics, const ContactOptimizerOptions& options);
+                                           const ObjectDynamics& dynamics, const ContactOptimizerOptions& options,
+                                           const std::array<bool, kFingerCount>* left_out = nullptr);
+
+// Why each tip is in contact or not (the workbench's inspector): Eq. 5's terms at the solution, and
+// solved again with that tip left out. A tip the solution needs costs energy when left out; one it
+// does not need changes nothing.
+struct TipChoice {
+  ContactEnergies with_tip;     // the solution (every tip free to take part)
+  ContactEnergies without_tip;  // the same problem with this tip left out
+  double cost() const { return without_tip.total() - with_tip.total(); }  // what leaving it out costs
+};
+std::array<TipChoice, kFingerCount> explainContactChoice(const std::array<TipContactCandidate, kFingerCount>& candidates,
+                                                         const ObjectDynamics& dynamics, const ContactOptimizerOptions& options);
 
 }  // namespace hoi

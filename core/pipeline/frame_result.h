@@ -46,6 +46,12 @@ struct FrameResult {
   std::array<Eigen::Vector2d, kFingerCount> tips_px;  // in the colour image
   std::array<TipResult, kFingerCount> tips;
   ContactEnergies energies;
+  // What the contacts had to supply (Eqs. 6-8; physics_active frames): m dv/dt - m g, tau, and the
+  // centre of mass the torques are taken about. With the tips' candidates they pose Eq. 5 again
+  // (explainContactChoice).
+  Eigen::Vector3d required_force_n = Eigen::Vector3d::Zero();
+  Eigen::Vector3d required_torque_nm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre_of_mass_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d residual_force_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d residual_torque_nm = Eigen::Vector3d::Zero();
   double ik_max_error_m = 0.0;

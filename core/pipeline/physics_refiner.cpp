@@ -135,6 +135,9 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
     const ObjectDynamics dynamics = computeObjectDynamics(w2, w1, W, dt_s_, mass_, options_.dynamics);
     const ContactOptimizationResult optimized = optimizeContacts(candidates, dynamics, options_.optimizer);
     result.energies = optimized.energies;
+    result.required_force_n = dynamics.required_force;
+    result.required_torque_nm = dynamics.required_torque;
+    result.centre_of_mass_m = dynamics.centre_of_mass;
     result.residual_force_n = optimized.residual_force;
     result.residual_torque_nm = optimized.residual_torque;
     const double weight_n = options_.dynamics.object_mass_kg * options_.dynamics.gravity_m_s2;  // G_o

@@ -55,6 +55,11 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   j["object_pose"] = matrixToJson(r.object_pose.matrix());
   j["energies"] = {{"force", r.energies.force}, {"torque", r.energies.torque}, {"regularization", r.energies.regularization},
                    {"tactile", r.energies.tactile}, {"smooth", r.energies.smooth}, {"total", r.energies.total()}};
+  if (r.physics_active) {
+    j["required_force_n"] = vec(r.required_force_n);
+    j["required_torque_nm"] = vec(r.required_torque_nm);
+    j["centre_of_mass_m"] = vec(r.centre_of_mass_m);
+  }
   j["residual_force_n"] = vec(r.residual_force_n);
   j["residual_torque_nm"] = vec(r.residual_torque_nm);
   j["ik_max_error_m"] = r.ik_max_error_m;
@@ -152,6 +157,9 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
     r.energies = {e.value("force", 0.0), e.value("torque", 0.0), e.value("regularization", 0.0), e.value("tactile", 0.0),
                   e.value("smooth", 0.0)};
   }
+  if (jf.contains("required_force_n")) r.required_force_n = vec3(jf["required_force_n"], where + ": required_force_n");
+  if (jf.contains("required_torque_nm")) r.required_torque_nm = vec3(jf["required_torque_nm"], where + ": required_torque_nm");
+  if (jf.contains("centre_of_mass_m")) r.centre_of_mass_m = vec3(jf["centre_of_mass_m"], where + ": centre_of_mass_m");
   if (jf.contains("residual_force_n")) r.residual_force_n = vec3(jf["residual_force_n"], where + ": residual_force_n");
   if (jf.contains("residual_torque_nm")) r.residual_torque_nm = vec3(jf["residual_torque_nm"], where + ": residual_torque_nm");
   r.ik_max_error_m = jf.value("ik_max_error_m", 0.0);

@@ -544,6 +544,9 @@ class WorkbenchTest : public QObject {
     // The inspector lists the five tips of the frame.
     QVERIFY(window.inspectorText().contains("thumb"));
     QVERIFY(window.inspectorText().contains("pinky"));
+    // ... and why each is in contact: Eq. 5 with every tip left out in turn.
+    QVERIFY2(window.inspectorText().contains("Why each contact"), qPrintable(window.inspectorText()));
+    QVERIFY(window.inspectorText().contains("needed"));
     // A click on a drawn contact (in the view's native window) picks its finger for the inspector.
     QTest::qWait(300);  // still: the full detail
     view->renderNow();

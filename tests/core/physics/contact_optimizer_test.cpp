@@ -155,6 +155,27 @@ TEST(ContactOptimizer, ANeededTipComesInEvenFromFarAndTheForcesBalance) {
   EXPECT_GT(r.contacts[2].distance_after_m, 0.02) << "the middle finger is not needed";
 }
 
+// The inspector's "why": leaving out the index finger, which the carried box needs, costs energy
+// (the wrench goes unexplained); leaving out the middle finger, 26 mm off and pushing nothing,
+// costs nothing.
+TEST(ContactOptimizer, LeavingOutANeededTipCostsEnergyAndAnUnneededOneNothing) {
+  ObjectDynamics lifted = atRest();
+  lifted.required_force.y() -= 0.2 * 0.5;
+  const ContactOptimizerOptions options;
+  const auto choices = explainContactChoice(carriedBoxGrasp(), lifted, options);
+  const ContactOptimizationResult solution = optimizeContacts(carriedBoxGrasp(), lifted, options);
+  for (const TipChoice& choice : choices) EXPECT_NEAR(choice.with_tip.total(), solution.energies.total(), 1e-12);
+  EXPECT_GT(choices[1].cost(), 0.1 * solution.energies.total() + 1e-3) << "the index finger is needed";
+  EXPECT_GT(choices[1].without_tip.force + choices[1].without_tip.torque, solution.energies.force + solution.energies.torque);
+  EXPECT_LT(std::abs(choices[2].cost()), 1e-3 * choices[1].cost()) << "the middle finger is not";
+  // Left out, a tip pushes nothing and keeps its distance.
+  std::array<bool, kFingerCount> left_out{};
+  left_out[1] = true;
+  const ContactOptimizationResult without = optimizeContacts(carriedBoxGrasp(), lifted, options, &left_out);
+  EXPECT_EQ(without.contacts[1].force.norm(), 0.0);
+  EXPECT_DOUBLE_EQ(without.contacts[1].distance_after_m, without.contacts[1].distance_before_m);
+}
+
 // The solution is a minimum of Eq. 5: no cone coefficient moved by +-1e-4 (within f >= 0) lowers the
 // energy, and the energy reported is Eq. 5's. Random grasps of a box, with a carried object's wrench.
 // After the contact set search the alternations end on a minimum to 1e-9 of the energy. The
