@@ -190,9 +190,19 @@ void Session::loadParameters(const QString& path) {
 
 void Session::saveParameters(const QString& path) const { writeJsonFileAtomically(path.toStdString(), registry_.toJson()); }
 
+const HandModel* Session::runHandModel(size_t mode_index) const {
+  if (mode_index < loaded_.size() && loaded_[mode_index].hand_model) return &*loaded_[mode_index].hand_model;
+  return hand_model_ ? &*hand_model_ : nullptr;
+}
+
+const HandModel* Session::inspectedHandModel() const {
+  if (inspected_mode_ >= 0) return runHandModel(static_cast<size_t>(inspected_mode_));
+  return hand_model_ ? &*hand_model_ : nullptr;
+}
+
 QString Session::resolveUnavailableReason() const {
   if (!hasSequence()) return tr("open a sequence");
-  if (!hand_model_) return tr("the sequence has no hand model (hand.json)");
+  if (!inspectedHandModel()) return tr("the sequence has no hand model (hand.json) and the results hold none");
   if (!physicsObject()) return tr("the sequence has no object model the physics can use");
   if (inspected_mode_ < 0) return tr("load results (File > Load results) to re-solve their frames");
   return QString();
@@ -206,7 +216,7 @@ void Session::resolveCurrentFrame() {
   if (!fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_)) return;
   try {
     const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, options_.preprocess);
-    FrameResult solved = resolveFrame(run, current_index_, *hand_model_, *physicsObject(), options_, info().fps,
+    FrameResult solved = resolveFrame(run, current_index_, *inspectedHandModel(), *physicsObject(), options_, info().fps,
                                       info().cameras, depth_m);
     // The ghost is what was shown before: the previous re-solve of this frame, else the run's frame.
     if (tuned_ && tuned_->index == current_index_)
@@ -241,6 +251,8 @@ bool Session::startApplyToSequence() {
   apply_output_.clear();
   apply_model_.reset();
   apply_error_.clear();
+  // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
+  apply_hand_ = loaded_[static_cast<size_t>(inspected_mode_)].hand_model;
   const std::filesystem::path path = folder->folder();
   const PipelineOptions options = options_;
   const RefinementMode mode = parseRefinementMode(apply_mode_);
@@ -250,6 +262,12 @@ bool Session::startApplyToSequence() {
       const auto progress = [this](int done, int total) { apply_done_ = done, apply_total_ = total; };
       if (tracker) {
         TrackerInputs inputs = loadTrackerInputs(path);  // its own reader: nothing shared
+        if (apply_hand_) {
+          *inputs.hand = *apply_hand_;
+          inputs.default_hand = false;
+        }
+        calibrateDefaultHand(inputs, options);  // as hoi run: the default hand fitted to the first frames
+        apply_hand_ = *inputs.hand;
         apply_output_ = runTracker(inputs, options, mode, 0, progress, &apply_cancel_, &apply_model_);
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(path);
@@ -294,6 +312,7 @@ void Session::finishApply() {
     results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
     results.frames = std::move(apply_output_);
     results.object_model_spacing_m = options_.tracker.tsdf.voxelSizeM();
+    if (apply_kinematics_ == "tracker") results.hand_model = apply_hand_;
     setResults(std::move(results), std::move(apply_model_));
   }
   apply_output_.clear();
@@ -457,7 +476,7 @@ void Session::saveResults(size_t mode_index, const std::filesystem::path& path) 
     model_exact = own->distanceIsExact();
   }
   writeResults(path, run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json), run.frames,
-               model_file, model_exact);
+               model_file, model_exact, run.hand_model ? &*run.hand_model : nullptr);
 }
 
 const ObjectShape* Session::physicsObject() const {

@@ -80,6 +80,11 @@ class Session : public QObject {
   const std::vector<ResultSummary>& results() const { return results_; }
   // Everything the run of `mode_index` holds (contacts, forces, energies, parameters).
   const LoadedResults& loadedResults(size_t mode_index) const { return loaded_[mode_index]; }
+  // The hand a loaded run tracked with (its results file's hand_model, a calibrated hand say), else
+  // the sequence's (handModel()); null where neither exists.
+  const HandModel* runHandModel(size_t mode_index) const;
+  // runHandModel of the inspected run, else the sequence's hand.
+  const HandModel* inspectedHandModel() const;
   // Writes a mode's results to `path` (atomically), naming the object model its physics used. A run
   // made here (Apply to the sequence, a live capture) has its model in memory only: it is written
   // beside the results as STEM.object.ply, as `hoi run` does. Throws InputError naming the file.
@@ -236,6 +241,7 @@ class Session : public QObject {
   std::vector<FrameResult> apply_output_;
   std::string apply_mode_, apply_kinematics_, apply_error_;
   std::shared_ptr<const ObjectShape> apply_model_;  // the tracker's fused model of the run
+  std::optional<HandModel> apply_hand_;             // the hand it tracked with
   QTimer* apply_timer_ = nullptr;
   void finishApply();
   QString labels_warning_;

@@ -222,7 +222,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
   app.add_option("--frames", args->frames, "run only the first N frames of each sequence (quick checks)")
       ->check(CLI::Range(0, 100000));
   app.add_flag("--calibrate-hand", args->calibrate_hand,
-               "the tracker's hand calibrated on each sequence's first calibrate.frames frames (hoi calibrate-hand)");
+               "the tracker's hand calibrated on each sequence's first calibrate.frames frames (hoi calibrate-hand) even "
+               "with calibrate.automatic off (on, the default hand is calibrated anyway)");
   app.add_option("--pose-prior", args->pose_prior,
                  "the hand ICP's finger-pose prior (hoi learn-pose-prior) instead of the shipped one; acts with "
                  "--set hand_icp.pose_prior_weight=W");
@@ -241,6 +242,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
     options.validate();
     const std::shared_ptr<const HandPosePrior> pose_prior =
         args->pose_prior.empty() ? nullptr : loadPosePrior(args->pose_prior, options);
+    bool calibrated_any = false;  // some sequence's hand was calibrated
     const std::vector<RefinementMode> modes = parseModes(args->modes);
     std::vector<std::string> mode_names;
     for (RefinementMode m : modes) mode_names.push_back(refinementModeName(m));
@@ -302,7 +304,9 @@ CommandRunner registerBenchCommand(CLI::App& app) {
           TrackerInputs inputs =
               loadTrackerInputs(folder, {}, {}, args->init == "auto" ? TrackerStart::kAutomatic : TrackerStart::kPoseOrTruth);
           if (inputs.initialisation.empty()) startAutomatically(inputs, options);
-          if (args->calibrate_hand) {
+          // The default hand is calibrated as `hoi run` calibrates it (calibrate.automatic), or on request.
+          if (args->calibrate_hand || (options.calibrate.automatic && inputs.default_hand)) {
+            calibrated_any = true;
             if (!calibrated) {
               stage = "calibrating the hand on " + spec.name;
               report(before);
@@ -334,7 +338,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         done_work += frames;
         report(done_work);
         writeResults(run_dir / (mode_names[k] + ".json"), spec.name, mode_names[k], args->kinematics, registry.toJson(),
-                     results);
+                     results, {}, false, args->kinematics == "tracker" ? hand.get() : nullptr);
         metrics.push_back(evaluateBenchmarkRun(results, truth, sim, world_from_camera, *hand, info.cameras));
         mode_blocks[mode_names[k]] = benchmarkMetricsJson(metrics.back());
       }
@@ -363,7 +367,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       mode_means[mode_names[k]] = benchmarkMetricsJson(means.back());
     }
     const nlohmann::json report_json = {{"split", args->split},       {"kinematics", args->kinematics}, {"init", args->init},
-                                        {"calibrate_hand", args->calibrate_hand},
+                                        {"calibrate_hand", calibrated_any},
                                         {"pose_prior", pose_prior ? args->pose_prior + " (" + pose_prior->source() + ")" : "shipped"},
                                         {"generator", benchmarkGeneratorVersion()}, {"simulator", simulator},
                                         {"parameters", registry.toJson()}, {"sequences", sequences},

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -106,6 +107,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     std::vector<FrameResult> results;
     std::string name, object_model, object_report;
     bool object_model_exact = false;
+    std::optional<HandModel> tracked_hand;  // the tracker's hand, written into the results
     try {
       if (args->kinematics == "tracker") {
         if (args->init == "auto" && !args->init_pose.empty())
@@ -126,6 +128,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
           fmt::print("tracker: finger-pose prior {} ({} poses of {})\n", args->pose_prior, inputs.pose_prior->frames(),
                      inputs.pose_prior->source());
         }
+        if (const std::optional<HandCalibration> calibration = calibrateDefaultHand(inputs, options))
+          fmt::print("tracker: the default hand calibrated on {} frames: {} (calibrate.automatic; --hand FILE or --set "
+                     "calibrate.automatic=false keeps a hand as it is)\n",
+                     options.calibrate.frames, calibration->summary());
+        tracked_hand = *inputs.hand;
         std::shared_ptr<const ObjectShape> fused;
         double unseen_surface = 0.0;
         TrackerFrameObserver save_segmentation;
@@ -172,7 +179,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
     writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model,
-                 object_model_exact);
+                 object_model_exact, tracked_hand ? &*tracked_hand : nullptr);
     auto median = [&](auto field) {
       std::vector<double> values;
       for (const auto& r : results) values.push_back(field(r));

@@ -435,7 +435,7 @@ void MainWindow::showPhysics(int index) {
           if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
   }
   cloud_view_->setPhysicsOverlay(overlay);
-  if (const auto& hand = session_->handModel()) {
+  if (const HandModel* hand = session_->inspectedHandModel()) {  // the run's own hand where it carries one
     const HandSurfaceMesh surface = tessellateHand(*hand, hand->pose(r->theta), 1, 12);
     cloud_view_->setHandSurface(surface.mesh, surface.normals);
     cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(r->tips_m.begin(), r->tips_m.end()));

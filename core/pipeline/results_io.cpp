@@ -70,7 +70,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
 
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
-                  const std::string& object_model, bool object_model_exact) {
+                  const std::string& object_model, bool object_model_exact, const HandModel* hand) {
   nlohmann::json j;
   j["format"] = kResultsFormatTag;
   j["sequence"] = sequence;
@@ -82,6 +82,7 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
     j["object_model"] = object_model;
     j["object_model_distance"] = object_model_exact ? "exact" : "nearest_vertex";
   }
+  if (hand) j["hand_model"] = hand->toJson();
   j["frames"] = nlohmann::json::array();
   for (const auto& f : frames) j["frames"].push_back(frameResultToJson(f));
   writeJsonFileAtomically(path, j);
@@ -200,6 +201,7 @@ LoadedResults readLoadedResults(const std::filesystem::path& path) {
         throw InputError(source + ": object_model_distance", "is \"" + distance + "\"", "use exact or nearest_vertex");
       loaded.object_model_exact = distance == "exact";
     }
+    if (j.contains("hand_model")) loaded.hand_model = HandModel::fromJson(j["hand_model"], source + ": hand_model");
     const auto& frames = requireField(j, "frames", source);
     if (!frames.is_array()) throw InputError(source + ": frames", "must be a list");
     loaded.frames.reserve(frames.size());

@@ -78,8 +78,10 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
     inputs.hand = std::make_unique<HandModel>(HandModel::load(folder / truth->hand_model_file));
   else if (std::filesystem::exists(folder / "hand.json"))
     inputs.hand = std::make_unique<HandModel>(HandModel::load(folder / "hand.json"));
-  else
+  else {
     inputs.hand = std::make_unique<HandModel>(HandModel::makeDefaultRightHand());
+    inputs.default_hand = true;
+  }
   if (!pose_file.empty()) {
     const nlohmann::json json = readJsonFile(pose_file);
     const std::string where = pose_file.string();
@@ -152,10 +154,16 @@ HandCalibration calibrateTrackerHand(TrackerInputs& inputs, const PipelineOption
         calibrateHandSize(*inputs.hand, frames, info.depth_scale_m, info.cameras, inputs.initial_theta,
                           inputs.initial_object_pose, options.preprocess, options.tracker, options.calibrate);
     *inputs.hand = calibration.hand;
+    inputs.default_hand = false;
     return calibration;
   } catch (const InputError& e) {
     throw InputError(info.name + ": " + e.where(), e.problem(), e.remedy());
   }
+}
+
+std::optional<HandCalibration> calibrateDefaultHand(TrackerInputs& inputs, const PipelineOptions& options) {
+  if (!options.calibrate.automatic || !inputs.default_hand) return std::nullopt;
+  return calibrateTrackerHand(inputs, options);
 }
 
 namespace {

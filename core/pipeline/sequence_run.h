@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "io/sequence_folder.h"
@@ -49,6 +50,7 @@ struct TrackerInputs {
   std::string initialisation;  // "ground truth of frame 0" or "pose file P" (the CLI prints it)
   std::shared_ptr<const ObjectShape> known_object;  // set: the tracker uses it instead of fusing (loadKnownObjectModel)
   std::shared_ptr<const HandPosePrior> pose_prior;  // set: the hand ICP's prior instead of the shipped one (loadPosePrior)
+  bool default_hand = false;  // the hand is the default right hand: none was given or came with the sequence
 };
 
 // A finger-pose prior for the tracker (`--pose-prior FILE`, written by `hoi learn-pose-prior`).
@@ -87,6 +89,9 @@ void startAutomatically(TrackerInputs& inputs, const PipelineOptions& options);
 // the start pose: inputs.hand becomes the calibrated hand. Throws InputError naming the sequence
 // when it has too few frames or the hand is never seen.
 HandCalibration calibrateTrackerHand(TrackerInputs& inputs, const PipelineOptions& options);
+// The same where options.calibrate.automatic holds and inputs.hand is the default hand (what
+// `hoi run` and `hoi bench` do before tracking); nothing otherwise.
+std::optional<HandCalibration> calibrateDefaultHand(TrackerInputs& inputs, const PipelineOptions& options);
 
 // The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
 // fused object is complete and its refined pose initialises the tracker's next frame (the paper's

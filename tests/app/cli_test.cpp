@@ -10,6 +10,7 @@
 
 #include "io/sequence_folder.h"
 #include "hand/hand_model.h"
+#include "pipeline/results_io.h"
 #include "synth/ground_truth.h"
 
 namespace {
@@ -268,6 +269,33 @@ TEST_F(CliTest, LearnPosePriorWritesAPriorTheTrackerUses) {
   EXPECT_EQ(few.exit_code, 2);
   EXPECT_NE(few.err.find("fewer than components + 1"), std::string::npos) << few.err;
   EXPECT_FALSE(fs::exists(dir_ / "p3.json"));
+}
+
+// A recording without a hand model: hoi run fits the default hand's size to its first frames, says
+// so, and writes the hand it tracked with into the results; --set calibrate.automatic=false and
+// a sequence with its own hand.json keep the hand as it is.
+TEST_F(CliTest, RunCalibratesTheDefaultHandAndRecordsIt) {
+  const std::string seq = (dir_ / "nohand").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 12 --out " + seq).exit_code, 0);
+  const CliResult own = run("run " + seq + " --mode bl --frames 2 --out " + (dir_ / "own.json").string());
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_EQ(own.out.find("calibrated"), std::string::npos) << "the sequence brings its own hand: " << own.out;
+  fs::remove(fs::path(seq) / "hand.json");
+  nlohmann::json truth = nlohmann::json::parse(slurp(fs::path(seq) / "ground_truth.json"));
+  truth["hand_model"] = "";
+  std::ofstream(fs::path(seq) / "ground_truth.json") << truth.dump();
+  const std::string out = (dir_ / "cal.json").string();
+  const CliResult r = run("run " + seq + " --mode bl --set calibrate.frames=3 --set calibrate.steps=1 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tracker: the default hand calibrated on 3 frames: hand length"), std::string::npos) << r.out;
+  const hoi::LoadedResults results = hoi::readLoadedResults(out);
+  ASSERT_TRUE(results.hand_model.has_value());
+  const CliResult off = run("run " + seq + " --mode bl --frames 2 --set calibrate.automatic=false --out " +
+                            (dir_ / "off.json").string());
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  EXPECT_EQ(off.out.find("calibrated"), std::string::npos) << off.out;
+  EXPECT_NEAR(hoi::readLoadedResults((dir_ / "off.json").string()).hand_model->handLengthM(),
+              hoi::HandModel::makeDefaultRightHand().handLengthM(), 1e-12);
 }
 
 TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {

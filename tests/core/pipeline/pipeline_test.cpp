@@ -422,6 +422,13 @@ TEST(SequenceRun, KnownObjectModelsAreExactWhenTheirSurfaceIsClosed) {
       EXPECT_NEAR(model->signedDistance(beside_edge), box->signedDistance(beside_edge), 1e-6);
     }
   }
+  // The hand a run tracked with goes into its results whole (a calibrated hand is in no file).
+  const HandModel calibrated = HandModel::makeDefaultRightHand().scaled(1.1, 0.95);
+  writeResults(dir / "hand.json", "cube", "bl", "tracker", nlohmann::json::object(), {}, {}, false, &calibrated);
+  const LoadedResults with_hand = readLoadedResults(dir / "hand.json");
+  ASSERT_TRUE(with_hand.hand_model.has_value());
+  EXPECT_NEAR(with_hand.hand_model->handLengthM(), calibrated.handLengthM(), 1e-12);
+  EXPECT_FALSE(readLoadedResults(dir / "run.json").hand_model.has_value());
   test::writeTextFile(dir / "bad.json", R"({"format": "hoi-results/1", "mode": "full", "object_model": "run.object.ply",
       "object_model_distance": "approximate", "frames": []})");
   try {
