@@ -169,7 +169,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("detect.object_reach_m", &t.detect.object_reach_m, 0.0, 0.5, "automatic start: the object is the other blob nearest to the fitted hand, within this (m)");
   r.addDouble("detect.recovery_radius_m", &t.detect.recovery_radius_m, 0.01, 2.0, "recovery: the hand's blob must reach this near the last healthy palm (m)");
   r.addBool("calibrate.automatic", &o.calibrate.automatic,
-            "hand calibration: hoi run and hoi bench fit the default hand's size by themselves (no --hand, no hand.json)");
+            "hand calibration: hoi run fits the default hand's size by itself (no --hand, no hand model with the sequence)");
   r.addInt("calibrate.frames", &o.calibrate.frames, 1, 1000, "hand calibration: frames tracked per candidate size");
   r.addDouble("calibrate.max_scale_change", &o.calibrate.max_scale_change, 0.01, 0.4,
               "hand calibration: candidate length and width scales within 1 +- this");

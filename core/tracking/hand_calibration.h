@@ -20,8 +20,9 @@
 namespace hoi {
 
 struct HandCalibrationOptions {
-  // `hoi run` and `hoi bench` calibrate the tracker's hand by themselves when it is the default
-  // hand (no --hand, no hand model with the sequence): chosen on the dev split (docs/tracker.md).
+  // `hoi run` (and `hoi bench`, the workbench's apply) calibrate the tracker's hand by themselves
+  // when it is the default hand (no --hand, no hand model with the sequence, as on a recording;
+  // the benchmark's sequences bring one): chosen on the dev split (docs/tracker.md).
   bool automatic = true;
   int frames = 10;                // frames tracked per candidate (from the start frame on)
   double max_scale_change = 0.15;  // candidates within 1 +- this
