@@ -93,7 +93,7 @@ PhysicalMetrics evaluatePhysicalAccuracy(const ResultSummary& results, const Gro
   m.mode = results.mode;
   double translation_sum_mm = 0.0, rotation_sum_deg = 0.0;
   std::vector<double> force_residuals, torque_residuals;
-  PenetrationAndSlide contact(object, hand);
+  PenetrationAndSlide contact(object, results.hand_model ? &*results.hand_model : hand);  // the run's own hand
   for (const ResultFrameSummary& r : results.frames) {
     const auto it = by_index.find(r.index);
     if (it == by_index.end()) continue;

@@ -33,7 +33,8 @@ struct PhysicalMetrics {
 };
 
 // `object` (the sequence's true object, canonical frame) and `hand` (the sphere-mesh the results'
-// theta poses) may be null: no penetration then. Frames are matched by index; throws InputError when
+// theta poses: the results' own hand_model where they hold one, else this) may be null: no
+// penetration then. Frames are matched by index; throws InputError when
 // none is shared.
 PhysicalMetrics evaluatePhysicalAccuracy(const ResultSummary& results, const GroundTruth& truth,
                                          const ObjectShape* object, const HandModel* hand);

@@ -237,6 +237,7 @@ ResultSummary summarizeResults(const LoadedResults& loaded) {
   s.sequence = loaded.sequence;
   s.mode = loaded.mode;
   s.kinematics = loaded.kinematics;
+  s.hand_model = loaded.hand_model;
   std::vector<double> timings;
   for (const FrameResult& r : loaded.frames) {
     timings.push_back(r.physics_ms);

@@ -48,6 +48,7 @@ struct ResultFrameSummary {
 };
 struct ResultSummary {
   std::string sequence, mode, kinematics;
+  std::optional<HandModel> hand_model;  // the hand the run tracked with, where the file holds it
   std::vector<ResultFrameSummary> frames;
   double median_physics_ms = 0.0;
 };

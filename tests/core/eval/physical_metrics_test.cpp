@@ -102,6 +102,13 @@ TEST(PhysicalMetrics, PenetrationIsTheDeepestSphereInsideTheTrueObjectAtTheTrueP
   ASSERT_TRUE(m.mean_penetration_mm && m.max_penetration_mm);
   EXPECT_NEAR(*m.max_penetration_mm, 3.0, 1e-6);
   EXPECT_NEAR(*m.mean_penetration_mm, 1.5, 1e-6);  // frame 1: the plate is 20 cm away
+  // Results that carry the hand they tracked with are posed on it: a hand 5 % shorter keeps its
+  // index tip out of the plate.
+  ResultSummary own_hand = results;
+  own_hand.hand_model = hand.scaled(0.95, 1.0);
+  const PhysicalMetrics shorter = evaluatePhysicalAccuracy(own_hand, truth, plate.get(), &hand);
+  ASSERT_TRUE(shorter.max_penetration_mm);
+  EXPECT_LT(*shorter.max_penetration_mm, 1e-9);
   // The ground truth's own figure poses its theta the same way.
   for (auto& f : truth.frames) {
     f.has_theta = true;
