@@ -136,7 +136,13 @@ CommandRunner registerEvalCommand(CLI::App& app) {
       } catch (const InputError& e) {
         physical_note = fmt::format(" (no penetration: {})", e.what());
       }
-      if (!hand && physical_note.empty()) physical_note = " (no penetration: ground_truth.json names no hand model)";
+      // Results that carry their own hand (hoi run writes it) are measured on it.
+      if (!hand && physical_note.empty()) {
+        bool every_run_has_a_hand = true;
+        for (const auto& path : args->results) every_run_has_a_hand = every_run_has_a_hand && readLoadedResults(path).hand_model;
+        if (!every_run_has_a_hand)
+          physical_note = " (no penetration for runs without their hand: ground_truth.json names no hand model)";
+      }
     }
     std::vector<ModeMetrics> modes;
     std::vector<PhysicalMetrics> physical;
