@@ -136,23 +136,21 @@ CommandRunner registerEvalCommand(CLI::App& app) {
       } catch (const InputError& e) {
         physical_note = fmt::format(" (no penetration: {})", e.what());
       }
-      // Results that carry their own hand (hoi run writes it) are measured on it.
-      if (!hand && physical_note.empty()) {
-        bool every_run_has_a_hand = true;
-        for (const auto& path : args->results) every_run_has_a_hand = every_run_has_a_hand && readLoadedResults(path).hand_model;
-        if (!every_run_has_a_hand)
-          physical_note = " (no penetration for runs without their hand: ground_truth.json names no hand model)";
-      }
     }
     std::vector<ModeMetrics> modes;
     std::vector<PhysicalMetrics> physical;
     std::vector<double> physics_ms;
+    bool every_run_has_a_hand = true;
     for (const auto& path : args->results) {
       const ResultSummary results = readResults(path);
       modes.push_back(evaluateResults(results, reference, args->contact_eps_m));
       if (truth) physical.push_back(evaluatePhysicalAccuracy(results, *truth, true_object.get(), hand ? &*hand : nullptr));
       physics_ms.push_back(results.median_physics_ms);
+      every_run_has_a_hand = every_run_has_a_hand && results.hand_model.has_value();
     }
+    // Results that carry their own hand (hoi run writes it) are measured on it.
+    if (truth && !hand && physical_note.empty() && !every_run_has_a_hand)
+      physical_note = " (no penetration for runs without their hand: ground_truth.json names no hand model)";
 
     fmt::print("against {}\n", reference.name);
     fmt::print("{:<10} {:>7} {:>6} {:>10} {:>13} {:>8} {:>12}\n", "mode", "frames", "tips", "px error",

@@ -3,6 +3,7 @@
 #include <array>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "geometry/rigid_transform.h"
@@ -175,6 +176,22 @@ fs::path recordedSequenceFolder(const fs::path& dir, int sequence) {
   return models;
 }
 
+// The sphere-mesh hand fitted to one posed frame of the recorded hand: its size and pose from the
+// fingertip ends in the first frame (fit empty), then theta continued from the frame before.
+void fitNextFrame(const std::vector<Eigen::Vector3d>& vertices, const std::vector<int>& hand_surface,
+                  const std::vector<int>& tip_vertices, std::optional<SphereMeshFit>& fit) {
+  std::vector<Eigen::Vector3f> surface;
+  surface.reserve(hand_surface.size());
+  for (int v : hand_surface) surface.push_back(vertices[v].cast<float>());
+  if (!fit) {
+    std::array<Eigen::Vector3d, kFingerCount> ends;
+    for (int f = 0; f < kFingerCount; ++f) ends[f] = vertices[tip_vertices[f]];
+    fit = fitSphereMeshHand(surface, ends);
+  } else {
+    fit = refitSphereMeshHand(fit->hand, fit->theta, surface);
+  }
+}
+
 }  // namespace
 
 std::vector<HandPose> fitRecordedHandMotion(const fs::path& dir, int sequence, int frame_count,
@@ -188,17 +205,7 @@ std::vector<HandPose> fitRecordedHandMotion(const fs::path& dir, int sequence, i
   std::vector<HandPose> poses;
   std::optional<SphereMeshFit> fit;
   for (int i = 0; i < frames; ++i) {
-    const std::vector<Eigen::Vector3d> vertices = hand.posedVertices(i + 1);
-    std::vector<Eigen::Vector3f> surface;
-    surface.reserve(hand_surface.size());
-    for (int v : hand_surface) surface.push_back(vertices[v].cast<float>());
-    if (!fit) {
-      std::array<Eigen::Vector3d, kFingerCount> ends;
-      for (int f = 0; f < kFingerCount; ++f) ends[f] = vertices[tip_vertices[f]];
-      fit = fitSphereMeshHand(surface, ends);
-    } else {
-      fit = refitSphereMeshHand(fit->hand, fit->theta, surface);
-    }
+    fitNextFrame(hand.posedVertices(i + 1), hand_surface, tip_vertices, fit);
     poses.push_back(fit->theta);
     if (progress) progress(i + 1, frames);
   }
@@ -280,17 +287,11 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
     gt.index = i;
     gt.object_pose = W.matrix();
     if (options.fit_hand) {
-      std::vector<Eigen::Vector3f> surface;
-      surface.reserve(hand_surface.size());
-      for (int v : hand_surface) surface.push_back(hand_mesh.vertices[v].cast<float>());
-      if (!fit) {
-        std::array<Eigen::Vector3d, kFingerCount> ends;
-        for (int f = 0; f < 5; ++f) ends[f] = hand_mesh.vertices[tip_vertices[f]];
-        fit = fitSphereMeshHand(surface, ends);
+      const bool first = !fit;
+      fitNextFrame(hand_mesh.vertices, hand_surface, tip_vertices, fit);
+      if (first) {
         fit->hand.save(out / "hand.json");
         truth.hand_model_file = "hand.json";
-      } else {
-        fit = refitSphereMeshHand(fit->hand, fit->theta, surface);
       }
       gt.has_theta = true;
       gt.theta = fit->theta;

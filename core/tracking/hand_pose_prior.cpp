@@ -18,18 +18,22 @@ constexpr const char* kFormat = "hoi-hand-pose-prior/1";
 
 std::vector<double> toVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-Eigen::VectorXd numbersFromJson(const nlohmann::json& json, const std::string& key, int expected, const std::string& where) {
-  const nlohmann::json& array = requireField(json, key, where);
+// A list of `expected` finite numbers (any count for -1); `where` names it in errors.
+Eigen::VectorXd numbersFromArray(const nlohmann::json& array, int expected, const std::string& where) {
   if (!array.is_array() || (expected >= 0 && static_cast<int>(array.size()) != expected))
-    throw InputError(where + ": " + key, "must be a list of " + (expected >= 0 ? std::to_string(expected) + " " : "") + "numbers",
+    throw InputError(where, "must be a list of " + (expected >= 0 ? std::to_string(expected) + " " : "") + "numbers",
                      "write the prior again with hoi learn-pose-prior");
   Eigen::VectorXd v(array.size());
   for (size_t i = 0; i < array.size(); ++i) {
     if (!array[i].is_number() || !std::isfinite(array[i].get<double>()))
-      throw InputError(where + ": " + key + "[" + std::to_string(i) + "]", "must be a finite number");
+      throw InputError(where + "[" + std::to_string(i) + "]", "must be a finite number");
     v[static_cast<Eigen::Index>(i)] = array[i].get<double>();
   }
   return v;
+}
+
+Eigen::VectorXd numbersFromJson(const nlohmann::json& json, const std::string& key, int expected, const std::string& where) {
+  return numbersFromArray(requireField(json, key, where), expected, where + ": " + key);
 }
 
 }  // namespace
@@ -96,7 +100,7 @@ HandPosePrior HandPosePrior::fromJson(const nlohmann::json& json, const std::str
   Eigen::MatrixXd components(kFingerDofCount, variances.size());
   for (size_t c = 0; c < list.size(); ++c)
     components.col(static_cast<Eigen::Index>(c)) =
-        numbersFromJson(nlohmann::json{{"component", list[c]}}, "component", kFingerDofCount, where + ": components[" + std::to_string(c) + "]");
+        numbersFromArray(list[c], kFingerDofCount, where + ": components[" + std::to_string(c) + "]");
   return HandPosePrior(mean, components, variances, requireNumber(json, "residual_variance_rad2", where),
                        requireString(json, "source", where), requireInt(json, "frames", where));
 }
