@@ -21,7 +21,9 @@ QString contactChoiceHtml(const FrameResult& r, const ContactOptimizerOptions& o
   dynamics.required_force = r.required_force_n;
   dynamics.required_torque = r.required_torque_nm;
   dynamics.centre_of_mass = r.centre_of_mass_m;
-  const std::array<TipChoice, kFingerCount> choices = explainContactChoice(candidates, dynamics, options);
+  std::vector<SupportContact> supports;
+  for (const SupportResult& s : r.supports) supports.push_back(s.contact);
+  const std::array<TipChoice, kFingerCount> choices = explainContactChoice(candidates, dynamics, options, supports);
   QString html = tr("<br><b>Why each contact</b> (Eq. 5 at the solution and with the tip left out, the tuning "
                     "panel's weights): E_f + E_m is the wrench left unexplained, E_reg + E_tac the forces' cost, "
                     "E_smo the tips' moves");

@@ -291,6 +291,27 @@ void PointCloudView::Impl::rebuildPhysics() {
   };
   const double s = force_scale_m_per_n;
   for (auto& label : labels) label->SetVisibility(false);
+  // The four-edge cone of the forces a contact may apply (apex at p_i, axis along the outward
+  // normal, the pusher's side, radius mu x height) and the force on the object, ending at p_i.
+  const auto coneAndForce = [&](const ContactOverlay& c, const std::array<double, 4>& colour) {
+    if (layers.cones && c.outward_normal.norm() > 0.5) {
+      const double h = 0.015;
+      const Eigen::Vector3d n = c.outward_normal.normalized(), t1 = orthogonal(n), t2 = n.cross(t1);
+      const Eigen::Vector3d centre = c.surface_point + h * n;
+      const double r = overlay.friction_mu * h;
+      const Eigen::Vector3d rim[4] = {centre + r * t1, centre + r * t2, centre - r * t1, centre - r * t2};
+      for (int e = 0; e < 4; ++e) {
+        lines.add(c.surface_point, rim[e], colour);
+        lines.add(rim[e], rim[(e + 1) % 4], colour);
+      }
+    }
+    if (layers.forces && c.force_n.norm() > 1e-6) {
+      const std::array<double, 4> margin = marginColour(c.cone_margin, overlay.friction_mu);
+      lines.add(c.surface_point - s * c.force_n, c.surface_point, margin);
+      head(c.surface_point, margin);
+    }
+  };
+  for (const ContactOverlay& c : overlay.supports) coneAndForce(c, {0.75, 0.6, 0.4, 1.0});  // the table's colour
   for (const ContactOverlay& c : overlay.contacts) {
     if (c.finger < 0 || c.finger >= 5 || !layers.fingers[c.finger]) continue;
     const double* fc = kFingerColours[c.finger];
@@ -301,25 +322,7 @@ void PointCloudView::Impl::rebuildPhysics() {
       head(c.tip_before, {0.6, 0.6, 0.6, 1.0});
     }
     if (!c.candidate) continue;
-    if (layers.cones && c.outward_normal.norm() > 0.5) {
-      // Four-edge cone of the forces the finger may apply: apex at p_i, axis along the outward normal
-      // (the finger's side), radius mu x height.
-      const double h = 0.015;
-      const Eigen::Vector3d n = c.outward_normal.normalized(), t1 = orthogonal(n), t2 = n.cross(t1);
-      const Eigen::Vector3d centre = c.surface_point + h * n;
-      const double r = overlay.friction_mu * h;
-      const Eigen::Vector3d rim[4] = {centre + r * t1, centre + r * t2, centre - r * t1, centre - r * t2};
-      for (int e = 0; e < 4; ++e) {
-        lines.add(c.surface_point, rim[e], finger);
-        lines.add(rim[e], rim[(e + 1) % 4], finger);
-      }
-    }
-    if (layers.forces && c.force_n.norm() > 1e-6) {
-      // The force on the object, ending at the contact point.
-      const std::array<double, 4> colour = marginColour(c.cone_margin, overlay.friction_mu);
-      lines.add(c.surface_point - s * c.force_n, c.surface_point, colour);
-      head(c.surface_point, colour);
-    }
+    coneAndForce(c, finger);
     if (layers.labels) {
       auto& label = labels[c.finger];
       char text[160];

@@ -35,6 +35,9 @@ struct ContactOverlay {
 };
 struct PhysicsOverlay {
   std::vector<ContactOverlay> contacts;
+  // The table's support contacts (finger -1, candidate true): cones and forces like a tip's, in the
+  // table's colour, with no label.
+  std::vector<ContactOverlay> supports;
   double friction_mu = 0.7;
   bool has_dynamics = false;
   Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();

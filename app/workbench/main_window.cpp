@@ -411,16 +411,29 @@ void MainWindow::showPhysics(int index) {
     c.slide_branch = slideBranchName(t.slide.branch);
     overlay.contacts.push_back(c);
   }
+  for (const SupportResult& support : r->supports) {
+    ContactOverlay c;
+    c.finger = -1;
+    c.candidate = true;
+    c.surface_point = support.contact.point_m;
+    c.outward_normal = -support.contact.push_normal;
+    c.tip_before = c.tip_after = support.contact.point_m;
+    c.force_n = support.optimized.force;
+    c.normal_force_n = support.optimized.normal_force_n;
+    c.cone_margin = frictionConeMargin(support.optimized.force, support.contact.push_normal, overlay.friction_mu);
+    overlay.supports.push_back(c);
+  }
   if (!session_->shownObjectMesh().empty() && r->physics_active) {
     const GroundTruth* truth = session_->groundTruth();
-    const double mass = truth ? truth->object_mass_kg : 0.2;
+    const ObjectDynamicsOptions& dynamics = session_->options().dynamics;
+    const double mass = truth ? truth->object_mass_kg : dynamics.object_mass_kg;
     overlay.has_dynamics = true;
     // Eq. 4 of the model the run used (the fused surface for tracker runs).
     const Eigen::Vector3d centre = &session_->shownObjectMesh() == &session_->objectMesh()
                                        ? session_->objectCentreOfMass()
                                        : hollowMassProperties(session_->shownObjectMesh().vertices, mass).centre_of_mass;
     overlay.centre_of_mass = r->object_pose * centre;
-    overlay.gravity_force_n = Eigen::Vector3d(0, mass * 9.81, 0);
+    overlay.gravity_force_n = mass * dynamics.gravity_m_s2 * r->gravity_direction;
     overlay.residual_force_n = r->residual_force_n;
     overlay.residual_torque_nm = r->residual_torque_nm;
   }
@@ -522,6 +535,14 @@ void MainWindow::showInspector() {
                 .arg(slideBranchName(t.slide.branch)).arg(t.in_contact ? tr("yes") : tr("no"));
   }
   html += "</table>";
+  if (!r->supports.empty()) {
+    double push_n = 0.0;
+    for (const SupportResult& support : r->supports) push_n += support.optimized.normal_force_n;
+    html += tr("the table: %1 support contacts push %2 N against gravity (weight %3 N)<br>")
+                .arg(r->supports.size())
+                .arg(push_n, 0, 'f', 3)
+                .arg(session_->options().dynamics.object_mass_kg * session_->options().dynamics.gravity_m_s2, 0, 'f', 3);
+  }
   html += contactChoiceHtml(*r, session_->options().optimizer, inspected_finger_);
   if (inspected_finger_ >= 0) html += tr("<br>(picked in 3D; click empty space in the 3D view to show all five)");
   inspector_->setHtml(html);

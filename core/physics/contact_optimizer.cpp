@@ -12,26 +12,40 @@
 namespace hoi {
 namespace {
 
-constexpr int kCoefficientCount = 4 * kFingerCount;
-using CoefficientMatrix = Eigen::Matrix<double, kCoefficientCount, kCoefficientCount>;
-using CoefficientVector = Eigen::Matrix<double, kCoefficientCount, 1>;
+// The contacts of one solve: the five tips, then the supports. Fixed storage, no heap in the loop.
+constexpr int kMaxContacts = kFingerCount + kMaxSupportContacts;
+constexpr int kMaxCoefficients = 4 * kMaxContacts;
+static_assert(kMaxCoefficients <= kMaxNonNegativeUnknowns, "the exact force solve takes every coefficient");
+using CoefficientMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxCoefficients, kMaxCoefficients>;
+using CoefficientVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxCoefficients, 1>;
+using WrenchMatrix = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxCoefficients>;
+
+// A support is a contact at distance 0 that never moves: E_tac and E_smo (Eqs. 10-11) vanish for it
+// and E_reg (Eq. 9) weighs its force like a tip's.
+struct ContactSet {
+  std::vector<FrictionConeBasis> cones;
+  std::vector<Eigen::Vector3d> levers;  // p_i - c_o
+  std::vector<double> d;                // kinematic distances, in the energy's unit (supports 0)
+  std::vector<bool> eligible;           // free to push
+  int size() const { return static_cast<int>(d.size()); }
+  int coefficients() const { return 4 * size(); }
+};
 
 // E_f and E_m (Eqs. 6-8) are linear in the cone coefficients: the root of their weighted sum is
-// |J f - b|, column e of tip i being sqrt(w_f) x_e over sqrt(w_m) (p_i - c_o) x x_e.
+// |J f - b|, column e of contact i being sqrt(w_f) x_e over sqrt(w_m) (p_i - c_o) x x_e.
 struct WrenchSystem {
-  Eigen::Matrix<double, 6, kCoefficientCount> J;
+  WrenchMatrix J;
   Eigen::Matrix<double, 6, 1> b;
 };
 
-WrenchSystem wrenchSystem(const std::array<FrictionConeBasis, kFingerCount>& cones,
-                          const std::array<Eigen::Vector3d, kFingerCount>& levers, const ObjectDynamics& dynamics,
-                          const ContactOptimizerOptions& options) {
+WrenchSystem wrenchSystem(const ContactSet& contacts, const ObjectDynamics& dynamics, const ContactOptimizerOptions& options) {
   const double sqrt_wf = std::sqrt(options.weight_force), sqrt_wm = std::sqrt(options.weight_torque);
   WrenchSystem w;
-  for (int i = 0; i < kFingerCount; ++i)
+  w.J.resize(6, contacts.coefficients());
+  for (int i = 0; i < contacts.size(); ++i)
     for (int e = 0; e < 4; ++e) {
-      w.J.block<3, 1>(0, 4 * i + e) = sqrt_wf * cones[i].col(e);
-      w.J.block<3, 1>(3, 4 * i + e) = sqrt_wm * levers[i].cross(cones[i].col(e));
+      w.J.block<3, 1>(0, 4 * i + e) = sqrt_wf * contacts.cones[i].col(e);
+      w.J.block<3, 1>(3, 4 * i + e) = sqrt_wm * contacts.levers[i].cross(contacts.cones[i].col(e));
     }
   w.b << sqrt_wf * dynamics.required_force, sqrt_wm * dynamics.required_torque;
   return w;
@@ -47,25 +61,25 @@ double distanceAtMinimum(double kinematic_distance, double force_squared_norm, c
 }
 
 // Eq. 5 for the cone coefficients f, each d~ at its minimum.
-double reducedEnergy(const WrenchSystem& wrench, const Eigen::VectorXd& f, const std::array<double, kFingerCount>& d,
+double reducedEnergy(const WrenchSystem& wrench, const CoefficientVector& f, const ContactSet& contacts,
                      const ContactOptimizerOptions& o) {
   double energy = (wrench.J * f - wrench.b).squaredNorm();
-  for (int i = 0; i < kFingerCount; ++i) {
-    const double s = f.segment<4>(4 * i).squaredNorm();
-    const double d_tilde = distanceAtMinimum(d[i], s, o);
+  for (int i = 0; i < contacts.size(); ++i) {
+    const double s = f.segment<4>(4 * i).squaredNorm(), d = contacts.d[i];
+    const double d_tilde = distanceAtMinimum(d, s, o);
     energy += o.weight_regularization * s + o.weight_tactile * d_tilde * d_tilde * s +
-              o.weight_smooth * (d_tilde - d[i]) * (d_tilde - d[i]);
+              o.weight_smooth * (d_tilde - d) * (d_tilde - d);
   }
   return energy;
 }
 
-// The exact minimiser over f >= 0 of E_f + E_m + sum_i ridge_i |f_i|^2, the tips outside `pushing`
-// held at f_i = 0. JtJ and Jtb: the wrench system's normal equations.
-Eigen::VectorXd leastForces(const CoefficientMatrix& JtJ, const CoefficientVector& Jtb,
-                            const std::array<double, kFingerCount>& ridge, const std::array<bool, kFingerCount>& pushing) {
+// The exact minimiser over f >= 0 of E_f + E_m + sum_i ridge_i |f_i|^2, the contacts outside
+// `pushing` held at f_i = 0. JtJ and Jtb: the wrench system's normal equations.
+CoefficientVector leastForces(const CoefficientMatrix& JtJ, const CoefficientVector& Jtb, const std::vector<double>& ridge,
+                              const std::vector<bool>& pushing) {
   CoefficientMatrix H = JtJ;
-  std::vector<bool> free(kCoefficientCount);
-  for (int i = 0; i < kFingerCount; ++i)
+  std::vector<bool> free(static_cast<size_t>(JtJ.rows()));
+  for (size_t i = 0; i < ridge.size(); ++i)
     for (int e = 0; e < 4; ++e) {
       H(4 * i + e, 4 * i + e) += ridge[i];
       free[4 * i + e] = pushing[i];
@@ -73,18 +87,23 @@ Eigen::VectorXd leastForces(const CoefficientMatrix& JtJ, const CoefficientVecto
   return minimizeNonNegativeQuadratic(H, Jtb, free);
 }
 
-// Ceres residuals of the same energy, for the Levenberg-Marquardt finish. WrenchResidual: Eqs. 6-8.
-class WrenchResidual : public ceres::SizedCostFunction<6, 4, 4, 4, 4, 4> {
+// Ceres residuals of the same energy, for Levenberg-Marquardt. WrenchResidual: Eqs. 6-8, one
+// parameter block of 4 cone coefficients per contact.
+class WrenchResidual : public ceres::CostFunction {
  public:
-  explicit WrenchResidual(const WrenchSystem& system) : system_(system) {}
+  explicit WrenchResidual(const WrenchSystem& system) : system_(system) {
+    set_num_residuals(6);
+    for (int i = 0; i < system.J.cols() / 4; ++i) mutable_parameter_block_sizes()->push_back(4);
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int contacts = static_cast<int>(system_.J.cols() / 4);
     Eigen::Map<Eigen::Matrix<double, 6, 1>> r(residuals);
     r = -system_.b;
-    for (int i = 0; i < kFingerCount; ++i)
+    for (int i = 0; i < contacts; ++i)
       r += system_.J.block<6, 4>(0, 4 * i) * Eigen::Map<const Eigen::Vector4d>(parameters[i]);
     if (jacobians)
-      for (int i = 0; i < kFingerCount; ++i)
+      for (int i = 0; i < contacts; ++i)
         if (jacobians[i]) {
           Eigen::Map<Eigen::Matrix<double, 6, 4, Eigen::RowMajor>> block(jacobians[i]);
           block = system_.J.block<6, 4>(0, 4 * i);
@@ -96,7 +115,7 @@ class WrenchResidual : public ceres::SizedCostFunction<6, 4, 4, 4, 4, 4> {
   WrenchSystem system_;
 };
 
-// Eqs. 9-11 of one tip with d~ at its minimum: sqrt(w_reg) f over d h(|f|^2) f, with
+// Eqs. 9-11 of one contact with d~ at its minimum: sqrt(w_reg) f over d h(|f|^2) f, with
 // h(s) = sqrt(w_smo w_tac / (w_smo + w_tac s)), whose square sum is E_reg + E_tac + E_smo there.
 class TipForceResidual : public ceres::SizedCostFunction<8, 4> {
  public:
@@ -129,16 +148,16 @@ class TipForceResidual : public ceres::SizedCostFunction<8, 4> {
 };
 
 // Levenberg-Marquardt on Eq. 5 (d~ eliminated), bounds f >= 0, from f. Returns its iterations.
-int finishWithLevenbergMarquardt(const WrenchSystem& wrench, const std::array<double, kFingerCount>& d,
-                                 const std::array<bool, kFingerCount>& eligible, const ContactOptimizerOptions& options,
-                                 std::array<Eigen::Vector4d, kFingerCount>& f) {
+int finishWithLevenbergMarquardt(const WrenchSystem& wrench, const ContactSet& contacts,
+                                 const ContactOptimizerOptions& options, std::vector<Eigen::Vector4d>& f) {
   ceres::Problem problem;
-  problem.AddResidualBlock(new WrenchResidual(wrench), nullptr, f[0].data(), f[1].data(), f[2].data(), f[3].data(),
-                           f[4].data());
-  for (int i = 0; i < kFingerCount; ++i) {
-    problem.AddResidualBlock(new TipForceResidual(options, d[i]), nullptr, f[i].data());
+  std::vector<double*> blocks;
+  for (auto& fi : f) blocks.push_back(fi.data());
+  problem.AddResidualBlock(new WrenchResidual(wrench), nullptr, blocks);
+  for (int i = 0; i < contacts.size(); ++i) {
+    problem.AddResidualBlock(new TipForceResidual(options, contacts.d[i]), nullptr, f[i].data());
     for (int e = 0; e < 4; ++e) problem.SetParameterLowerBound(f[i].data(), e, 0.0);  // f_i >= 0
-    if (!eligible[i]) problem.SetParameterBlockConstant(f[i].data());
+    if (!contacts.eligible[i]) problem.SetParameterBlockConstant(f[i].data());
   }
   ceres::Solver::Options solver;
   solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -158,51 +177,62 @@ int finishWithLevenbergMarquardt(const WrenchSystem& wrench, const std::array<do
 
 ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,
                                            const ObjectDynamics& dynamics, const ContactOptimizerOptions& options,
-                                           const std::array<bool, kFingerCount>* left_out) {
+                                           const std::array<bool, kFingerCount>* left_out,
+                                           const std::vector<SupportContact>& supports) {
   for (int i = 0; i < kFingerCount; ++i)
     if (!candidates[i].surface_point.allFinite() || !candidates[i].push_normal.allFinite() ||
         !std::isfinite(candidates[i].distance_m))
       throw InputError("contact candidate " + fingerNames()[i], "is NaN", "check the hand pose and object pose");
   if (!dynamics.required_force.allFinite() || !dynamics.required_torque.allFinite())
     throw InputError("object dynamics", "is NaN", "check the object poses");
+  if (static_cast<int>(supports.size()) > kMaxSupportContacts)
+    throw InputError("support contacts", std::to_string(supports.size()) + " given",
+                     "pass at most " + std::to_string(kMaxSupportContacts));
+  for (const SupportContact& s : supports)
+    if (!s.point_m.allFinite() || !s.push_normal.allFinite() || !(s.push_normal.norm() > 0.5))
+      throw InputError("support contact", "is NaN or has no normal", "check the support plane and the object pose");
 
   const double unit = options.distance_unit_m;
-  std::array<FrictionConeBasis, kFingerCount> cones;
-  std::array<Eigen::Vector3d, kFingerCount> levers;
-  std::array<double, kFingerCount> d;  // kinematic distances, in the energy's unit
-  std::array<bool, kFingerCount> eligible;
+  ContactSet contacts;
   for (int i = 0; i < kFingerCount; ++i) {
-    cones[i] = frictionConeBasis(candidates[i].push_normal, options.friction_mu);
-    levers[i] = candidates[i].surface_point - dynamics.centre_of_mass;
-    d[i] = candidates[i].distance_m / unit;
-    eligible[i] = candidates[i].distance_m <= options.max_candidate_distance_m && !(left_out && (*left_out)[i]);
+    contacts.cones.push_back(frictionConeBasis(candidates[i].push_normal, options.friction_mu));
+    contacts.levers.push_back(candidates[i].surface_point - dynamics.centre_of_mass);
+    contacts.d.push_back(candidates[i].distance_m / unit);
+    contacts.eligible.push_back(candidates[i].distance_m <= options.max_candidate_distance_m &&
+                                !(left_out && (*left_out)[i]));
   }
-  const WrenchSystem wrench = wrenchSystem(cones, levers, dynamics, options);
+  for (const SupportContact& s : supports) {
+    contacts.cones.push_back(frictionConeBasis(s.push_normal, options.friction_mu));
+    contacts.levers.push_back(s.point_m - dynamics.centre_of_mass);
+    contacts.d.push_back(0.0);
+    contacts.eligible.push_back(true);
+  }
+  const int n = contacts.size();
+  const WrenchSystem wrench = wrenchSystem(contacts, dynamics, options);
   const CoefficientMatrix JtJ = wrench.J.transpose() * wrench.J;
   const CoefficientVector Jtb = wrench.J.transpose() * wrench.b;
 
-  std::array<double, kFingerCount> ridge;
-  ridge.fill(options.weight_regularization);
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(kCoefficientCount);
-  double energy = reducedEnergy(wrench, f, d, options);
+  std::vector<double> ridge(static_cast<size_t>(n), options.weight_regularization);
+  CoefficientVector f = CoefficientVector::Zero(contacts.coefficients());
+  double energy = reducedEnergy(wrench, f, contacts, options);
   int iterations = 0;
   if (options.contact_set_search) {
     // 1. The best contact set. Eq. 5 is not convex: a tip either comes into contact (d~ near 0, at a
     // cost of up to w_smo d^2) or stays where it is and pushes nothing, and a local method keeps
     // whichever it starts with. For every set of the tips more than one unit off the surface (the
-    // nearer ones always take part: each costs at most w_smo), the exact least forces with that set
-    // in contact (ridge w_reg), scored by Eq. 5 itself.
+    // nearer ones and the supports always take part: each costs at most w_smo), the exact least
+    // forces with that set in contact (ridge w_reg), scored by Eq. 5 itself.
     std::vector<int> off_surface;
-    std::array<bool, kFingerCount> touching{};
-    for (int i = 0; i < kFingerCount; ++i) {
-      touching[i] = eligible[i] && d[i] <= 1.0;
-      if (eligible[i] && !touching[i]) off_surface.push_back(i);
+    std::vector<bool> touching(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      touching[i] = contacts.eligible[i] && contacts.d[i] <= 1.0;
+      if (contacts.eligible[i] && !touching[i]) off_surface.push_back(i);
     }
     for (unsigned set = 0; set < (1u << off_surface.size()); ++set) {
-      std::array<bool, kFingerCount> pushing = touching;
+      std::vector<bool> pushing = touching;
       for (std::size_t k = 0; k < off_surface.size(); ++k) pushing[off_surface[k]] = (set >> k) & 1u;
-      const Eigen::VectorXd forces = leastForces(JtJ, Jtb, ridge, pushing);
-      const double forces_energy = reducedEnergy(wrench, forces, d, options);
+      const CoefficientVector forces = leastForces(JtJ, Jtb, ridge, pushing);
+      const double forces_energy = reducedEnergy(wrench, forces, contacts, options);
       if (forces_energy < energy) {
         energy = forces_energy;
         f = forces;
@@ -212,11 +242,10 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
     // 1. The paper's solve: Levenberg-Marquardt from the kinematic state, f = 0 (and so d~ = d). It
     // keeps the contacts the kinematics suggest: a tip far off the surface meets a ridge of
     // w_tac d^2 and pushes little.
-    std::array<Eigen::Vector4d, kFingerCount> start;
-    for (auto& s : start) s.setZero();
-    iterations = finishWithLevenbergMarquardt(wrench, d, eligible, options, start);
-    for (int i = 0; i < kFingerCount; ++i) f.segment<4>(4 * i) = start[i].cwiseMax(0.0);
-    energy = reducedEnergy(wrench, f, d, options);
+    std::vector<Eigen::Vector4d> start(static_cast<size_t>(n), Eigen::Vector4d::Zero());
+    iterations = finishWithLevenbergMarquardt(wrench, contacts, options, start);
+    for (int i = 0; i < n; ++i) f.segment<4>(4 * i) = start[i].cwiseMax(0.0);
+    energy = reducedEnergy(wrench, f, contacts, options);
   }
 
   // 2. Alternate the exact d~ for the forces and the exact forces for the d~ (E_tac is then a ridge
@@ -226,12 +255,12 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   int alternations = 0;
   while (!settled && alternations < options.max_alternations) {
     ++alternations;
-    for (int i = 0; i < kFingerCount; ++i) {
-      const double distance = distanceAtMinimum(d[i], f.segment<4>(4 * i).squaredNorm(), options);
+    for (int i = 0; i < n; ++i) {
+      const double distance = distanceAtMinimum(contacts.d[i], f.segment<4>(4 * i).squaredNorm(), options);
       ridge[i] = options.weight_regularization + options.weight_tactile * distance * distance;
     }
-    const Eigen::VectorXd next = leastForces(JtJ, Jtb, ridge, eligible);
-    const double next_energy = reducedEnergy(wrench, next, d, options);
+    const CoefficientVector next = leastForces(JtJ, Jtb, ridge, contacts.eligible);
+    const double next_energy = reducedEnergy(wrench, next, contacts, options);
     settled = !(next_energy < energy - 1e-10 * (1.0 + energy));
     if (next_energy < energy) {
       energy = next_energy;
@@ -242,29 +271,37 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
   // 3. Levenberg-Marquardt only where the alternations stopped short. Started on a stationary point
   // its bound-projected steps find nothing and cost 0.4 ms, and away from one they crawl
   // (docs/method.md, "Solving Eq. 5").
-  std::array<Eigen::Vector4d, kFingerCount> tip_forces;
-  for (int i = 0; i < kFingerCount; ++i) tip_forces[i] = f.segment<4>(4 * i);
-  if (!settled) iterations += finishWithLevenbergMarquardt(wrench, d, eligible, options, tip_forces);
+  std::vector<Eigen::Vector4d> forces(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) forces[i] = f.segment<4>(4 * i);
+  if (!settled) iterations += finishWithLevenbergMarquardt(wrench, contacts, options, forces);
 
   ContactOptimizationResult result;
   result.alternations = alternations;
   result.iterations = iterations;
   Eigen::Vector3d total_force = Eigen::Vector3d::Zero(), total_torque = Eigen::Vector3d::Zero();
-  for (int i = 0; i < kFingerCount; ++i) {
-    OptimizedContact& c = result.contacts[i];
-    c.cone = cones[i];
-    c.cone_coefficients = tip_forces[i].cwiseMax(0.0);
+  for (int i = 0; i < n; ++i) {
+    OptimizedContact c;
+    c.cone = contacts.cones[i];
+    c.cone_coefficients = forces[i].cwiseMax(0.0);
     c.force = c.cone * c.cone_coefficients;
-    c.normal_force_n = candidates[i].push_normal.dot(c.force);
-    const double d_tilde = distanceAtMinimum(d[i], c.cone_coefficients.squaredNorm(), options);
-    c.distance_before_m = candidates[i].distance_m;
-    c.distance_after_m = d_tilde * unit;
-    c.refined_tip = candidates[i].surface_point - c.distance_after_m * candidates[i].push_normal;  // off the surface
+    const double d_tilde = distanceAtMinimum(contacts.d[i], c.cone_coefficients.squaredNorm(), options);
+    if (i < kFingerCount) {
+      c.normal_force_n = candidates[i].push_normal.dot(c.force);
+      c.distance_before_m = candidates[i].distance_m;
+      c.distance_after_m = d_tilde * unit;
+      c.refined_tip = candidates[i].surface_point - c.distance_after_m * candidates[i].push_normal;  // off the surface
+      result.contacts[i] = c;
+    } else {
+      const SupportContact& s = supports[i - kFingerCount];
+      c.normal_force_n = s.push_normal.normalized().dot(c.force);
+      c.refined_tip = s.point_m;
+      result.supports.push_back(c);
+    }
     total_force += c.force;
-    total_torque += levers[i].cross(c.force);
+    total_torque += contacts.levers[i].cross(c.force);
     result.energies.regularization += options.weight_regularization * c.cone_coefficients.squaredNorm();
     result.energies.tactile += options.weight_tactile * d_tilde * d_tilde * c.cone_coefficients.squaredNorm();
-    result.energies.smooth += options.weight_smooth * (d_tilde - d[i]) * (d_tilde - d[i]);
+    result.energies.smooth += options.weight_smooth * (d_tilde - contacts.d[i]) * (d_tilde - contacts.d[i]);
   }
   result.residual_force = total_force - dynamics.required_force;
   result.residual_torque = total_torque - dynamics.required_torque;
@@ -274,14 +311,15 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
 }
 
 std::array<TipChoice, kFingerCount> explainContactChoice(const std::array<TipContactCandidate, kFingerCount>& candidates,
-                                                         const ObjectDynamics& dynamics, const ContactOptimizerOptions& options) {
-  const ContactEnergies solution = optimizeContacts(candidates, dynamics, options).energies;
+                                                         const ObjectDynamics& dynamics, const ContactOptimizerOptions& options,
+                                                         const std::vector<SupportContact>& supports) {
+  const ContactEnergies solution = optimizeContacts(candidates, dynamics, options, nullptr, supports).energies;
   std::array<TipChoice, kFingerCount> choices;
   for (int i = 0; i < kFingerCount; ++i) {
     std::array<bool, kFingerCount> left_out{};
     left_out[i] = true;
     choices[i].with_tip = solution;
-    choices[i].without_tip = optimizeContacts(candidates, dynamics, options, &left_out).energies;
+    choices[i].without_tip = optimizeContacts(candidates, dynamics, options, &left_out, supports).energies;
   }
   return choices;
 }

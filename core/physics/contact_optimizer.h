@@ -11,6 +11,7 @@
 // alternations, then Levenberg-Marquardt only where they did not settle. docs/method.md
 // ("Solving Eq. 5") compares the two.
 #include <array>
+#include <vector>
 
 #include "hand/hand_model.h"
 #include "physics/contact_status.h"
@@ -33,8 +34,19 @@ struct OptimizedContact {
   FrictionConeBasis cone = FrictionConeBasis::Zero();
 };
 
+// A contact of the object with what it rests on (the table, ObjectDynamicsOptions::support_contacts):
+// it enters Eqs. 6-8 like a fingertip, pushes along push_normal inside its friction cone (mu of the
+// options) and never pulls; it does not move, so E_tac and E_smo (Eqs. 10-11) are 0 for it and
+// E_reg (Eq. 9) weighs its force like a tip's.
+struct SupportContact {
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d push_normal = -Eigen::Vector3d::UnitY();  // into the object: up, against gravity
+};
+constexpr int kMaxSupportContacts = 4;
+
 struct ContactOptimizationResult {
   std::array<OptimizedContact, kFingerCount> contacts;
+  std::vector<OptimizedContact> supports;  // one per SupportContact given (refined_tip: its point)
   ContactEnergies energies;  // at the solution, weighted
   Eigen::Vector3d residual_force = Eigen::Vector3d::Zero();   // sum F - (m a - m g)
   Eigen::Vector3d residual_torque = Eigen::Vector3d::Zero();  // sum (p - c) x F - tau
@@ -43,10 +55,11 @@ struct ContactOptimizationResult {
 };
 
 // left_out (may be null): tips held out of contact, f_i = 0 and d~_i = d_i, as those beyond
-// max_candidate_distance_m are.
+// max_candidate_distance_m are. supports: at most kMaxSupportContacts, else an InputError.
 ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate, kFingerCount>& candidates,
                                            const ObjectDynamics& dynamics, const ContactOptimizerOptions& options,
-                                           const std::array<bool, kFingerCount>* left_out = nullptr);
+                                           const std::array<bool, kFingerCount>* left_out = nullptr,
+                                           const std::vector<SupportContact>& supports = {});
 
 // Why each tip is in contact or not (the workbench's inspector): Eq. 5's terms at the solution, and
 // solved again with that tip left out. A tip the solution needs costs energy when left out; one it
@@ -57,6 +70,7 @@ struct TipChoice {
   double cost() const { return without_tip.total() - with_tip.total(); }  // what leaving it out costs
 };
 std::array<TipChoice, kFingerCount> explainContactChoice(const std::array<TipContactCandidate, kFingerCount>& candidates,
-                                                         const ObjectDynamics& dynamics, const ContactOptimizerOptions& options);
+                                                         const ObjectDynamics& dynamics, const ContactOptimizerOptions& options,
+                                                         const std::vector<SupportContact>& supports = {});
 
 }  // namespace hoi

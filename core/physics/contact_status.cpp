@@ -50,11 +50,13 @@ std::array<TipContactCandidate, kFingerCount> computeContactStatus(const HandMod
 
 ObjectDynamics computeObjectDynamics(const Eigen::Isometry3d& w_t2, const Eigen::Isometry3d& w_t1,
                                      const Eigen::Isometry3d& w_t, double dt, const MassProperties& mass,
-                                     const ObjectDynamicsOptions& options) {
+                                     const ObjectDynamicsOptions& options, const Eigen::Vector3d& gravity_direction) {
   validateRigid(w_t2, "object_pose[t-2]");
   validateRigid(w_t1, "object_pose[t-1]");
   validateRigid(w_t, "object_pose[t]");
   if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("dt", "frame interval must be positive");
+  if (!gravity_direction.allFinite() || std::abs(gravity_direction.norm() - 1.0) > 1e-6)
+    throw InputError("gravity direction", "must be a unit vector in the camera frame");
   ObjectDynamics d;
   const Eigen::Vector3d c2 = w_t2 * mass.centre_of_mass, c1 = w_t1 * mass.centre_of_mass, c0 = w_t * mass.centre_of_mass;
   d.centre_of_mass = c0;
@@ -69,7 +71,7 @@ ObjectDynamics computeObjectDynamics(const Eigen::Isometry3d& w_t2, const Eigen:
   d.angular_acceleration = (w_late - w_early) / dt;
   const Eigen::Matrix3d R = w_t.linear();
   d.inertia_world = R * mass.inertia * R.transpose();
-  const Eigen::Vector3d g(0.0, options.gravity_m_s2, 0.0);
+  const Eigen::Vector3d g = options.gravity_m_s2 * gravity_direction;
   d.required_force = mass.mass_kg * (d.linear_acceleration - g);  // Eq. 6: sum F + m g - m a = 0
   d.required_torque = d.inertia_world * d.angular_acceleration +
                       d.angular_velocity.cross(d.inertia_world * d.angular_velocity);  // Eq. 8

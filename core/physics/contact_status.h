@@ -36,9 +36,11 @@ struct ObjectDynamics {
 
 // Second-order backward differences of W^{t-2}, W^{t-1}, W^t (exact for quadratic motion):
 // v = (3c_t - 4c_{t-1} + c_{t-2}) / 2dt, dv/dt = (c_t - 2c_{t-1} + c_{t-2}) / dt^2; w from the
-// relative rotations likewise. Throws InputError for NaN poses or dt <= 0.
+// relative rotations likewise. g = options.gravity_m_s2 along gravity_direction (a unit vector in
+// the camera frame). Throws InputError for NaN poses, dt <= 0 or a direction that is not unit.
 ObjectDynamics computeObjectDynamics(const Eigen::Isometry3d& w_t2, const Eigen::Isometry3d& w_t1,
                                      const Eigen::Isometry3d& w_t, double dt_s, const MassProperties& mass,
-                                     const ObjectDynamicsOptions& options);
+                                     const ObjectDynamicsOptions& options,
+                                     const Eigen::Vector3d& gravity_direction = Eigen::Vector3d::UnitY());
 
 }  // namespace hoi

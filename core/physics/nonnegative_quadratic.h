@@ -8,7 +8,8 @@
 
 namespace hoi {
 
-constexpr int kMaxNonNegativeUnknowns = 24;
+// The contact optimiser's most: four cone coefficients for each of five tips and four supports.
+constexpr int kMaxNonNegativeUnknowns = 36;
 
 // At most kMaxNonNegativeUnknowns unknowns, else an InputError.
 Eigen::VectorXd minimizeNonNegativeQuadratic(const Eigen::Ref<const Eigen::MatrixXd>& H,

@@ -10,7 +10,11 @@ struct ContactStatusOptions {
 
 struct ObjectDynamicsOptions {
   double object_mass_kg = 0.2;  // paper: m_o = 0.2 kg
-  double gravity_m_s2 = 9.81;   // along +y of the camera (y down; the camera looks horizontally)
+  double gravity_m_s2 = 9.81;   // |g|; its direction is the refiner's (PhysicsRefiner::setGravityDirection)
+  // Gravity's direction in the camera frame: against the normal of the support plane the tracker
+  // fits to the first frame (a table is level), where one was found; else +y of the camera (y
+  // down, a camera that looks horizontally). docs/method.md ("Gravity").
+  bool gravity_from_support_plane = true;
   // The contacts must explain gravity only while the hand carries the object. The paper does not
   // model the table an object rests on; we switch the physics on for frames where
   // - the object is off its support: its lowest point (along gravity) is more than
@@ -25,6 +29,12 @@ struct ObjectDynamicsOptions {
   double activation_rotation_rad = 0.035;
   int activation_window_frames = 8;
   double support_tolerance_m = 0.005;
+  // Support contacts (Eqs. 6-8 with the table): where the object's lowest points lie within
+  // support_tolerance_m of its first-frame level, up to four of them (the extremes of that patch
+  // along two level directions) push against gravity inside friction cones and never pull. With
+  // them the physics may run in every frame (activation_motion_m = 0), the table carrying a
+  // resting object. docs/method.md ("Support contacts").
+  bool support_contacts = false;
   void validate() const;
 };
 

@@ -2,6 +2,7 @@
 // What the pipeline produces for one frame: everything the CLI writes and the workbench shows.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "hand/hand_model.h"
 #include "physics/contact_optimizer.h"
@@ -22,6 +23,13 @@ struct TipResult {
   Eigen::Vector3d final_tip = Eigen::Vector3d::Zero();  // T^(f): contact candidate after IK
   double final_distance_m = 0.0;      // tip-to-surface distance after IK
   bool in_contact = false;            // final distance <= eval.contact_eps_m
+};
+
+// A contact of the object with its support (ObjectDynamicsOptions::support_contacts) and the force
+// Eqs. 5-11 gave it.
+struct SupportResult {
+  SupportContact contact;
+  OptimizedContact optimized;
 };
 
 struct FrameResult {
@@ -45,6 +53,7 @@ struct FrameResult {
   std::array<Eigen::Vector3d, kFingerCount> tips_m;   // fingertip sphere centres (camera frame)
   std::array<Eigen::Vector2d, kFingerCount> tips_px;  // in the colour image
   std::array<TipResult, kFingerCount> tips;
+  std::vector<SupportResult> supports;  // physics_active frames with the object on its support
   ContactEnergies energies;
   // What the contacts had to supply (Eqs. 6-8; physics_active frames): m dv/dt - m g, tau, and the
   // centre of mass the torques are taken about. With the tips' candidates they pose Eq. 5 again
@@ -52,6 +61,7 @@ struct FrameResult {
   Eigen::Vector3d required_force_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d required_torque_nm = Eigen::Vector3d::Zero();
   Eigen::Vector3d centre_of_mass_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_direction = Eigen::Vector3d::UnitY();  // unit, camera frame (every frame)
   Eigen::Vector3d residual_force_n = Eigen::Vector3d::Zero();
   Eigen::Vector3d residual_torque_nm = Eigen::Vector3d::Zero();
   double ik_max_error_m = 0.0;

@@ -44,8 +44,44 @@ PhysicsRefiner::PhysicsRefiner(const HandModel& hand, const ObjectShape& object,
 
 double PhysicsRefiner::lowestPointAlongGravity(const Eigen::Isometry3d& W) const {
   double lowest = -std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& v : object_->mesh().vertices) lowest = std::max(lowest, (W * v).y());  // gravity along +y
+  for (const Eigen::Vector3d& v : object_->mesh().vertices) lowest = std::max(lowest, gravity_direction_.dot(W * v));
   return lowest;
+}
+
+std::vector<SupportContact> PhysicsRefiner::supportContacts(const Eigen::Isometry3d& W) const {
+  std::vector<SupportContact> supports;
+  if (!support_level_) return supports;
+  const Eigen::Vector3d& down = gravity_direction_;
+  // Two level directions: the patch's extremes along them span the torques the table can take.
+  const Eigen::Vector3d level_a = down.unitOrthogonal(), level_b = down.cross(level_a);
+  std::array<double, 4> extreme = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                   std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  std::array<Eigen::Vector3d, 4> at;
+  bool any = false;
+  for (const Eigen::Vector3d& v : object_->mesh().vertices) {
+    const Eigen::Vector3d p = W * v;
+    if (down.dot(p) < *support_level_ - options_.dynamics.support_tolerance_m) continue;  // above the table
+    any = true;
+    const double a = level_a.dot(p), b = level_b.dot(p);
+    if (a < extreme[0]) extreme[0] = a, at[0] = p;
+    if (a > extreme[1]) extreme[1] = a, at[1] = p;
+    if (b < extreme[2]) extreme[2] = b, at[2] = p;
+    if (b > extreme[3]) extreme[3] = b, at[3] = p;
+  }
+  if (!any) return supports;
+  for (const Eigen::Vector3d& p : at) {
+    const bool repeated = std::any_of(supports.begin(), supports.end(),
+                                      [&p](const SupportContact& s) { return (s.point_m - p).norm() < 1e-6; });
+    if (!repeated) supports.push_back(SupportContact{p, -down});
+  }
+  return supports;
+}
+
+void PhysicsRefiner::setGravityDirection(const Eigen::Vector3d& direction) {
+  if (!direction.allFinite() || !(direction.norm() > 1e-9))
+    throw InputError("gravity direction", "is zero or NaN", "give a direction in the camera frame");
+  gravity_direction_ = direction.normalized();
+  if (first_pose_) support_level_ = lowestPointAlongGravity(*first_pose_);
 }
 
 bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
@@ -116,6 +152,7 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   result.mode = mode_;
   result.theta_kinematic = theta_kin;
   result.object_pose = W;
+  result.gravity_direction = gravity_direction_;
   const PosedHand posed_kin = hand_.pose(theta_kin);  // throws on NaN theta
   const auto candidates = computeContactStatus(hand_, posed_kin, *object_, W, options_.contact);
   HandPose theta = theta_kin;
@@ -132,8 +169,11 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
   if (result.physics_active) {
     const Eigen::Isometry3d w1 = previous_poses_.empty() ? W : previous_poses_.back();
     const Eigen::Isometry3d w2 = previous_poses_.size() < 2 ? w1 : previous_poses_[previous_poses_.size() - 2];
-    const ObjectDynamics dynamics = computeObjectDynamics(w2, w1, W, dt_s_, mass_, options_.dynamics);
-    const ContactOptimizationResult optimized = optimizeContacts(candidates, dynamics, options_.optimizer);
+    const ObjectDynamics dynamics = computeObjectDynamics(w2, w1, W, dt_s_, mass_, options_.dynamics, gravity_direction_);
+    const std::vector<SupportContact> supports =
+        options_.dynamics.support_contacts ? supportContacts(W) : std::vector<SupportContact>();
+    const ContactOptimizationResult optimized = optimizeContacts(candidates, dynamics, options_.optimizer, nullptr, supports);
+    for (size_t k = 0; k < supports.size(); ++k) result.supports.push_back(SupportResult{supports[k], optimized.supports[k]});
     result.energies = optimized.energies;
     result.required_force_n = dynamics.required_force;
     result.required_torque_nm = dynamics.required_torque;

@@ -34,6 +34,11 @@ class PhysicsRefiner {
   // frame before (none: the slide rule has no reference yet).
   void restoreHistory(const Eigen::Isometry3d& first_object_pose, const std::vector<Eigen::Isometry3d>& recent_object_poses,
                       const std::optional<std::array<Eigen::Vector3d, kFingerCount>>& previous_final_tips);
+  // Gravity's direction in the camera frame (unit; default +y): the tracker's support plane gives
+  // it (ObjectDynamicsOptions::gravity_from_support_plane). Set before the first frame: the
+  // support level is measured along it. Throws InputError for a direction that is not finite or zero.
+  void setGravityDirection(const Eigen::Vector3d& direction);
+  const Eigen::Vector3d& gravityDirection() const { return gravity_direction_; }
   const PipelineOptions& options() const { return options_; }
   RefinementMode mode() const { return mode_; }
 
@@ -45,9 +50,12 @@ class PhysicsRefiner {
   RefinementMode mode_;
   double dt_s_;
   RgbdCameraRig cameras_;
+  Eigen::Vector3d gravity_direction_ = Eigen::Vector3d::UnitY();
   // The activation rule of ObjectDynamicsOptions for the current pose (the last of activation_window_).
   bool objectIsCarried(const Eigen::Isometry3d& object_pose) const;
-  // Height of the object's lowest point along gravity, as the coordinate along +y (larger is lower).
+  // The object's points on its support (ObjectDynamicsOptions::support_contacts): none when lifted.
+  std::vector<SupportContact> supportContacts(const Eigen::Isometry3d& object_pose) const;
+  // Height of the object's lowest point along gravity, as the coordinate along gravity (larger is lower).
   double lowestPointAlongGravity(const Eigen::Isometry3d& object_pose) const;
 
   std::deque<Eigen::Isometry3d> previous_poses_;  // W^{t-1} at the back

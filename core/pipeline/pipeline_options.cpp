@@ -47,7 +47,9 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addDouble("preprocess.bilateral_sigma_depth_m", &o.preprocess.bilateral_sigma_depth_m, 1e-4, 1.0, "bilateral range sigma (m)");
   r.addInt("contact.tip_surface_samples", &o.contact.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
   r.addDouble("dynamics.object_mass_kg", &o.dynamics.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
-  r.addDouble("dynamics.gravity_m_s2", &o.dynamics.gravity_m_s2, 0.0, 100.0, "gravity along camera +y (m/s^2)");
+  r.addDouble("dynamics.gravity_m_s2", &o.dynamics.gravity_m_s2, 0.0, 100.0, "magnitude of gravity (m/s^2)");
+  r.addBool("dynamics.gravity_from_support_plane", &o.dynamics.gravity_from_support_plane,
+            "gravity against the normal of the table the tracker fits (false: along camera +y)");
   r.addDouble("dynamics.activation_motion_m", &o.dynamics.activation_motion_m, 0.0, 1.0,
               "physics on while the object moved this much within the window (m); 0: always on");
   r.addDouble("dynamics.activation_rotation_rad", &o.dynamics.activation_rotation_rad, 0.0, 7.0,
@@ -56,6 +58,8 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
            "window of the activation rule (frames)");
   r.addDouble("dynamics.support_tolerance_m", &o.dynamics.support_tolerance_m, 0.0, 1.0,
               "physics on while the object's lowest point is this far above its first-frame level (m); 0: off");
+  r.addBool("dynamics.support_contacts", &o.dynamics.support_contacts,
+            "the table pushes on the object's lowest points in Eqs. 6-8 (with activation_motion_m=0: physics in every frame)");
   r.addDouble("optimizer.friction_mu", &o.optimizer.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
   r.addDouble("optimizer.weight_force", &o.optimizer.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
   r.addDouble("optimizer.weight_torque", &o.optimizer.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");

@@ -1,6 +1,7 @@
 #include "pipeline/results_io.h"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "io/error.h"
@@ -52,6 +53,13 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
                              {"final_tip_m", vec(t.final_tip)},
                              {"in_contact", t.in_contact}});
   }
+  for (const SupportResult& s : r.supports)
+    j["supports"].push_back({{"point_m", vec(s.contact.point_m)},
+                             {"normal", vec(-s.contact.push_normal)},
+                             {"force_n", vec(s.optimized.force)},
+                             {"normal_force_n", s.optimized.normal_force_n},
+                             {"cone_coefficients", {s.optimized.cone_coefficients[0], s.optimized.cone_coefficients[1],
+                                                    s.optimized.cone_coefficients[2], s.optimized.cone_coefficients[3]}}});
   j["object_pose"] = matrixToJson(r.object_pose.matrix());
   j["energies"] = {{"force", r.energies.force}, {"torque", r.energies.torque}, {"regularization", r.energies.regularization},
                    {"tactile", r.energies.tactile}, {"smooth", r.energies.smooth}, {"total", r.energies.total()}};
@@ -62,6 +70,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   }
   j["residual_force_n"] = vec(r.residual_force_n);
   j["residual_torque_nm"] = vec(r.residual_torque_nm);
+  j["gravity_direction"] = vec(r.gravity_direction);
   j["ik_max_error_m"] = r.ik_max_error_m;
   j["contact_count"] = r.contactCount();
   j["timings_ms"] = {{"kinematic", r.kinematic_ms}, {"physics", r.physics_ms}};
@@ -153,6 +162,27 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
     t.in_contact = c.value("in_contact", false);
   }
   r.object_pose.matrix() = matrixFromJson(requireField(jf, "object_pose", where), where + ": object_pose");
+  if (jf.contains("supports")) {
+    const auto& supports = jf["supports"];
+    if (!supports.is_array() || static_cast<int>(supports.size()) > kMaxSupportContacts)
+      throw InputError(where + ": supports", "must be a list of at most " + std::to_string(kMaxSupportContacts) + " contacts");
+    for (size_t k = 0; k < supports.size(); ++k) {
+      const auto& c = supports[k];
+      const std::string sw = where + ": supports[" + std::to_string(k) + "]";
+      SupportResult s;
+      s.contact.point_m = vec3(requireField(c, "point_m", sw), sw + ": point_m");
+      s.contact.push_normal = -vec3(requireField(c, "normal", sw), sw + ": normal");
+      if (!s.contact.point_m.allFinite() || !(s.contact.push_normal.norm() > 0.5) || !s.contact.push_normal.allFinite())
+        throw InputError(sw, "holds NaN or a zero normal", "re-run the sequence");
+      s.optimized.force = vec3(requireField(c, "force_n", sw), sw + ": force_n");
+      s.optimized.normal_force_n = requireNumber(c, "normal_force_n", sw);
+      if (c.contains("cone_coefficients") && c["cone_coefficients"].size() == 4)
+        for (int e = 0; e < 4; ++e) s.optimized.cone_coefficients[e] = c["cone_coefficients"][e].get<double>();
+      s.optimized.cone = frictionConeBasis(s.contact.push_normal, friction_mu);
+      s.optimized.refined_tip = s.contact.point_m;
+      r.supports.push_back(s);
+    }
+  }
   if (jf.contains("energies")) {
     const auto& e = jf["energies"];
     r.energies = {e.value("force", 0.0), e.value("torque", 0.0), e.value("regularization", 0.0), e.value("tactile", 0.0),
@@ -163,6 +193,12 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
   if (jf.contains("centre_of_mass_m")) r.centre_of_mass_m = vec3(jf["centre_of_mass_m"], where + ": centre_of_mass_m");
   if (jf.contains("residual_force_n")) r.residual_force_n = vec3(jf["residual_force_n"], where + ": residual_force_n");
   if (jf.contains("residual_torque_nm")) r.residual_torque_nm = vec3(jf["residual_torque_nm"], where + ": residual_torque_nm");
+  if (jf.contains("gravity_direction")) {  // absent in files of older versions: +y
+    const std::string gw = where + ": gravity_direction";
+    r.gravity_direction = vec3(jf["gravity_direction"], gw);
+    if (!r.gravity_direction.allFinite() || std::abs(r.gravity_direction.norm() - 1.0) > 1e-3)
+      throw InputError(gw, "must be a unit vector", "write the direction of gravity in the camera frame");
+  }
   r.ik_max_error_m = jf.value("ik_max_error_m", 0.0);
   if (jf.contains("timings_ms")) {
     r.kinematic_ms = jf["timings_ms"].value("kinematic", 0.0);

@@ -11,6 +11,7 @@
 #include "pipeline/tracking_pipeline.h"
 #include "physics/tip_ik.h"
 #include "tracking/depth_preprocessing.h"
+#include "tracking/hand_object_segmentation.h"
 #include "tracking/kinematic_tracker.h"
 
 namespace hoi {
@@ -57,6 +58,11 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
     const Frame frame = source.read(gt.index);
     const cv::Mat depth_m = depthToMetres(frame.depth, source.info().depth_scale_m, options.preprocess);
     kinematics.next(gt, depth_m, source.info().cameras.depth, &theta_kin, &object_pose);
+    if (i == 0 && options.dynamics.gravity_from_support_plane) {  // as TrackingPipeline: gravity against the table's normal
+      DepthPreprocessor preprocessor(options.preprocess);
+      const DepthPointCloud& cloud = preprocessor.process(frame.depth, source.info().depth_scale_m, source.info().cameras.depth);
+      if (const auto plane = fitTablePlane(cloud, options.tracker.segment)) refiner.setGravityDirection(-plane->normal.cast<double>());
+    }
     results.push_back(refiner.process(gt.index, theta_kin, object_pose, depth_m));
     // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
     if (mode != RefinementMode::kBaseline) kinematics.feedback(results.back().theta);
@@ -241,6 +247,7 @@ FrameResult resolveFrame(const LoadedResults& run, int index, const HandModel& h
     for (int f = 0; f < kFingerCount; ++f) tips[f] = (at - 1)->tips[f].final_tip;
     previous_tips = tips;
   }
+  refiner.setGravityDirection(at->gravity_direction);
   refiner.restoreHistory(run.frames.front().object_pose, recent, previous_tips);
   FrameResult result = refiner.process(index, at->theta_kinematic, at->object_pose, depth_m);
   result.kinematic_ms = at->kinematic_ms;

@@ -15,6 +15,15 @@ TrackingPipeline::TrackingPipeline(const HandModel& hand, const RgbdCameraRig& c
   tracker_.initialise(initial_theta, initial_object_pose);
 }
 
+std::unique_ptr<PhysicsRefiner> TrackingPipeline::makeRefiner(const ObjectShape& model) const {
+  auto refiner = std::make_unique<PhysicsRefiner>(hand_, model, options_, mode_, fps_, cameras_);
+  // Gravity against the table's normal (the normal points to the camera's side, up for a camera
+  // above the table): a head-mounted camera looks down, and +y of the camera is not down.
+  const std::optional<SupportPlane>& plane = tracker_.supportPlane();
+  if (options_.dynamics.gravity_from_support_plane && plane) refiner->setGravityDirection(-plane->normal.cast<double>());
+  return refiner;
+}
+
 FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) {
   estimate_ = tracker_.track(frame, depth_scale_m);
   const std::shared_ptr<const ObjectShape> model = tracker_.sharedObjectModel();
@@ -25,7 +34,7 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
     if (refiner_)
       refiner_->setObjectModel(*model);
     else
-      refiner_ = std::make_unique<PhysicsRefiner>(hand_, *model, options_, mode_, fps_, cameras_);
+      refiner_ = makeRefiner(*model);
   }
   // Eq. 4's finite differences over W^{t-2}, W^{t-1}, W^t must not span a lost object's jump back:
   // the physics waits while the object or the hand is lost and for two frames after the object was.

@@ -32,6 +32,7 @@ class TrackingPipeline {
   const KinematicEstimate& lastEstimate() const { return estimate_; }
 
  private:
+  std::unique_ptr<PhysicsRefiner> makeRefiner(const ObjectShape& model) const;
   const HandModel& hand_;
   RgbdCameraRig cameras_;
   double fps_;

@@ -79,6 +79,13 @@ std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, doubl
   return fitPlane(cloud, band_m, false, min_share);
 }
 
+std::optional<SupportPlane> fitTablePlane(const DepthPointCloud& cloud, const SegmentationOptions& options) {
+  std::optional<SupportPlane> plane = fitSupportPlane(cloud, options.support_band_m);
+  // A head-mounted camera looks down at the table: a plane of any tilt that fills a third of the view.
+  if (!plane && options.support_plane_any_tilt) plane = fitDominantPlane(cloud, options.support_band_m, 0.3);
+  return plane;
+}
+
 bool isSkinColour(const cv::Vec3b& bgr, const SegmentationOptions& o) {
   const double b = bgr[0], g = bgr[1], r = bgr[2];
   const double y = 0.299 * r + 0.587 * g + 0.114 * b;

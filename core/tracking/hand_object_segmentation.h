@@ -80,6 +80,10 @@ std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double
 // from above by a head-mounted camera fills the view).
 std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share);
 
+// The table the tracker segments away and the physics takes gravity's direction from:
+// fitSupportPlane, else (support_plane_any_tilt) fitDominantPlane with a third of the points.
+std::optional<SupportPlane> fitTablePlane(const DepthPointCloud& cloud, const SegmentationOptions& options);
+
 struct Segmentation {
   cv::Mat classes;                  // CV_8UC1 PixelClass per depth pixel
   std::vector<int> hand_points;     // indices into the cloud

@@ -166,10 +166,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
 
   step = std::chrono::steady_clock::now();
   if (!plane_fitted_) {
-    plane_ = fitSupportPlane(cloud, options_.segment.support_band_m);
-    // A head-mounted camera looks down at the table: a plane of any tilt that fills a third of the view.
-    if (!plane_ && options_.segment.support_plane_any_tilt)
-      plane_ = fitDominantPlane(cloud, options_.segment.support_band_m, 0.3);
+    plane_ = fitTablePlane(cloud, options_.segment);
     plane_fitted_ = true;
   }
   if (!volume_ && known_object_) {

@@ -139,6 +139,8 @@ class KinematicTracker {
   // TsdfVolume::unseenSurfaceFraction of the current fused model (0 for a known one).
   double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
   // The last frame in metres, unfiltered, at the sequence's own resolution (the physics' Eq. 12).
+  // The table (or other dominant plane) fitted to the first tracked frame, if one was found.
+  const std::optional<SupportPlane>& supportPlane() const { return plane_; }
   const cv::Mat& depthMetres() const { return factor_ > 1 ? full_metres_ : preprocessor_.depthMetres(); }
   // depthMetres() where the last frame's segmentation saw the hand, 0 elsewhere (Eq. 12 with
   // ConfidenceOptions::hand_points_only).

@@ -88,11 +88,10 @@ class WorkbenchTest : public QObject {
     QTemporaryDir dir;
     QString seq, results;
   };
-  static bool makePhysicsFixture(PhysicsFixture& f, int frames) {
+  static bool makePhysicsFixture(PhysicsFixture& f, int frames, PipelineOptions options = {}) {
     f.seq = freshSequence(f.dir, "movebox", frames);
     if (f.seq.isEmpty()) return false;
     PerturbedGtInputs inputs = loadPerturbedGtInputs(f.seq.toStdString());
-    PipelineOptions options;
     const auto run = runPerturbedGroundTruth(inputs, options, RefinementMode::kFull, 0);
     ParameterRegistry registry = makeParameterRegistry(options);
     f.results = f.dir.filePath("full.json");
@@ -519,6 +518,32 @@ class WorkbenchTest : public QObject {
     QCOMPARE(labelCentreInView(630.0, 300.0, 640.0), 486.0);
     QCOMPARE(labelCentreInView(320.0, 300.0, 640.0), 320.0);
     QCOMPARE(labelCentreInView(20.0, 700.0, 640.0), 320.0);
+  }
+
+  // The table's support contacts are drawn like a tip's (cones, forces) and the inspector says what
+  // they carry.
+  void supportContactsAreDrawnAndInspected() {
+    PhysicsFixture f;
+    PipelineOptions options;
+    options.dynamics.support_contacts = true;
+    options.dynamics.activation_motion_m = 0.0;  // the physics in every frame: the box rests at first
+    QVERIFY(makePhysicsFixture(f, 20, options));
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1400, 800);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(f.seq) && window.loadResults(f.results));
+    QVERIFY(session.setCurrentFrame(2));  // resting (the 20-frame box is lifted from frame 6)
+    PointCloudView* view = window.cloudView();
+    QVERIFY(!view->physicsOverlay().supports.empty());
+    QVERIFY2(window.inspectorText().contains("the table"), qPrintable(window.inspectorText()));
+    const int with_supports = view->physicsLineCount();
+    window.findChild<QAction*>("layer_cones")->setChecked(false);
+    window.findChild<QAction*>("layer_forces")->setChecked(false);
+    QVERIFY(view->physicsLineCount() < with_supports);
+    window.findChild<QAction*>("layer_cones")->setChecked(true);
+    window.findChild<QAction*>("layer_forces")->setChecked(true);
   }
 
   void physicsLayersMarkersAndInspector() {

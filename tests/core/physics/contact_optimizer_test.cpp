@@ -155,6 +155,44 @@ TEST(ContactOptimizer, ANeededTipComesInEvenFromFarAndTheForcesBalance) {
   EXPECT_GT(r.contacts[2].distance_after_m, 0.02) << "the middle finger is not needed";
 }
 
+// The same grasp on a box resting on the table: with the table's support contacts at the bottom
+// corners, the table takes the weight and no tip is pulled in; the supports push, never pull.
+TEST(ContactOptimizer, TheTableTakesTheWeightOfARestingObject) {
+  std::vector<SupportContact> table;
+  for (double x : {-0.04, 0.04})
+    for (double z : {-0.035, 0.035}) table.push_back(SupportContact{{x, 0.035, z}, {0, -1, 0}});
+  for (bool search : {false, true}) {
+    ContactOptimizerOptions options;
+    options.contact_set_search = search;
+    const ContactOptimizationResult r = optimizeContacts(carriedBoxGrasp(), atRest(), options, nullptr, table);
+    ASSERT_EQ(r.supports.size(), 4u);
+    double table_push = 0.0;
+    for (const OptimizedContact& s : r.supports) {
+      EXPECT_TRUE((s.cone_coefficients.array() >= 0.0).all());
+      EXPECT_GE(s.normal_force_n, -1e-9) << "a support never pulls";
+      table_push += s.normal_force_n;
+    }
+    EXPECT_LT(r.residual_force.norm(), 0.05) << "search " << search;
+    EXPECT_GT(table_push, 0.9 * 0.2 * 9.81);
+    EXPECT_GT(r.contacts[1].distance_after_m, 0.009) << "the index finger stays where it is, search " << search;
+    EXPECT_GT(r.contacts[2].distance_after_m, 0.025);
+    // Without the table the same wrench pulls the index finger in (the test above).
+    EXPECT_LT(optimizeContacts(carriedBoxGrasp(), atRest(), options).contacts[1].distance_after_m, 0.001);
+  }
+  // Lifted off the table (the weight and an upward acceleration) the supports cannot pull it up.
+  ObjectDynamics lifted = atRest();
+  lifted.required_force.y() = +0.5;  // pulled down harder than gravity: only a pull from above explains it
+  const ContactOptimizationResult pulled = optimizeContacts(carriedBoxGrasp(), lifted, ContactOptimizerOptions(), nullptr, table);
+  double pushed = 0.0;
+  for (const OptimizedContact& s : pulled.supports) {
+    EXPECT_GE(s.normal_force_n, -1e-9);
+    pushed += s.normal_force_n;
+  }
+  EXPECT_LT(pushed, 0.05) << "the table pushed against the pull it cannot give";
+  table.push_back(table.front());
+  EXPECT_THROW(optimizeContacts(carriedBoxGrasp(), atRest(), ContactOptimizerOptions(), nullptr, table), InputError);
+}
+
 // The inspector's "why": leaving out the index finger, which the carried box needs, costs energy
 // (the wrench goes unexplained); leaving out the middle finger, 26 mm off and pushing nothing,
 // costs nothing.

@@ -27,6 +27,17 @@ TEST(ObjectDynamics, ExactOnQuadraticMotion) {
   EXPECT_LT((d.required_force - 0.2 * (a - Eigen::Vector3d(0, 9.81, 0))).norm(), 1e-9);
 }
 
+TEST(ObjectDynamics, GravityPointsAlongTheGivenDirection) {
+  // A resting object: the contacts must supply -m g, whichever way "down" is in the camera frame.
+  const Eigen::Isometry3d still = rigidFromAxisAngle(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.5));
+  MassProperties mass;
+  mass.mass_kg = 0.2;
+  const Eigen::Vector3d down = Eigen::Vector3d(0.0, 0.6, 0.8);  // a camera pitched down by 53 degrees
+  const ObjectDynamics d = computeObjectDynamics(still, still, still, 0.03, mass, ObjectDynamicsOptions(), down);
+  EXPECT_LT((d.required_force + 0.2 * 9.81 * down).norm(), 1e-9);
+  EXPECT_THROW(computeObjectDynamics(still, still, still, 0.03, mass, ObjectDynamicsOptions(), 2.0 * down), InputError);
+}
+
 TEST(ObjectDynamics, NaNPoseIsAClearError) {
   Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
   bad.translation().x() = std::nan("");

@@ -1,12 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/physics_refiner.h"
+#include "pipeline/results_io.h"
 #include "synth/scenario.h"
 #include "synth/sr300_cameras.h"
 
@@ -241,6 +243,80 @@ TEST(PhysicsRefiner, ActivationFollowsSupportAndMotionNotPoseNoise) {
   int carried_in_air = 0;
   for (int k = 60; k < 80; ++k) carried_in_air += refiner.process(k, open, lifted, cv::Mat()).object_carried;
   EXPECT_EQ(carried_in_air, 20);
+}
+
+// A head-mounted camera looks down: gravity is not +y of the camera. Sliding the object along the
+// table moves it "up" in the camera's y, and lifting it moves it against gravity.
+TEST(PhysicsRefiner, SupportAndWeightFollowTheGravityDirection) {
+  const Scenario s = buildScenario("movebox", 5);
+  const Eigen::Vector3d down(0.0, 0.6, 0.8), along_table(0.0, -0.8, 0.6);
+  const Eigen::Isometry3d rest = s.frames[0].object_pose;
+  const HandPose open = s.frames[0].theta;
+  const auto carriedFrames = [&](const Eigen::Vector3d& shift, std::optional<Eigen::Vector3d> gravity) {
+    PhysicsRefiner refiner(s.hand, *s.object, PipelineOptions(), RefinementMode::kFull, 30.0, sr300CameraRig());
+    if (gravity) refiner.setGravityDirection(*gravity);
+    for (int k = 0; k < 10; ++k) refiner.process(k, open, rest, cv::Mat());
+    Eigen::Isometry3d moved = rest;
+    moved.translation() += shift;
+    int carried = 0;
+    for (int k = 10; k < 30; ++k) {
+      const FrameResult r = refiner.process(k, open, moved, cv::Mat());
+      if (k >= 20) carried += r.object_carried;  // after the window has settled
+      if (gravity) EXPECT_LT((r.gravity_direction - *gravity).norm(), 1e-12);
+      if (r.physics_active && k >= 20)
+        EXPECT_LT((r.required_force_n + 0.2 * 9.81 * r.gravity_direction).norm(), 1e-6);  // held still
+    }
+    return carried;
+  };
+  EXPECT_EQ(carriedFrames(0.02 * along_table, down), 0);  // slid along the table: it rests
+  EXPECT_EQ(carriedFrames(-0.02 * down, down), 10);       // lifted 2 cm
+  EXPECT_EQ(carriedFrames(0.02 * along_table, std::nullopt), 10) << "+y as gravity takes the slide for a lift";
+  PhysicsRefiner refiner(s.hand, *s.object, PipelineOptions(), RefinementMode::kFull, 30.0, sr300CameraRig());
+  EXPECT_THROW(refiner.setGravityDirection(Eigen::Vector3d::Zero()), InputError);
+}
+
+// With support contacts the physics runs in every frame: while the box rests the table carries its
+// weight (with the tips that touch it) and a hand away from it does not move; lifted, the box has no support and the tips hold it. The supports go
+// through results.json unchanged.
+TEST(PhysicsRefiner, SupportContactsCarryARestingObjectAndVanishWhenItIsLifted) {
+  const Scenario s = buildScenario("movebox");
+  PipelineOptions options;
+  options.dynamics.support_contacts = true;
+  options.dynamics.activation_motion_m = 0.0;  // the physics in every frame
+  PhysicsRefiner refiner(s.hand, *s.object, options, RefinementMode::kFull, 30.0, sr300CameraRig());
+  const double weight_n = options.dynamics.object_mass_kg * options.dynamics.gravity_m_s2;
+  int resting = 0, untouched = 0, lifted = 0;
+  for (const auto& f : s.frames) {
+    const FrameResult r = refiner.process(f.index, f.theta, f.object_pose, cv::Mat());
+    EXPECT_TRUE(r.physics_active) << "frame " << f.index;
+    const double height_m = s.frames[0].object_pose.translation().y() - f.object_pose.translation().y();
+    if (!f.held && height_m < 1e-4 && f.index > 2) {
+      ++resting;
+      ASSERT_FALSE(r.supports.empty()) << "frame " << f.index;
+      EXPECT_LT(r.residual_force_n.norm(), 0.05 * weight_n) << "frame " << f.index;
+      double push_n = 0.0, nearest_tip_m = 1.0;
+      for (const SupportResult& support : r.supports) push_n += support.optimized.normal_force_n;
+      for (const TipResult& t : r.tips) nearest_tip_m = std::min(nearest_tip_m, t.candidate.distance_m);
+      if (nearest_tip_m > 0.005) {  // no tip near: the table alone, and the hand stays where it is
+        ++untouched;
+        EXPECT_NEAR(push_n, weight_n, 0.05 * weight_n) << "frame " << f.index;
+        EXPECT_LT((r.theta - r.theta_kinematic).cwiseAbs().maxCoeff(), 1e-4) << "frame " << f.index;
+      }
+      const FrameResult back = frameResultFromJson(frameResultToJson(r), options.optimizer.friction_mu, "frame");
+      ASSERT_EQ(back.supports.size(), r.supports.size());
+      for (size_t k = 0; k < r.supports.size(); ++k) {
+        EXPECT_LT((back.supports[k].contact.point_m - r.supports[k].contact.point_m).norm(), 1e-12);
+        EXPECT_LT((back.supports[k].optimized.force - r.supports[k].optimized.force).norm(), 1e-12);
+      }
+    }
+    if (height_m > 0.01) {
+      ++lifted;
+      EXPECT_TRUE(r.supports.empty()) << "frame " << f.index;
+    }
+  }
+  EXPECT_GT(resting, 10);
+  EXPECT_GT(untouched, 10);
+  EXPECT_GT(lifted, 10);
 }
 
 // A tracked object's rotation jitters too: about a symmetry axis the depth cannot see it turns by a

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "synth/scenario.h"
 #include "synth/sr300_cameras.h"
 #include "core/tracking/tracking_scene.h"
@@ -68,6 +70,26 @@ TEST(HandObjectSegmentation, SeparatesHandObjectAndTable) {
     EXPECT_GT(double(right[2]) / total[2], 0.85) << "object, colour " << colour;
     EXPECT_EQ(seg.hand_points.size() + seg.object_points.size() > 0, true);
   }
+}
+
+TEST(HandObjectSegmentation, TheTableSeenFromAboveGivesGravitysDirection) {
+  // A head-mounted camera pitched down by 53 degrees: the table fills the view, 0.5 m away along "down".
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const Eigen::Vector3d down(0.0, 0.6, 0.8);
+  cv::Mat depth_m(camera.height, camera.width, CV_32FC1, cv::Scalar(0.0f));
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector3d ray = camera.backProject(u, v, 1.0);
+      if (down.dot(ray) > 0.0) depth_m.at<float>(v, u) = static_cast<float>(0.5 / down.dot(ray));
+    }
+  const DepthPointCloud cloud = cloudOf(depth_m, camera);
+  SegmentationOptions options;
+  const auto plane = fitTablePlane(cloud, options);
+  ASSERT_TRUE(plane.has_value());
+  EXPECT_GT((-plane->normal.cast<double>()).dot(down), std::cos(0.5 * M_PI / 180.0));  // within half a degree
+  EXPECT_NEAR(plane->offset, 0.5, 0.002);
+  options.support_plane_any_tilt = false;  // only near-horizontal tables: none here
+  EXPECT_FALSE(fitTablePlane(cloud, options).has_value());
 }
 
 // A cloud of the given camera-frame points, each at its own pixel.
