@@ -371,21 +371,28 @@ void Session::loadGroundTruth() {
   if (!std::filesystem::exists(gt_path)) return;
   try {
     ground_truth_ = readGroundTruth(gt_path);
+  } catch (const InputError& e) {
+    ground_truth_.reset();
+    ground_truth_warning_ = QString::fromStdString(e.what());
+    return;
+  }
+  if (!ground_truth_->frames.empty() && ground_truth_->frames.front().has_theta)
+    tracker_start_ = std::make_pair(ground_truth_->frames.front().theta, Eigen::Isometry3d(ground_truth_->frames.front().object_pose));
+  // The models it names: without them the truth still gives the tips and the flags the evaluation
+  // compares with (as `hoi eval` keeps them), only the physics and the penetration lack the object.
+  try {
     if (!ground_truth_->hand_model_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->hand_model_file))
       hand_model_ = HandModel::load(folder->folder() / ground_truth_->hand_model_file);
     if (!ground_truth_->object_mesh_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->object_mesh_file))
       object_mesh_ = loadTriangleMesh(folder->folder() / ground_truth_->object_mesh_file);
     physics_object_ = loadObjectModel(folder->folder(), *ground_truth_);
-    if (!ground_truth_->frames.empty() && ground_truth_->frames.front().has_theta)
-      tracker_start_ = std::make_pair(ground_truth_->frames.front().theta, Eigen::Isometry3d(ground_truth_->frames.front().object_pose));
     if (!object_mesh_.empty())
       object_centre_of_mass_ = hollowMassProperties(object_mesh_.vertices, ground_truth_->object_mass_kg).centre_of_mass;
   } catch (const InputError& e) {
-    ground_truth_.reset();
     hand_model_.reset();
     physics_object_.reset();
     object_mesh_ = TriangleMesh();
-    ground_truth_warning_ = QString::fromStdString(e.what());
+    ground_truth_warning_ = tr("Its tips are shown and evaluated, but not its models: %1").arg(QString::fromStdString(e.what()));
   }
 }
 

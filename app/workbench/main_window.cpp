@@ -650,7 +650,7 @@ void MainWindow::showSequence() {
   camera_restored_ = false;  // a restored camera serves the first sequence only
   setWindowTitle(tr("hoi workbench - %1").arg(session_->sequenceSpec()));
   if (!session_->groundTruthWarning().isEmpty())
-    reportError(tr("Ground truth not shown"), session_->groundTruthWarning());
+    reportError(tr("Ground truth"), session_->groundTruthWarning());
   if (!session_->labelsWarning().isEmpty()) reportError(tr("Labels not loaded"), session_->labelsWarning());
   if (labeling_->isActive() && !session_->canLabel()) setLabelingMode(false);
 }

@@ -9,10 +9,13 @@ namespace hoi {
 namespace {
 
 // What the ground truth says of a frame beyond its tips: held, and per tip touching and seen.
+// What the file does not say stays unknown.
 void copyTruthFlags(const GroundTruthFrame& truth, ReferenceFrame* reference) {
-  reference->held = truth.held;
-  reference->touching.emplace();
-  for (int t = 0; t < kFingerCount; ++t) (*reference->touching)[t] = truth.contacts[t].in_contact;
+  if (truth.held_known) reference->held = truth.held;
+  if (truth.contacts_known) {
+    reference->touching.emplace();
+    for (int t = 0; t < kFingerCount; ++t) (*reference->touching)[t] = truth.contacts[t].in_contact;
+  }
   reference->seen = truth.tips_visible;
 }
 

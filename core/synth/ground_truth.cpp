@@ -119,6 +119,8 @@ GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& sour
     }
     f.object_pose = matrixFromJson(requireField(jf, "object_pose", where), where + ".object_pose");
     f.held = jf.value("held", false);
+    f.held_known = jf.contains("held");
+    f.contacts_known = jf.contains("contacts");
     f.object_on_support = jf.value("object_on_support", false);
     if (jf.contains("object_linear_acceleration_m_s2"))
       f.object_linear_acceleration = vec3(jf["object_linear_acceleration_m_s2"], where);

@@ -32,6 +32,10 @@ struct GroundTruthFrame {
   Eigen::Matrix4d object_pose = Eigen::Matrix4d::Identity();
   std::array<GroundTruthContact, kFingerCount> contacts;
   bool held = false;
+  // Whether the file said so: a recording's ground truth may hold its tips only, and then held and
+  // the contacts are unknown, not false (the metrics fall back to the results' object_carried).
+  bool held_known = true;
+  bool contacts_known = true;
   Eigen::Vector3d object_linear_acceleration = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_angular_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d object_angular_acceleration = Eigen::Vector3d::Zero();

@@ -21,6 +21,7 @@
 #include "widgets/point_cloud_view.h"
 #include <QDockWidget>
 #include <QSettings>
+#include "io/json_io.h"
 #include "io/sequence_folder.h"
 #include "widgets/timeline_widget.h"
 #include "widgets/tuning_panel.h"
@@ -403,6 +404,59 @@ class WorkbenchTest : public QObject {
     QFile after(file);
     QVERIFY(after.open(QIODevice::ReadOnly));
     QCOMPARE(after.readAll(), before);  // the other sequence's file is untouched
+  }
+
+  // A recording's ground truth may hold the tips only: no object model, no held flags, no contacts.
+  // The panel keeps it as the reference (the hold then comes from the results) and reads what
+  // `hoi eval` computes on the same files.
+  void evaluationPanelAgreesWithTheCliOnATruthWithoutModels() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "movebox", 8);
+    QVERIFY(!seq.isEmpty());
+    const std::string gt_path = (seq + "/ground_truth.json").toStdString();
+    nlohmann::json j = readJsonFile(gt_path);
+    j["object"].erase("mesh");
+    j["object"]["name"] = "cup";  // not one the project can build by name
+    for (auto& frame : j["frames"]) {
+      frame.erase("held");
+      frame.erase("contacts");
+    }
+    writeJsonFileAtomically(gt_path, j);
+    const GroundTruth truth = readGroundTruth(gt_path);
+    std::vector<FrameResult> frames;
+    for (const auto& f : truth.frames) {
+      FrameResult r;
+      r.index = f.index;
+      r.tips_m = f.tips_m;
+      for (int t = 0; t < kFingerCount; ++t) {
+        r.tips_px[t] = f.tips_px[t] + Eigen::Vector2d(2.0, 0.0);
+        r.tips[t].final_distance_m = t == 0 && f.index % 2 ? 0.001 : 0.03;  // fewer than two contacts
+      }
+      r.object_carried = f.index >= 4;
+      frames.push_back(r);
+    }
+    const QString path = dir.filePath("full.json");
+    writeResults(path.toStdString(), "movebox", "full", "test", nlohmann::json::object(), frames);
+    const ModeMetrics cli = evaluateResults(readResults(path.toStdString()), referenceFromGroundTruth(truth), 0.004);
+    QVERIFY(cli.implausible_ratio.has_value());
+    QCOMPARE(*cli.implausible_ratio, 1.0);  // the carried frames 4..7, each with at most one contact
+
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1400, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(seq));
+    QVERIFY(session.groundTruth());
+    QVERIFY(session.groundTruthWarning().contains("not its models"));
+    QVERIFY(window.loadResults(path));
+    window.findChild<QComboBox*>("evaluation_reference")->setCurrentIndex(1);  // ground truth
+    const auto& panel = window.evaluationPanel()->metrics();
+    QCOMPARE(static_cast<int>(panel.size()), 1);
+    QVERIFY(panel[0].implausible_ratio.has_value());
+    QCOMPARE(*panel[0].implausible_ratio, *cli.implausible_ratio);
+    QCOMPARE(panel[0].held_frames, cli.held_frames);
+    QCOMPARE(panel[0].mean_px_error, cli.mean_px_error);
   }
 
   void evaluationPanelShowsTheTablesOfTheLoadedResults() {

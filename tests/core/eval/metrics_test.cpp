@@ -143,6 +143,27 @@ TEST(Metrics, TheBreakdownSaysWhenAndOnWhichTipsThePixelErrorLiesAndAddsUpToTheM
   EXPECT_NEAR(labelled.px_error_breakdown[5].share_px, m.px_error_breakdown[5].share_px, 1e-12);
 }
 
+// A ground truth that does not say whether the object is held (a recording's, with tips only) leaves
+// the hold unknown, and the results' object_carried decides it, as without a ground truth.
+TEST(Metrics, AHoldTheGroundTruthDoesNotStateComesFromTheResults) {
+  GroundTruth truth = truthFrames(2);
+  for (auto& f : truth.frames) f.held_known = f.contacts_known = false;
+  const TipReference reference = referenceFromGroundTruth(truth);
+  EXPECT_FALSE(reference.frames[1].held.has_value());
+  EXPECT_FALSE(reference.frames[1].touching.has_value());
+  ResultSummary results;
+  results.mode = "full";
+  results.frames = {resultFrame(0, 0.0), resultFrame(1, 0.0)};
+  for (auto& r : results.frames) r.final_distance_m.fill(0.02);  // no contact
+  results.frames[1].object_carried = true;
+  const ModeMetrics m = evaluateResults(results, reference, 0.004);
+  EXPECT_EQ(m.held_frames, 1);
+  ASSERT_TRUE(m.implausible_ratio);
+  EXPECT_EQ(*m.implausible_ratio, 1.0);
+  truth.frames[1].held_known = true;  // the truth says frame 1 is held, frame 0 says nothing
+  EXPECT_EQ(evaluateResults(results, referenceFromGroundTruth(truth), 0.004).held_frames, 1);
+}
+
 TEST(Metrics, NoSharedFrameIsAClearError) {
   ResultSummary results;
   results.mode = "bl";
