@@ -1,5 +1,5 @@
 #pragma once
-// Fingertip labels for the pixel-error metric (DESIGN.md section 3, annotations/README.md): keyed by
+// Fingertip labels for the pixel-error metric (docs/formats.md "Fingertip labels", annotations/README.md): keyed by
 // sequence, frame index and fingertip name; each label has x, y in colour-image pixels (integer
 // coordinates at pixel centres, as the camera projection), the COCO visibility v and how it was placed.
 #include <array>

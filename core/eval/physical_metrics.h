@@ -1,5 +1,5 @@
 #pragma once
-// The metrics DESIGN.md (Sec. 1, "Metrics") lists where the ground truth is exact, beyond the tips:
+// The metrics (docs/benchmarks.md, "Reading the report") where the ground truth is exact, beyond the tips:
 // the object pose error, the force and torque the contacts leave unexplained (the residuals of Eqs.
 // 6-8), how deep the hand sinks into the true object, and how far loaded contacts slide over it
 // (what Eqs. 13-14 are meant to prevent).

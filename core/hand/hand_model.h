@@ -1,5 +1,5 @@
 #pragma once
-// Sphere-mesh hand (Tkach et al. 2016) on a kinematic chain with the 28-DOF theta of DESIGN.md:
+// Sphere-mesh hand (Tkach et al. 2016) on a kinematic chain with the 28-DOF theta:
 //   0-2 wrist translation (m), 3-5 wrist rotation (rad, about x then y then z), 6 wrist abduction,
 //   7 wrist flexion, then for thumb, index, middle, ring, pinky: abduction, flexion 1, 2, 3.
 // Spheres are attached to joint frames; blocks are two-sphere pills or three-sphere wedges.

@@ -1,5 +1,5 @@
 #pragma once
-// The sequence folder format (DESIGN.md section 3, docs/formats.md):
+// The sequence folder format (docs/formats.md):
 //   sequence.json, depth/NNNNNN.png (16-bit), optional color/NNNNNN.png|jpg.
 #include <filesystem>
 #include <functional>

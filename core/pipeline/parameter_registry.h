@@ -1,5 +1,5 @@
 #pragma once
-// One parameter registry for the whole pipeline (DESIGN.md section 2): every stage's options are
+// One parameter registry for the whole pipeline (docs/architecture.md, "How to add a parameter"): every stage's options are
 // bound here by name ("stage.field"), with range, unit and description. The same registry drives
 // `--set stage.field=value`, JSON config files, results.json and the GUI tuning panel.
 #include <functional>

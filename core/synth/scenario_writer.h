@@ -1,5 +1,5 @@
 #pragma once
-// Renders a generated scenario into a sequence folder (DESIGN.md section 3): depth 320x240 and
+// Renders a generated scenario into a sequence folder (docs/formats.md): depth 320x240 and
 // colour 640x480 with the SR300 cameras, and for the benchmark scenarios ground_truth.json, the
 // hand model (hand.json) and the object mesh (object.ply).
 #include <filesystem>

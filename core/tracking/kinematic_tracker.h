@@ -23,7 +23,7 @@
 
 namespace hoi {
 
-// When the fused object counts as complete and the physics may start (DESIGN.md section 1): the
+// When the fused object counts as complete and the physics may start (docs/tracker.md): the
 // number of voxels observed inside the object grew by less than growth_ratio over window_frames
 // (after at least min_frames fused frames), or frame complete_at_frame was reached (forced; -1 off,
 // 0 = at once). After completion the model is frozen (the paper's static model S).
