@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "object/triangle_mesh.h"
+#include "physics/physics_options.h"
 #include "tracking/depth_preprocessing.h"
 #include "tracking/model_segmentation.h"
 
@@ -38,7 +39,7 @@ struct PhysicsOverlay {
   // The table's support contacts (finger -1, candidate true): cones and forces like a tip's, in the
   // table's colour, with no label.
   std::vector<ContactOverlay> supports;
-  double friction_mu = 0.7;
+  double friction_mu = kPaperFrictionMu;
   bool has_dynamics = false;
   Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
   Eigen::Vector3d gravity_force_n = Eigen::Vector3d::Zero();  // m_o g

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "physics/physics_options.h"
+
 namespace hoi {
 
 struct ContactWrenchProblem {
@@ -13,7 +15,7 @@ struct ContactWrenchProblem {
   Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
   Eigen::Vector3d required_force = Eigen::Vector3d::Zero();   // m (a - g)  (N)
   Eigen::Vector3d required_torque = Eigen::Vector3d::Zero();  // I dw/dt + w x I w  (N m)
-  double friction_mu = 0.7;
+  double friction_mu = kPaperFrictionMu;
 };
 
 struct ContactWrenchSolution {

@@ -3,14 +3,20 @@
 // field names. Each validate() names the bad field and its range.
 namespace hoi {
 
+// The paper's object (Sec. 4.2: m_o = 0.2 kg, mu = 0.7) and standard gravity: the one place these
+// defaults live; generated scenes, ground truth, results and views take them from here.
+inline constexpr double kPaperObjectMassKg = 0.2;
+inline constexpr double kPaperFrictionMu = 0.7;
+inline constexpr double kStandardGravityMS2 = 9.81;
+
 struct ContactStatusOptions {
   int tip_surface_samples = 64;  // Eq. 3: points sampled on each fingertip sphere
   void validate() const;
 };
 
 struct ObjectDynamicsOptions {
-  double object_mass_kg = 0.2;  // paper: m_o = 0.2 kg
-  double gravity_m_s2 = 9.81;   // |g|; its direction is the refiner's (PhysicsRefiner::setGravityDirection)
+  double object_mass_kg = kPaperObjectMassKg;
+  double gravity_m_s2 = kStandardGravityMS2;  // |g|; its direction is the refiner's (PhysicsRefiner::setGravityDirection)
   // Gravity's direction in the camera frame: against the normal of the support plane the tracker
   // fits to the first frame (a table is level), where one was found; else +y of the camera (y
   // down, a camera that looks horizontally). docs/method.md ("Gravity").
@@ -41,7 +47,7 @@ struct ObjectDynamicsOptions {
 // Eqs. 5-11. The paper gives no weights and no distance unit; docs/method.md records how these
 // defaults were chosen.
 struct ContactOptimizerOptions {
-  double friction_mu = 0.7;        // paper: mu = 0.7
+  double friction_mu = kPaperFrictionMu;
   double weight_force = 30.0;      // E_f, per N^2
   double weight_torque = 12000.0;  // E_m, per (N m)^2: w_f / (5 cm)^2, the objects' size as lever arm
   double weight_regularization = 0.1;   // E_reg

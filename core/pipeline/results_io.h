@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "physics/physics_options.h"
 #include "pipeline/frame_result.h"
 
 namespace hoi {
@@ -60,7 +61,7 @@ ResultSummary readResults(const std::filesystem::path& path);
 struct LoadedResults {
   std::string sequence, mode, kinematics;
   std::string parameters_json;  // the registry's JSON of the run ("{}" when absent)
-  double friction_mu = 0.7;     // optimizer.friction_mu of the run
+  double friction_mu = kPaperFrictionMu;  // optimizer.friction_mu of the run
   double max_candidate_distance_m = 0.05;  // optimizer.max_candidate_distance_m of the run
   bool object_carried_known = true;  // files of older versions lack object_carried
   std::filesystem::path object_model_path;  // the run's own object surface (resolved), empty: the sequence's

@@ -22,6 +22,7 @@
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
 #include "object/triangle_mesh.h"
+#include "physics/physics_options.h"
 #include "sim/object_primitives.h"
 
 namespace hoi {
@@ -31,8 +32,8 @@ struct SimObjectSpec {
   std::string family = "box";
   std::vector<ShapePrimitive> primitives;  // the shape (empty for a mesh)
   std::filesystem::path mesh_file;         // family "mesh": a closed PLY/OBJ in metres
-  double mass_kg = 0.2;
-  double friction_mu = 0.7;
+  double mass_kg = kPaperObjectMassKg;
+  double friction_mu = kPaperFrictionMu;
 };
 // The families' shapes at a given size scale (1: a hand-sized object): the primitives above.
 SimObjectSpec makeSimObject(const std::string& family, double scale, double mass_kg, double friction_mu);
@@ -103,7 +104,7 @@ struct SimulatedInteraction {
   MassProperties mass;       // MuJoCo's (centre of mass and inertia in the canonical frame)
   std::vector<SimHandGeom> hand_geoms;     // the forearm last
   std::array<double, kFingerCount> tip_radius_m{};  // radius of each distal phalanx's capsule
-  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 9.81, 0.0);
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, kStandardGravityMS2, 0.0);
   std::vector<SimulatedFrame> frames;
   // The fingertip a person would click: the distal end of the distal phalanx, on its surface.
   std::array<Eigen::Vector3d, kFingerCount> clickedTips(const SimulatedFrame& frame) const;

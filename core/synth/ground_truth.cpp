@@ -4,6 +4,7 @@
 
 #include "io/error.h"
 #include "io/json_io.h"
+#include "physics/physics_options.h"
 
 namespace hoi {
 namespace {
@@ -64,10 +65,10 @@ GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& sour
   if (j.contains("object")) {
     t.object_name = j["object"].value("name", std::string());
     t.object_mesh_file = j["object"].value("mesh", std::string());
-    t.object_mass_kg = j["object"].value("mass_kg", 0.2);
+    t.object_mass_kg = j["object"].value("mass_kg", kPaperObjectMassKg);
   }
   t.hand_model_file = j.value("hand_model", std::string());
-  t.friction_mu = j.value("friction_mu", 0.7);
+  t.friction_mu = j.value("friction_mu", kPaperFrictionMu);
   if (j.contains("gravity_m_s2")) t.gravity = vec3(j["gravity_m_s2"], source + ": gravity_m_s2");
   t.simulator = j.value("simulator", std::string());
   t.camera = j.value("camera", std::string());

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hand/hand_model.h"
+#include "physics/physics_options.h"
 
 namespace hoi {
 
@@ -47,9 +48,9 @@ struct GroundTruth {
   std::string object_name;
   std::string object_mesh_file;  // relative to the sequence folder, may be empty
   std::string hand_model_file;   // relative, may be empty
-  double object_mass_kg = 0.2;
-  double friction_mu = 0.7;
-  Eigen::Vector3d gravity = Eigen::Vector3d(0, 9.81, 0);  // camera frame
+  double object_mass_kg = kPaperObjectMassKg;
+  double friction_mu = kPaperFrictionMu;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, kStandardGravityMS2, 0);  // camera frame
   // Simulated sequences (hoi bench, core/sim): the engine ("mujoco 2.2.2"; empty for the generated
   // scenarios), the camera kind ("third-person", "egocentric"), the hand that made the truth when it
   // is not hand_model (relative path), what tips_m are ("sphere centre", or "distal surface": the

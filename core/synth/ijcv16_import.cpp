@@ -11,6 +11,7 @@
 #include "io/sequence_folder.h"
 #include "object/object_shape.h"
 #include "physics/contact_wrench.h"
+#include "physics/physics_options.h"
 #include "synth/ground_truth.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sensor_noise.h"
@@ -237,7 +238,7 @@ int importIjcv16Sequence(const fs::path& dir, const Ijcv16ImportOptions& options
   saveTriangleMeshPly(object.rest_mesh, out / "object.ply");
   const auto object_shape = makeMeshShape(object.rest_mesh, object_prefix);
   const std::string object_name = object_prefix.substr(std::string("Model_Object_").size());
-  const MassProperties mass = hollowMassProperties(object.rest_mesh.vertices, 0.2);
+  const MassProperties mass = hollowMassProperties(object.rest_mesh.vertices, kPaperObjectMassKg);
   const std::vector<Eigen::Vector3d> object_normals = object.rest_mesh.vertexNormals();
   SensorNoiseOptions noise;
   const Eigen::Isometry3d color_camera_pose = info.cameras.depth_to_color.inverse();

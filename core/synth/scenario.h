@@ -15,6 +15,7 @@
 
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
+#include "physics/physics_options.h"
 #include "synth/ground_truth.h"
 
 namespace hoi {
@@ -38,10 +39,10 @@ struct Scenario {
   double fps = 30.0;
   HandModel hand;
   std::unique_ptr<ObjectShape> object;
-  double object_mass_kg = 0.2;
-  double friction_mu = 0.7;
+  double object_mass_kg = kPaperObjectMassKg;
+  double friction_mu = kPaperFrictionMu;
   double table_height_y_m = 0.10;  // the support plane y = const in the camera frame (y down)
-  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 9.81, 0.0);
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, kStandardGravityMS2, 0.0);
   std::vector<ScenarioFrame> frames;
 };
 
