@@ -25,8 +25,9 @@ struct TipIkOptions {
   // (docs/method.md has the figures).
   double regularization_abduction_rad_weight = 1e-4;  // m^2 per rad^2
   // Added to a finger DOF's weight in proportion to its depth confidence (dof_confidence of
-  // solveTipIk, 0..1): joints the depth sees are left where the tracker put them.
-  double seen_joint_rad_weight = 2e-3;  // m^2 per rad^2 at confidence 1 (0: off)
+  // solveTipIk, 0..1): joints the depth sees are left where the tracker put them. Off, as the
+  // paper's IK: a tie on the dev split (docs/method.md, "Choosing defaults on the dev split").
+  double seen_joint_rad_weight = 0.0;  // m^2 per rad^2 at confidence 1 (0: off; was 2e-3)
   // Hold the wrist (DOFs 0-7) at the initial pose and move the fingers only. A wrist moved to reach
   // tips is undone by a tracker that sees it, while the fingers' compensation for it stays: fed
   // back frame after frame, the hidden fingers walked off the object (movebox, perturbed-gt, cso:

@@ -183,13 +183,14 @@ void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options, b
 }
 void BM_PhysicsFrame(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions()); }
 BENCHMARK(BM_PhysicsFrame)->Unit(benchmark::kMillisecond);
-// The same without the finger joints' confidences (ik.seen_joint_rad_weight 0): what they cost.
-void BM_PhysicsFrameWithoutJointConfidences(benchmark::State& state) {
+// The same with the finger joints' confidences in the IK (ik.seen_joint_rad_weight 2e-3, off by
+// default): what they cost.
+void BM_PhysicsFrameWithJointConfidences(benchmark::State& state) {
   PipelineOptions options;
-  options.ik.seen_joint_rad_weight = 0.0;
+  options.ik.seen_joint_rad_weight = 2e-3;
   runPhysicsFrames(state, options);
 }
-BENCHMARK(BM_PhysicsFrameWithoutJointConfidences)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PhysicsFrameWithJointConfidences)->Unit(benchmark::kMillisecond);
 // The same with Eq. 5 solved by the contact set search (optimizer.contact_set_search) instead of the
 // paper's Levenberg-Marquardt from the kinematic state.
 void BM_PhysicsFrameContactSetSearch(benchmark::State& state) {
