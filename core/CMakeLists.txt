@@ -9,6 +9,7 @@ add_library(hoi_core
   geometry/camera.cpp
   geometry/rigid_transform.cpp
   io/error.cpp
+  io/option_fields.cpp
   io/json_io.cpp
   io/sequence_info.cpp
   io/sequence_folder.cpp

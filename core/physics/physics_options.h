@@ -1,6 +1,7 @@
 #pragma once
 // Options of the physics stages (paper Secs. 4.2-4.3) with the paper's defaults. Units are in the
-// field names. Each validate() names the bad field and its range.
+// field names. Each struct describes its fields once (describe: name, range, help; io/option_fields.h):
+// validate() checks those ranges, naming the bad field, and the parameter registry binds them.
 namespace hoi {
 
 // The paper's object (Sec. 4.2: m_o = 0.2 kg, mu = 0.7) and standard gravity: the one place these
@@ -11,7 +12,10 @@ inline constexpr double kStandardGravityMS2 = 9.81;
 
 struct ContactStatusOptions {
   int tip_surface_samples = 64;  // Eq. 3: points sampled on each fingertip sphere
-  void validate() const;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("tip_surface_samples", self.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
+  }
+  void validate() const;  // describe's ranges (io/option_fields.h)
 };
 
 struct ObjectDynamicsOptions {
@@ -41,6 +45,20 @@ struct ObjectDynamicsOptions {
   // them the physics may run in every frame (activation_motion_m = 0), the table carrying a
   // resting object. docs/method.md ("Support contacts").
   bool support_contacts = false;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("object_mass_kg", self.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
+    f.real("gravity_m_s2", self.gravity_m_s2, 0.0, 100.0, "magnitude of gravity (m/s^2)");
+    f.flag("gravity_from_support_plane", self.gravity_from_support_plane,
+           "gravity against the normal of the table the tracker fits (false: along camera +y)");
+    f.real("activation_motion_m", self.activation_motion_m, 0.0, 1.0,
+           "physics on while the object moved this much within the window (m); 0: always on");
+    f.real("activation_rotation_rad", self.activation_rotation_rad, 0.0, 7.0, "... or turned this much (rad)");
+    f.integer("activation_window_frames", self.activation_window_frames, 1, 10000, "window of the activation rule (frames)");
+    f.real("support_tolerance_m", self.support_tolerance_m, 0.0, 1.0,
+           "physics on while the object's lowest point is this far above its first-frame level (m); 0: off");
+    f.flag("support_contacts", self.support_contacts,
+           "the table pushes on the object's lowest points in Eqs. 6-8 (with activation_motion_m=0: physics in every frame)");
+  }
   void validate() const;
 };
 
@@ -65,6 +83,23 @@ struct ContactOptimizerOptions {
   bool contact_set_search = false;
   int max_alternations = 50;
   int max_iterations = 15;  // Levenberg-Marquardt
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("friction_mu", self.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
+    f.real("weight_force", self.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
+    f.real("weight_torque", self.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");
+    f.real("weight_regularization", self.weight_regularization, 0.0, 1e6, "Eq. 9 weight of E_reg");
+    f.real("weight_tactile", self.weight_tactile, 0.0, 1e6, "Eq. 10 weight of E_tac");
+    f.real("weight_smooth", self.weight_smooth, 0.0, 1e6, "Eq. 11 weight of E_smo");
+    f.real("distance_unit_m", self.distance_unit_m, 1e-6, 1.0, "unit of distances inside E_tac, E_smo (m)");
+    f.real("max_candidate_distance_m", self.max_candidate_distance_m, 0.0, 1.0,
+           "tips farther from the surface take no part in Eqs. 5-11 (m)");
+    f.flag("contact_set_search", self.contact_set_search,
+           "Eq. 5: search every contact set first (false: Levenberg-Marquardt from the kinematic state, as the paper)");
+    f.integer("max_alternations", self.max_alternations, 1, 1000,
+              "Eqs. 5-11: alternations of the exact d~ and the exact forces from the best contact set");
+    f.integer("max_iterations", self.max_iterations, 1, 1000,
+              "Eqs. 5-11: Levenberg-Marquardt iterations when the alternations did not settle");
+  }
   void validate() const;
 };
 
@@ -76,6 +111,12 @@ struct ConfidenceOptions {
   // paper's): every depth point. perturbed-gt and the workbench's re-solve of one frame have no
   // segmentation and count every point. docs/method.md: a tie on the dev split.
   bool hand_points_only = false;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("saturation_points", self.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
+    f.flag("hand_points_only", self.hand_points_only,
+           "Eq. 12: count only the depth points the tracker segments as hand (false: every point)");
+    f.real("surface_band_m", self.surface_band_m, 1e-5, 0.1, "Eq. 12: band around the tip sphere (paper 3 mm)");
+  }
   void validate() const;
 };
 
@@ -83,11 +124,19 @@ struct SlidePreventionOptions {
   double alpha = 0.3;      // Eq. 14: F_N >= alpha G_o marks a loaded contact
   double beta_m = 0.005;   // Eq. 14: beta = 5 mm
   double gamma = 0.5;      // Eq. 14: smoothed slide blend
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("alpha", self.alpha, 0.0, 100.0, "Eq. 14: loaded if F_N >= alpha G_o (paper 0.3)");
+    f.real("beta_m", self.beta_m, 0.0, 1.0, "Eq. 14: beta (paper 5 mm)");
+    f.real("gamma", self.gamma, 0.0, 1.0, "Eq. 14: smoothed-slide blend (paper 0.5)");
+  }
   void validate() const;
 };
 
 struct ContactEvaluationOptions {
   double contact_eps_m = 0.004;  // a tip within this distance of the surface is in contact (Table 2)
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("contact_eps_m", self.contact_eps_m, 0.0, 0.1, "Table 2: a tip this close to the surface is in contact (m)");
+  }
   void validate() const;
 };
 

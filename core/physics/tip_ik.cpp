@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 #include "object/object_shape.h"
 
 namespace hoi {
@@ -96,17 +97,10 @@ class TipIkCost : public ceres::CostFunction {
 }  // namespace
 
 void TipIkOptions::validate() const {
-  if (!(regularization_rad_weight >= 0) || !std::isfinite(regularization_rad_weight))
-    throw InputError("ik.regularization_rad_weight", "must be >= 0");
-  if (!(regularization_trans_weight >= 0) || !std::isfinite(regularization_trans_weight))
-    throw InputError("ik.regularization_trans_weight", "must be >= 0");
-  if (!(regularization_wrist_rad_weight >= 0) || !std::isfinite(regularization_wrist_rad_weight))
-    throw InputError("ik.regularization_wrist_rad_weight", "must be >= 0");
-  if (!(regularization_abduction_rad_weight >= 0) || !std::isfinite(regularization_abduction_rad_weight))
-    throw InputError("ik.regularization_abduction_rad_weight", "must be >= 0");
-  if (!(seen_joint_rad_weight >= 0) || !std::isfinite(seen_joint_rad_weight))
-    throw InputError("ik.seen_joint_rad_weight", "must be >= 0");
-  if (max_iterations < 1 || max_iterations > 1000) throw InputError("ik.max_iterations", "must be in 1..1000");
+  OptionRangeCheck check("ik");
+  describe(*this, check);
+  if (!(function_tolerance > 0.0) || !std::isfinite(function_tolerance))
+    throw InputError("ik.function_tolerance", "must be positive");
 }
 
 TipIkResult solveTipIk(const HandModel& hand, const HandPose& initial, const HandPose& reference,

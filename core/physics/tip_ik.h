@@ -35,7 +35,19 @@ struct TipIkOptions {
   bool hold_wrist = true;
   int max_iterations = 15;
   double function_tolerance = 1e-10;
-  void validate() const;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("regularization_rad_weight", self.regularization_rad_weight, 0.0, 1e3, "tip IK: pull towards theta_kin (m^2/rad^2)");
+    f.real("regularization_trans_weight", self.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");
+    f.real("regularization_abduction_rad_weight", self.regularization_abduction_rad_weight, 0.0, 1e3,
+           "tip IK: pull of the finger abductions towards theta_kin (m^2/rad^2)");
+    f.real("regularization_wrist_rad_weight", self.regularization_wrist_rad_weight, 0.0, 1e3,
+           "tip IK: pull of the wrist rotation and wrist joints");
+    f.real("seen_joint_rad_weight", self.seen_joint_rad_weight, 0.0, 1e3,
+           "tip IK (full): added pull of a finger joint towards theta_kin at depth confidence 1 (m^2/rad^2)");
+    f.flag("hold_wrist", self.hold_wrist, "tip IK: hold the wrist at theta_kin and move the fingers only");
+    f.integer("max_iterations", self.max_iterations, 1, 1000, "tip IK iterations");
+  }
+  void validate() const;  // describe's ranges; function_tolerance > 0
 };
 
 // Options of the sequence generators' IK (synth/scenario, sim/interaction_simulation), not the

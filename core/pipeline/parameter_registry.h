@@ -45,4 +45,29 @@ class ParameterRegistry {
   std::vector<std::function<void(double)>> setters_;
 };
 
+// Binds an options struct's describe(self, fields) (io/option_fields.h) into the registry as
+// "stage.field", with the ranges and help the struct gives.
+class RegistryFields {
+ public:
+  RegistryFields(ParameterRegistry& registry, std::string stage) : registry_(registry), stage_(std::move(stage)) {}
+  void real(const char* name, double& value, double min_value, double max_value, const char* help) {
+    registry_.addDouble(stage_ + "." + name, &value, min_value, max_value, help);
+  }
+  void integer(const char* name, int& value, int min_value, int max_value, const char* help) {
+    registry_.addInt(stage_ + "." + name, &value, min_value, max_value, help);
+  }
+  void flag(const char* name, bool& value, const char* help) { registry_.addBool(stage_ + "." + name, &value, help); }
+
+ private:
+  ParameterRegistry& registry_;
+  std::string stage_;
+};
+
+// Registers every field `Options::describe` lists, under `stage`.
+template <class Options>
+void registerOptions(ParameterRegistry& registry, const std::string& stage, Options& options) {
+  RegistryFields fields(registry, stage);
+  Options::describe(options, fields);
+}
+
 }  // namespace hoi

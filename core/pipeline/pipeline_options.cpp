@@ -45,50 +45,13 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   r.addInt("preprocess.bilateral_radius_px", &o.preprocess.bilateral_radius_px, 0, 10, "bilateral window radius (px)");
   r.addDouble("preprocess.bilateral_sigma_space_px", &o.preprocess.bilateral_sigma_space_px, 0.1, 20.0, "bilateral spatial sigma (px)");
   r.addDouble("preprocess.bilateral_sigma_depth_m", &o.preprocess.bilateral_sigma_depth_m, 1e-4, 1.0, "bilateral range sigma (m)");
-  r.addInt("contact.tip_surface_samples", &o.contact.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
-  r.addDouble("dynamics.object_mass_kg", &o.dynamics.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
-  r.addDouble("dynamics.gravity_m_s2", &o.dynamics.gravity_m_s2, 0.0, 100.0, "magnitude of gravity (m/s^2)");
-  r.addBool("dynamics.gravity_from_support_plane", &o.dynamics.gravity_from_support_plane,
-            "gravity against the normal of the table the tracker fits (false: along camera +y)");
-  r.addDouble("dynamics.activation_motion_m", &o.dynamics.activation_motion_m, 0.0, 1.0,
-              "physics on while the object moved this much within the window (m); 0: always on");
-  r.addDouble("dynamics.activation_rotation_rad", &o.dynamics.activation_rotation_rad, 0.0, 7.0,
-              "... or turned this much (rad)");
-  r.addInt("dynamics.activation_window_frames", &o.dynamics.activation_window_frames, 1, 10000,
-           "window of the activation rule (frames)");
-  r.addDouble("dynamics.support_tolerance_m", &o.dynamics.support_tolerance_m, 0.0, 1.0,
-              "physics on while the object's lowest point is this far above its first-frame level (m); 0: off");
-  r.addBool("dynamics.support_contacts", &o.dynamics.support_contacts,
-            "the table pushes on the object's lowest points in Eqs. 6-8 (with activation_motion_m=0: physics in every frame)");
-  r.addDouble("optimizer.friction_mu", &o.optimizer.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
-  r.addDouble("optimizer.weight_force", &o.optimizer.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
-  r.addDouble("optimizer.weight_torque", &o.optimizer.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");
-  r.addDouble("optimizer.weight_regularization", &o.optimizer.weight_regularization, 0.0, 1e6, "Eq. 9 weight of E_reg");
-  r.addDouble("optimizer.weight_tactile", &o.optimizer.weight_tactile, 0.0, 1e6, "Eq. 10 weight of E_tac");
-  r.addDouble("optimizer.weight_smooth", &o.optimizer.weight_smooth, 0.0, 1e6, "Eq. 11 weight of E_smo");
-  r.addDouble("optimizer.distance_unit_m", &o.optimizer.distance_unit_m, 1e-6, 1.0, "unit of distances inside E_tac, E_smo (m)");
-  r.addDouble("optimizer.max_candidate_distance_m", &o.optimizer.max_candidate_distance_m, 0.0, 1.0,
-              "tips farther from the surface take no part in Eqs. 5-11 (m)");
-  r.addBool("optimizer.contact_set_search", &o.optimizer.contact_set_search,
-            "Eq. 5: search every contact set first (false: Levenberg-Marquardt from the kinematic state, as the paper)");
-  r.addInt("optimizer.max_alternations", &o.optimizer.max_alternations, 1, 1000,
-           "Eqs. 5-11: alternations of the exact d~ and the exact forces from the best contact set");
-  r.addInt("optimizer.max_iterations", &o.optimizer.max_iterations, 1, 1000,
-           "Eqs. 5-11: Levenberg-Marquardt iterations when the alternations did not settle");
-  r.addInt("confidence.saturation_points", &o.confidence.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
-  r.addBool("confidence.hand_points_only", &o.confidence.hand_points_only, "Eq. 12: count only the depth points the tracker segments as hand (false: every point)");
-  r.addDouble("confidence.surface_band_m", &o.confidence.surface_band_m, 1e-5, 0.1, "Eq. 12: band around the tip sphere (paper 3 mm)");
-  r.addDouble("slide.alpha", &o.slide.alpha, 0.0, 100.0, "Eq. 14: loaded if F_N >= alpha G_o (paper 0.3)");
-  r.addDouble("slide.beta_m", &o.slide.beta_m, 0.0, 1.0, "Eq. 14: beta (paper 5 mm)");
-  r.addDouble("slide.gamma", &o.slide.gamma, 0.0, 1.0, "Eq. 14: smoothed-slide blend (paper 0.5)");
-  r.addDouble("ik.regularization_rad_weight", &o.ik.regularization_rad_weight, 0.0, 1e3, "tip IK: pull towards theta_kin (m^2/rad^2)");
-  r.addDouble("ik.regularization_trans_weight", &o.ik.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");
-  r.addDouble("ik.regularization_abduction_rad_weight", &o.ik.regularization_abduction_rad_weight, 0.0, 1e3, "tip IK: pull of the finger abductions towards theta_kin (m^2/rad^2)");
-  r.addDouble("ik.regularization_wrist_rad_weight", &o.ik.regularization_wrist_rad_weight, 0.0, 1e3, "tip IK: pull of the wrist rotation and wrist joints");
-  r.addDouble("ik.seen_joint_rad_weight", &o.ik.seen_joint_rad_weight, 0.0, 1e3, "tip IK (full): added pull of a finger joint towards theta_kin at depth confidence 1 (m^2/rad^2)");
-  r.addBool("ik.hold_wrist", &o.ik.hold_wrist, "tip IK: hold the wrist at theta_kin and move the fingers only");
-  r.addInt("ik.max_iterations", &o.ik.max_iterations, 1, 1000, "tip IK iterations");
-  r.addDouble("eval.contact_eps_m", &o.eval.contact_eps_m, 0.0, 0.1, "Table 2: a tip this close to the surface is in contact (m)");
+  registerOptions(r, "contact", o.contact);
+  registerOptions(r, "dynamics", o.dynamics);
+  registerOptions(r, "optimizer", o.optimizer);
+  registerOptions(r, "confidence", o.confidence);
+  registerOptions(r, "slide", o.slide);
+  registerOptions(r, "ik", o.ik);
+  registerOptions(r, "eval", o.eval);
   r.addInt("perturb.seed", &o.perturb.seed, 0, 1000000, "perturbed-gt: random seed");
   r.addDouble("perturb.joint_noise_rad", &o.perturb.joint_noise_rad, 0, 1, "perturbed-gt: white joint noise");
   r.addDouble("perturb.wrist_noise_m", &o.perturb.wrist_noise_m, 0, 0.1, "perturbed-gt: wrist translation noise");

@@ -760,7 +760,15 @@ class WorkbenchTest : public QObject {
     session.resolveCurrentFrame();
     QVERIFY(session.tunedFrame());
     const FrameResult* original = session.fullResultFrame(0, frame);
-    QVERIFY((session.tunedFrame()->theta - original->theta).norm() < 1e-6);
+    // The same forces and slide decisions, the same tips to well under a millimetre: the model is
+    // the fused surface saved as a PLY (single-precision vertices), and the tip IK's weak pull
+    // towards theta_kin leaves joints free along directions that barely move a tip, so theta itself
+    // may differ by a hundredth of a radian.
+    for (int t = 0; t < kFingerCount; ++t) {
+      QVERIFY(std::abs(session.tunedFrame()->tips[t].optimized.normal_force_n - original->tips[t].optimized.normal_force_n) < 1e-4);
+      QCOMPARE(session.tunedFrame()->tips[t].slide.branch, original->tips[t].slide.branch);
+      QVERIFY((session.tunedFrame()->tips[t].final_tip - original->tips[t].final_tip).norm() < 5e-4);
+    }
     QSignalSpy finished(&session, &Session::applyFinished);
     QVERIFY(session.startApplyToSequence());
     QVERIFY(finished.wait(180000));
