@@ -6,15 +6,13 @@
 #include <unordered_map>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 
 void TsdfOptions::validate() const {
-  requireInRange(resolution, 8, 512, "tsdf.resolution");
-  requireInRange(volume_size_m, 0.02, 2.0, "tsdf.volume_size_m");
-  requireInRange(truncation_m, 0.001, 0.1, "tsdf.truncation_m");
-  requireInRange(max_weight, 1.0, 10000.0, "tsdf.max_weight");
-  requireInRange(hidden_depth_m, 0.0, 2.0, "tsdf.hidden_depth_m");
+  OptionRangeCheck check("tsdf");
+  describe(*this, check);
   if (truncation_m < 1.5 * voxelSizeM())
     throw InputError("tsdf.truncation_m", "is below 1.5 voxels (" + std::to_string(1.5 * voxelSizeM()) + " m)",
                      "raise it or the resolution");

@@ -27,6 +27,14 @@ struct TsdfOptions {
   double hidden_depth_m = 0.06;
   double voxelSizeM() const { return volume_size_m / resolution; }
   // Throws InputError naming "tsdf.<field>" and its range.
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("resolution", self.resolution, 8, 512, "Stage I: TSDF voxels along a side");
+    f.real("volume_size_m", self.volume_size_m, 0.02, 2.0, "Stage I: TSDF cube side (m)");
+    f.real("truncation_m", self.truncation_m, 0.001, 0.1, "Stage I: TSDF truncation (m)");
+    f.real("hidden_depth_m", self.hidden_depth_m, 0.0, 2.0,
+           "Stage I: unseen space this far behind a seen object surface counts as object (m)");
+    f.real("max_weight", self.max_weight, 1.0, 10000.0, "Stage I: TSDF weight cap");
+  }
   void validate() const;
 };
 

@@ -38,6 +38,27 @@ struct PerturbationOptions {
   double object_rotation_noise_rad = 0.005;
   double pose_noise_correlation = 0.99;     // frame-to-frame correlation of the wrist and object noise (0: white)
   double joint_noise_correlation = 0.95;    // ... of a seen finger joint's noise (0: white)
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("seed", self.seed, 0, 1000000, "perturbed-gt: random seed");
+    f.real("joint_noise_rad", self.joint_noise_rad, 0, 1, "perturbed-gt: white joint noise");
+    f.real("wrist_noise_m", self.wrist_noise_m, 0, 0.1, "perturbed-gt: wrist translation noise");
+    f.real("wrist_rotation_noise_rad", self.wrist_rotation_noise_rad, 0, 1, "perturbed-gt: wrist rotation noise");
+    f.real("visible_convergence", self.visible_convergence, 0, 1, "perturbed-gt: pull of seen fingers to the truth a frame");
+    f.real("occluded_prior_pull", self.occluded_prior_pull, 0, 1, "perturbed-gt: relaxation of hidden fingers to the open prior a frame");
+    f.real("prior_flexion_rad", self.prior_flexion_rad, -1, 2, "perturbed-gt: the prior's mean flexion");
+    f.real("occluded_drift_rad", self.occluded_drift_rad, 0, 1, "perturbed-gt: random-walk step of hidden fingers a frame");
+    f.real("seen_tolerance_m", self.seen_tolerance_m, 0, 0.1, "perturbed-gt: depth margin in front of a sphere that still counts it seen");
+    f.flag("joints_seen_by_spheres", self.joints_seen_by_spheres,
+           "perturbed-gt: a finger joint is seen when a sphere it moves is seen (else: when the tip is)");
+    f.real("jump_probability", self.jump_probability, 0, 1, "perturbed-gt: finger jump probability a frame");
+    f.real("jump_rad", self.jump_rad, 0, 3, "perturbed-gt: size of a finger jump");
+    f.real("object_noise_m", self.object_noise_m, 0, 0.1, "perturbed-gt: object translation noise");
+    f.real("object_rotation_noise_rad", self.object_rotation_noise_rad, 0, 1, "perturbed-gt: object rotation noise");
+    f.real("pose_noise_correlation", self.pose_noise_correlation, 0, 1,
+           "perturbed-gt: frame-to-frame correlation of the wrist and object noise (0: white)");
+    f.real("joint_noise_correlation", self.joint_noise_correlation, 0, 1,
+           "perturbed-gt: frame-to-frame correlation of a seen finger joint's noise (0: white)");
+  }
   void validate() const;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 namespace {
@@ -13,15 +14,10 @@ void requireRange(double value, double lo, double hi, const char* field) {
 }  // namespace
 
 void DepthPreprocessOptions::validate() const {
-  requireRange(min_depth_m, 0.0, 10.0, "min_depth_m");
-  requireRange(max_depth_m, 0.0, 20.0, "max_depth_m");
+  OptionRangeCheck check("preprocess");
+  describe(*this, check);
   if (max_depth_m <= min_depth_m)
     throw InputError("preprocess.max_depth_m", "must be greater than preprocess.min_depth_m");
-  requireRange(bilateral_radius_px, 0, 10, "bilateral_radius_px");
-  requireRange(bilateral_sigma_space_px, 0.1, 20.0, "bilateral_sigma_space_px");
-  requireRange(bilateral_sigma_depth_m, 1e-4, 1.0, "bilateral_sigma_depth_m");
-  requireRange(normal_step_px, 1, 10, "normal_step_px");
-  requireRange(max_normal_depth_jump_m, 1e-4, 1.0, "max_normal_depth_jump_m");
 }
 
 cv::Mat depthToMetres(const cv::Mat& raw_depth, double depth_scale_m,

@@ -20,6 +20,16 @@ struct DepthPreprocessOptions {
   double max_normal_depth_jump_m = 0.02;  // no normal across a depth discontinuity larger than this
 
   // Throws InputError naming "preprocess.<field>" and its range.
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("min_depth_m", self.min_depth_m, 0.0, 10.0, "nearest depth kept (m)");
+    f.real("max_depth_m", self.max_depth_m, 0.0, 20.0, "farthest depth kept (m)");
+    f.integer("bilateral_radius_px", self.bilateral_radius_px, 0, 10, "bilateral window radius (px)");
+    f.real("bilateral_sigma_space_px", self.bilateral_sigma_space_px, 0.1, 20.0, "bilateral spatial sigma (px)");
+    f.real("bilateral_sigma_depth_m", self.bilateral_sigma_depth_m, 1e-4, 1.0, "bilateral range sigma (m)");
+    f.integer("normal_step_px", self.normal_step_px, 1, 10, "neighbour offset of the central-difference normals (px)");
+    f.real("max_normal_depth_jump_m", self.max_normal_depth_jump_m, 1e-4, 1.0,
+           "no normal across a depth discontinuity larger than this (m)");
+  }
   void validate() const;
 };
 

@@ -5,15 +5,13 @@
 #include <cstdio>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 
 void HandCalibrationOptions::validate() const {
-  if (frames < 1 || frames > 1000) throw InputError("calibrate.frames", "must be in [1, 1000]");
-  if (!(max_scale_change >= 0.01 && max_scale_change <= 0.4))
-    throw InputError("calibrate.max_scale_change", "must be in [0.01, 0.4]");
-  if (steps < 1 || steps > 20) throw InputError("calibrate.steps", "must be in [1, 20]");
-  if (!(band_m >= 0.001 && band_m <= 0.02)) throw InputError("calibrate.band_m", "must be in [0.001, 0.02] m");
+  OptionRangeCheck check("calibrate");
+  describe(*this, check);
 }
 
 std::string HandCalibration::summary() const {

@@ -28,6 +28,15 @@ struct HandCalibrationOptions {
   double max_scale_change = 0.15;  // candidates within 1 +- this
   int steps = 3;                  // candidates on each side of 1, per factor
   double band_m = 0.004;          // the score's band (tighter than the tracker's health band)
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.flag("automatic", self.automatic,
+           "hand calibration: hoi run fits the default hand's size by itself (no --hand, no hand model with the sequence)");
+    f.integer("frames", self.frames, 1, 1000, "hand calibration: frames tracked per candidate size");
+    f.real("max_scale_change", self.max_scale_change, 0.01, 0.4, "hand calibration: candidate length and width scales within 1 +- this");
+    f.integer("steps", self.steps, 1, 20, "hand calibration: candidates on each side of 1, per scale");
+    f.real("band_m", self.band_m, 0.001, 0.02,
+           "hand calibration: a hand point this near the model is explained, a model point with depth this far behind unsupported (m)");
+  }
   void validate() const;          // throws InputError naming "calibrate.<field>"
 };
 

@@ -6,22 +6,13 @@
 #include <cstdio>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 
 void HandDetectionOptions::validate() const {
-  requireInRange(max_distance_m, 0.1, 10.0, "detect.max_distance_m");
-  requireInRange(above_plane_m, 0.0, 0.2, "detect.above_plane_m");
-  requireInRange(grow_step_m, 0.001, 0.1, "detect.grow_step_m");
-  requireInRange(min_skin_points, 1, 1000000, "detect.min_skin_points");
-  requireInRange(min_blob_points, 1, 1000000, "detect.min_blob_points");
-  requireInRange(rotation_hypotheses, 1, 64, "detect.rotation_hypotheses");
-  requireInRange(fit_iterations, 1, 200, "detect.fit_iterations");
-  requireInRange(coarse_iterations, 0, 200, "detect.coarse_iterations");
-  requireInRange(object_reach_m, 0.0, 0.5, "detect.object_reach_m");
-  requireInRange(min_object_points, 1, 1000000, "detect.min_object_points");
-  requireInRange(recovery_radius_m, 0.01, 2.0, "detect.recovery_radius_m");
-  requireInRange(seed_margin, 0.0, 2.0, "detect.seed_margin");
+  OptionRangeCheck check("detect");
+  describe(*this, check);
 }
 
 std::string HandDetection::summary() const {

@@ -46,6 +46,23 @@ struct HandDetectionOptions {
   int min_object_points = 30;
   double recovery_radius_m = 0.15;  // recovery: the blob must have points this near the last good palm
   double seed_margin = 0.25;        // recovery: a fresh hypothesis must beat the best seed by this score (dev)
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("rotation_hypotheses", self.rotation_hypotheses, 1, 64, "automatic start: turns of the palm about the arm tried");
+    f.integer("fit_iterations", self.fit_iterations, 1, 200, "automatic start: hand ICP iterations per hypothesis");
+    f.integer("coarse_iterations", self.coarse_iterations, 0, 200,
+              "automatic start: > 0 fits each hypothesis this many iterations and only the two best to the end; 0: all fully");
+    f.real("grow_step_m", self.grow_step_m, 0.001, 0.1, "automatic start: neighbouring points this near belong to one blob (m)");
+    f.real("max_distance_m", self.max_distance_m, 0.1, 10.0, "automatic start: blobs farther from the camera are not the hand (m)");
+    f.real("object_reach_m", self.object_reach_m, 0.0, 0.5,
+           "automatic start: the object is the other blob nearest to the fitted hand, within this (m)");
+    f.real("recovery_radius_m", self.recovery_radius_m, 0.01, 2.0, "recovery: the hand's blob must reach this near the last healthy palm (m)");
+    f.real("seed_margin", self.seed_margin, 0.0, 2.0,
+           "recovery: a fresh hypothesis replaces the tracked (or last healthy) pose, refitted on the same blob, only when its health score is higher by more than this");
+    f.real("above_plane_m", self.above_plane_m, 0.0, 0.2, "automatic start: candidates lie at least this above the support plane (m)");
+    f.integer("min_skin_points", self.min_skin_points, 1, 1000000, "automatic start: skin points a blob needs to count as skin-coloured");
+    f.integer("min_blob_points", self.min_blob_points, 1, 1000000, "automatic start: points a blob needs to be the hand");
+    f.integer("min_object_points", self.min_object_points, 1, 1000000, "automatic start: points a blob needs to be the object");
+  }
   void validate() const;  // throws InputError naming "detect.<field>"
 };
 

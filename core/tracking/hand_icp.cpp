@@ -7,27 +7,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 
 void HandIcpOptions::validate() const {
-  requireInRange(max_iterations, 0, 200, "hand_icp.max_iterations");
-  requireInRange(max_points, 10, 100000, "hand_icp.max_points");
-  requireInRange(data_weight, 0.0, 1e6, "hand_icp.data_weight");
-  requireInRange(data_huber_mm, 0.1, 100.0, "hand_icp.data_huber_mm");
-  requireInRange(silhouette_weight, 0.0, 1e6, "hand_icp.silhouette_weight");
-  requireInRange(arm_weight, 0.0, 1e6, "hand_icp.arm_weight");
-  requireInRange(max_arm_points, 0, 100000, "hand_icp.max_arm_points");
-  requireInRange(arm_seen_from_m, 0.0, 0.5, "hand_icp.arm_seen_from_m");
-  requireInRange(arm_seen_points, 0, 100000, "hand_icp.arm_seen_points");
-  requireInRange(limit_weight, 0.0, 1e8, "hand_icp.limit_weight");
-  requireInRange(temporal_weight, 0.0, 1e6, "hand_icp.temporal_weight");
-  requireInRange(collision_weight, 0.0, 1e6, "hand_icp.collision_weight");
-  requireInRange(pose_prior_weight, 0.0, 1e6, "hand_icp.pose_prior_weight");
-  requireInRange(pose_prior_hidden_points, 0, 100000, "hand_icp.pose_prior_hidden_points");
-  requireInRange(penetration_weight, 0.0, 1e6, "hand_icp.penetration_weight");
-  requireInRange(penetration_tolerance_mm, 0.0, 100.0, "hand_icp.penetration_tolerance_mm");
-  requireInRange(initial_damping, 1e-9, 1e6, "hand_icp.initial_damping");
+  OptionRangeCheck check("hand_icp");
+  describe(*this, check);
 }
 
 NearestMaskPixel::NearestMaskPixel(const cv::Mat& mask) {

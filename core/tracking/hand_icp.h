@@ -64,6 +64,31 @@ struct HandIcpOptions {
   double penetration_tolerance_mm = 3.0;  // the fused model's own error: shallower overlaps are free
   bool penetration_in_hull = true;  // ask the fused hull (TsdfVolume::hullDistance), not only the voxels a view reached
   double initial_damping = 1e-3;     // LM lambda, relative to the diagonal
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("max_iterations", self.max_iterations, 0, 200, "Stage I: hand LM iterations");
+    f.integer("max_points", self.max_points, 10, 100000, "Stage I: hand points used by the articulated ICP");
+    f.real("data_weight", self.data_weight, 0.0, 1e6, "Stage I: weight of the point-to-surface term");
+    f.real("data_huber_mm", self.data_huber_mm, 0.1, 100.0, "Stage I: robust scale of the data term (mm)");
+    f.real("arm_weight", self.arm_weight, 0.0, 1e6, "Stage I: weight of the arm-to-forearm term, relative to the data term");
+    f.real("arm_seen_from_m", self.arm_seen_from_m, 0.0, 0.5,
+           "Stage I: the arm term runs only when arm points lie this far up the arm from the wrist (m)");
+    f.integer("arm_seen_points", self.arm_seen_points, 0, 100000, "Stage I: ... at least this many of them (0: always)");
+    f.integer("max_arm_points", self.max_arm_points, 0, 100000, "Stage I: forearm points used by the arm term");
+    f.real("silhouette_weight", self.silhouette_weight, 0.0, 1e6, "Stage I: weight of the model-to-silhouette term");
+    f.real("limit_weight", self.limit_weight, 0.0, 1e8, "Stage I: weight of the joint limits");
+    f.real("temporal_weight", self.temporal_weight, 0.0, 1e6, "Stage I: weight of the temporal smoothness");
+    f.real("pose_prior_weight", self.pose_prior_weight, 0.0, 1e6,
+           "Stage I: weight of the learned finger-pose prior (resources/hand_pose_prior.json; 0: off)");
+    f.integer("pose_prior_hidden_points", self.pose_prior_hidden_points, 0, 100000,
+              "Stage I: the prior moves only fingers with fewer hand points than this near them (the hidden ones)");
+    f.real("collision_weight", self.collision_weight, 0.0, 1e6, "Stage I: weight of the finger-finger collision term");
+    f.real("penetration_weight", self.penetration_weight, 0.0, 1e6, "Stage I: weight of the hand-object non-penetration term");
+    f.flag("penetration_in_hull", self.penetration_in_hull,
+           "Stage I: the non-penetration term asks the fused model's closed hull (unseen space behind it counts as inside), not only the voxels a view reached");
+    f.real("penetration_tolerance_mm", self.penetration_tolerance_mm, 0.0, 100.0,
+           "Stage I: overlap with the fused object that costs nothing (mm)");
+    f.real("initial_damping", self.initial_damping, 1e-9, 1e6, "Stage I: the hand LM's first lambda, relative to the diagonal");
+  }
   void validate() const;  // throws InputError naming "hand_icp.<field>"
 };
 

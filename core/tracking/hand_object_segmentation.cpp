@@ -8,21 +8,15 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 
 void SegmentationOptions::validate() const {
-  requireInRange(roi_margin_m, 0.0, 0.5, "segment.roi_margin_m");
-  requireInRange(hand_band_m, 0.001, 0.1, "segment.hand_band_m");
-  requireInRange(object_band_m, 0.0005, 0.1, "segment.object_band_m");
-  requireInRange(support_band_m, 0.0, 0.05, "segment.support_band_m");
-  requireInRange(forearm_cut_m, -1.0, 0.5, "segment.forearm_cut_m");
-  requireInRange(forearm_band_m, 0.001, 0.2, "segment.forearm_band_m");
-  requireInRange(hand_grow_step_m, 0.0, 0.1, "segment.hand_grow_step_m");
-  requireInRange(skin_cr_min, 0, 255, "segment.skin_cr_min");
-  requireInRange(skin_cr_max, skin_cr_min, 255, "segment.skin_cr_max");
-  requireInRange(skin_cb_min, 0, 255, "segment.skin_cb_min");
-  requireInRange(skin_cb_max, skin_cb_min, 255, "segment.skin_cb_max");
+  OptionRangeCheck check("segment");
+  describe(*this, check);
+  if (skin_cr_max < skin_cr_min) throw InputError("segment.skin_cr_max", "must be at least segment.skin_cr_min");
+  if (skin_cb_max < skin_cb_min) throw InputError("segment.skin_cb_max", "must be at least segment.skin_cb_min");
 }
 
 namespace {

@@ -56,6 +56,27 @@ struct SegmentationOptions {
   bool use_colour = true;
   // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).
   double skin_cr_min = 133, skin_cr_max = 180, skin_cb_min = 77, skin_cb_max = 135;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.real("roi_margin_m", self.roi_margin_m, 0.0, 0.5, "Stage I: margin of the hand and object regions of interest (m)");
+    f.real("hand_band_m", self.hand_band_m, 0.001, 0.1, "Stage I: a point this near the predicted hand may be hand (m)");
+    f.real("object_band_m", self.object_band_m, 0.0005, 0.1, "Stage I: a point whose fused distance is below this may be object (m)");
+    f.real("support_band_m", self.support_band_m, 0.0, 0.05,
+           "Stage I: table points within this of the fitted plane are background (m); 0: no plane");
+    f.real("forearm_cut_m", self.forearm_cut_m, -1.0, 0.5,
+           "Stage I: a point farther than this behind the predicted wrist, along the forearm, is arm, not hand (m); negative: no cut");
+    f.real("forearm_band_m", self.forearm_band_m, 0.001, 0.2,
+           "Stage I: behind the wrist, a point within this of the forearm capsule is arm, farther background (m)");
+    f.real("hand_grow_step_m", self.hand_grow_step_m, 0.0, 0.1,
+           "Stage I: the hand region grows over neighbouring pixels whose points are this near each other (m); 0: no growth");
+    f.flag("grow_requires_skin", self.grow_requires_skin, "Stage I: with colour, the hand region grows only over skin-coloured pixels");
+    f.flag("support_plane_any_tilt", self.support_plane_any_tilt,
+           "Stage I: without a near-horizontal table the support plane is any plane holding a third of the points (a head-mounted camera)");
+    f.flag("use_colour", self.use_colour, "Stage I: skin colour decides between hand and object");
+    f.real("skin_cr_min", self.skin_cr_min, 0.0, 255.0, "Stage I: skin colour, least Cr (YCrCb)");
+    f.real("skin_cr_max", self.skin_cr_max, 0.0, 255.0, "Stage I: skin colour, largest Cr (at least skin_cr_min)");
+    f.real("skin_cb_min", self.skin_cb_min, 0.0, 255.0, "Stage I: skin colour, least Cb");
+    f.real("skin_cb_max", self.skin_cb_max, 0.0, 255.0, "Stage I: skin colour, largest Cb (at least skin_cb_min)");
+  }
   void validate() const;  // throws InputError naming "segment.<field>"
 };
 

@@ -6,6 +6,7 @@
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
 #include "object/fused_object_shape.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 namespace {
@@ -17,10 +18,8 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 void ObjectCompletionOptions::validate() const {
-  requireInRange(window_frames, 1, 100000, "tracker.completion_window_frames");
-  requireInRange(growth_ratio, 0.0, 10.0, "tracker.completion_growth_ratio");
-  requireInRange(min_frames, 1, 100000, "tracker.completion_min_frames");
-  requireInRange(complete_at_frame, -1, 10000000, "tracker.complete_at_frame");
+  OptionRangeCheck check("tracker");
+  describe(*this, check);
 }
 
 void TrackerOptions::validate() const {
@@ -29,15 +28,9 @@ void TrackerOptions::validate() const {
   hand_icp.validate();
   tsdf.validate();
   completion.validate();
-  requireInRange(hand_lost_points, 0, 100000, "tracker.hand_lost_points");
-  requireInRange(reacquire_frames, 0, 1000, "tracker.reacquire_frames");
-  requireInRange(reacquire_iterations, 0, 200, "tracker.reacquire_iterations");
   detect.validate();
-  requireInRange(recovery_interval, 1, 100000, "tracker.recovery_interval");
-  requireInRange(max_tracking_width_px, 0, 100000, "tracker.max_tracking_width_px");
-  requireInRange(health_band_m, 0.001, 0.2, "tracker.health_band_m");
-  requireInRange(min_explained_ratio, 0.0, 1.0, "tracker.min_explained_ratio");
-  requireInRange(max_unsupported_ratio, 0.0, 1.0, "tracker.max_unsupported_ratio");
+  OptionRangeCheck check("tracker");
+  describe(*this, check);
 }
 
 

@@ -32,6 +32,12 @@ struct ObjectCompletionOptions {
   double growth_ratio = 0.02;
   int min_frames = 20;
   int complete_at_frame = -1;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("completion_window_frames", self.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
+    f.real("completion_growth_ratio", self.growth_ratio, 0.0, 10.0, "... by less than this fraction");
+    f.integer("completion_min_frames", self.min_frames, 1, 100000, "... after at least this many fused frames");
+    f.integer("complete_at_frame", self.complete_at_frame, -1, 10000000, "force the object complete at this frame (-1: by the rule)");
+  }
   void validate() const;  // throws InputError naming "tracker.<field>"
 };
 
@@ -78,6 +84,27 @@ struct TrackerOptions {
   int max_tracking_width_px = 320;
   bool recover = true;
   int recovery_interval = 3;
+  // Its own fields; the nested options describe theirs.
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.flag("feedback_fingers_only", self.feedback_fingers_only,
+           "feed only the refined finger joints back to the tracker (false: the whole pose, as the paper)");
+    f.flag("temporal_prior_from_kinematics", self.temporal_prior_from_kinematics,
+           "the hand ICP's temporal term pulls towards the tracker's own last estimate (false: towards the fed-back pose)");
+    f.flag("hand_constant_velocity", self.hand_constant_velocity,
+           "the hand's prediction moves the wrist on by its last frame's motion (false: where the last frame left it)");
+    f.integer("hand_lost_points", self.hand_lost_points, 0, 100000, "a frame with fewer hand points did not see the hand: it keeps its pose");
+    f.integer("reacquire_frames", self.reacquire_frames, 0, 1000, "frames after a lost hand that re-acquire it: no temporal term, more iterations");
+    f.integer("reacquire_iterations", self.reacquire_iterations, 0, 200, "hand ICP iterations of a re-acquiring frame");
+    f.real("health_band_m", self.health_band_m, 0.001, 0.2,
+           "tracking health: a hand point this near the model is explained; a model point with depth this far behind it is unsupported (m)");
+    f.real("min_explained_ratio", self.min_explained_ratio, 0.0, 1.0, "tracking health: a frame whose model explains fewer of the hand points is lost");
+    f.real("max_unsupported_ratio", self.max_unsupported_ratio, 0.0, 1.0,
+           "tracking health: a frame with more of the model's visible points unsupported by depth is lost");
+    f.integer("max_tracking_width_px", self.max_tracking_width_px, 0, 100000,
+              "depth wider than this is tracked at a reduced resolution (an integer factor); 0: full resolution");
+    f.flag("recover", self.recover, "a lost frame runs the automatic start around the last healthy palm");
+    f.integer("recovery_interval", self.recovery_interval, 1, 100000, "recovery runs at most every this many frames");
+  }
   void validate() const;
 };
 

@@ -6,19 +6,13 @@
 
 #include "geometry/rigid_transform.h"
 #include "io/error.h"
+#include "io/option_fields.h"
 
 namespace hoi {
 
 void ObjectIcpOptions::validate() const {
-  requireInRange(max_iterations, 0, 200, "object_icp.max_iterations");
-  requireInRange(max_points, 10, 1000000, "object_icp.max_points");
-  requireInRange(huber_m, 1e-5, 0.1, "object_icp.huber_m");
-  requireInRange(max_residual_fraction, 0.1, 1.0, "object_icp.max_residual_fraction");
-  requireInRange(min_update_m, 0.0, 0.01, "object_icp.min_update_m");
-  requireInRange(motion_prior_weight, 0.0, 100.0, "object_icp.motion_prior_weight");
-  requireInRange(max_motion_m, 0.001, 10.0, "object_icp.max_motion_m");
-  requireInRange(unobservable_ratio, 0.0, 1.0, "object_icp.unobservable_ratio");
-  requireInRange(min_inlier_retention, 0.0, 1.0, "object_icp.min_inlier_retention");
+  OptionRangeCheck check("object_icp");
+  describe(*this, check);
 }
 
 namespace {

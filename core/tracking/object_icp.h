@@ -32,6 +32,21 @@ struct ObjectIcpOptions {
   // turn on frame after frame: those whose information is below this fraction of the best
   // constrained direction's (rotations measured as surface motion at the points' mean radius). 0: off.
   double unobservable_ratio = 1e-4;
+  template <class Self, class Fields> static void describe(Self& self, Fields& f) {
+    f.integer("max_iterations", self.max_iterations, 0, 200, "Stage I: object ICP iterations");
+    f.integer("max_points", self.max_points, 10, 1000000, "Stage I: object points used by the ICP");
+    f.real("huber_m", self.huber_m, 1e-5, 0.1, "Stage I: robust scale of the object ICP (m)");
+    f.real("motion_prior_weight", self.motion_prior_weight, 0.0, 100.0, "Stage I: damping towards the predicted object pose");
+    f.real("max_motion_m", self.max_motion_m, 0.001, 10.0,
+           "Stage I: an object ICP result farther than this from the prediction is refused (m)");
+    f.real("min_inlier_retention", self.min_inlier_retention, 0.0, 1.0,
+           "Stage I: an object ICP result explaining fewer than this fraction of the points the prediction explained is refused");
+    f.real("unobservable_ratio", self.unobservable_ratio, 0.0, 1.0,
+           "Stage I: motion directions with less information than this fraction of the best keep the previous pose (0: off)");
+    f.real("max_residual_fraction", self.max_residual_fraction, 0.1, 1.0,
+           "Stage I: object points whose distance exceeds this fraction of the truncation are outliers");
+    f.real("min_update_m", self.min_update_m, 0.0, 0.01, "Stage I: the object ICP stops when a step moves the object less (m)");
+  }
   void validate() const;  // throws InputError naming "object_icp.<field>"
 };
 

@@ -45,6 +45,40 @@ TEST(ParameterRegistry, SetValidatesAndRoundTripsThroughJson) {
   EXPECT_THROW(registry.applyJson(nlohmann::json{{"slide", {{"alpha", "x"}}}}, "bad.json"), InputError);
 }
 
+// Each options struct describes its fields once (describe: io/option_fields.h): the registry's range
+// is the one validate() enforces. Every parameter set to either end of its registered range passes
+// the range checks of validate() (only a cross-field rule, such as max_depth_m > min_depth_m, may
+// refuse it), and a value past the end is refused by both, naming the parameter.
+TEST(ParameterRegistry, TheRegistryAndValidateShareEachRange) {
+  PipelineOptions defaults;
+  const ParameterRegistry listing = makeParameterRegistry(defaults);
+  EXPECT_GT(listing.parameters().size(), 120u);
+  for (const ParameterInfo& p : listing.parameters()) {
+    if (p.is_bool) continue;
+    for (double value : {p.min_value, p.max_value}) {
+      PipelineOptions options;
+      ParameterRegistry registry = makeParameterRegistry(options);
+      registry.set(p.name, value);
+      try {
+        options.validate();
+      } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).find("must be in ["), std::string::npos) << p.name << " = " << value << ": " << e.what();
+      }
+    }
+    PipelineOptions options;
+    ParameterRegistry registry = makeParameterRegistry(options);
+    EXPECT_THROW(registry.set(p.name, p.max_value + 1.0), InputError) << p.name;
+  }
+  TipIkOptions ik;
+  ik.seen_joint_rad_weight = 2e3;  // beyond [0, 1e3]
+  try {
+    ik.validate();
+    ADD_FAILURE() << "validate() took a weight beyond the registry's range";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ik.seen_joint_rad_weight"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PhysicsRefiner, ExactKinematicsStayExactAndContactsArePlausible) {
   const Scenario s = buildScenario("movebox");
   PipelineOptions options;
