@@ -446,9 +446,9 @@ Grasp planGrasp(const HandModel& hand, const std::vector<SimHandGeom>& geoms, co
     for (double u = 1.0; u >= -0.01 && best_clearance < 0.005; u -= 0.125) {
       HandPose trial = grasp.closed;
       for (int k = 1; k <= 3; ++k) trial[fingerDofBase(f) + k] = u * full_curl[k - 1];
-      const double clearance = fingerClearanceM(hand, geoms, trial, f, object_world);
-      if (clearance > best_clearance + 1e-4 || clearance >= 0.005) {
-        best_clearance = clearance;
+      const double clearance_m = fingerClearanceM(hand, geoms, trial, f, object_world);
+      if (clearance_m > best_clearance + 1e-4 || clearance_m >= 0.005) {
+        best_clearance = clearance_m;
         best_u = u;
       }
     }
