@@ -417,7 +417,6 @@ void MainWindow::showPhysics(int index) {
     c.candidate = true;
     c.surface_point = support.contact.point_m;
     c.outward_normal = -support.contact.push_normal;
-    c.tip_before = c.tip_after = support.contact.point_m;
     c.force_n = support.optimized.force;
     c.normal_force_n = support.optimized.normal_force_n;
     c.cone_margin = frictionConeMargin(support.optimized.force, support.contact.push_normal, overlay.friction_mu);

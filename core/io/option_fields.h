@@ -1,10 +1,11 @@
 #pragma once
 // One description of an options struct's fields (docs/architecture.md, "How to add a parameter").
-// A struct lists its fields once, in
+// A struct names its stage once, `static constexpr const char* kParameterStage = "stage";`, and
+// lists its fields once, in
 //   template <class Self, class Fields> static void describe(Self& self, Fields& fields)
 // calling fields.real / integer / flag with the field's name, its member, its range and a one-line
-// help. Its validate() runs that list through OptionRangeCheck; the parameter registry
-// (pipeline/parameter_registry.h, RegistryFields) binds the same list by "stage.field".
+// help. Its validate() runs that list through checkOptionRanges; the parameter registry
+// (pipeline/parameter_registry.h, registerOptions) binds the same list as "stage.field".
 #include <string>
 
 namespace hoi {
@@ -20,5 +21,12 @@ class OptionRangeCheck {
  private:
   std::string stage_;
 };
+
+// The range checks of `options`' describe list, named "stage.field" (Options::kParameterStage).
+template <class Options>
+void checkOptionRanges(const Options& options) {
+  OptionRangeCheck check(Options::kParameterStage);
+  Options::describe(options, check);
+}
 
 }  // namespace hoi

@@ -11,8 +11,7 @@
 namespace hoi {
 
 void TsdfOptions::validate() const {
-  OptionRangeCheck check("tsdf");
-  describe(*this, check);
+  checkOptionRanges(*this);
   if (truncation_m < 1.5 * voxelSizeM())
     throw InputError("tsdf.truncation_m", "is below 1.5 voxels (" + std::to_string(1.5 * voxelSizeM()) + " m)",
                      "raise it or the resolution");

@@ -27,6 +27,7 @@ struct TsdfOptions {
   double hidden_depth_m = 0.06;
   double voxelSizeM() const { return volume_size_m / resolution; }
   // Throws InputError naming "tsdf.<field>" and its range.
+  static constexpr const char* kParameterStage = "tsdf";  // its parameters are tsdf.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("resolution", self.resolution, 8, 512, "Stage I: TSDF voxels along a side");
     f.real("volume_size_m", self.volume_size_m, 0.02, 2.0, "Stage I: TSDF cube side (m)");

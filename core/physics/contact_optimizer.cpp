@@ -12,7 +12,8 @@
 namespace hoi {
 namespace {
 
-// The contacts of one solve: the five tips, then the supports. Fixed storage, no heap in the loop.
+// The contacts of one solve: the five tips, then the supports. The matrices have a fixed capacity
+// (no heap for them).
 constexpr int kMaxContacts = kFingerCount + kMaxSupportContacts;
 constexpr int kMaxCoefficients = 4 * kMaxContacts;
 static_assert(kMaxCoefficients <= kMaxNonNegativeUnknowns, "the exact force solve takes every coefficient");

@@ -5,28 +5,22 @@
 namespace hoi {
 
 void ContactStatusOptions::validate() const {
-  OptionRangeCheck check("contact");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 void ObjectDynamicsOptions::validate() const {
-  OptionRangeCheck check("dynamics");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 void ContactOptimizerOptions::validate() const {
-  OptionRangeCheck check("optimizer");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 void ConfidenceOptions::validate() const {
-  OptionRangeCheck check("confidence");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 void SlidePreventionOptions::validate() const {
-  OptionRangeCheck check("slide");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 void ContactEvaluationOptions::validate() const {
-  OptionRangeCheck check("eval");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 }  // namespace hoi

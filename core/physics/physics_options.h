@@ -12,6 +12,7 @@ inline constexpr double kStandardGravityMS2 = 9.81;
 
 struct ContactStatusOptions {
   int tip_surface_samples = 64;  // Eq. 3: points sampled on each fingertip sphere
+  static constexpr const char* kParameterStage = "contact";  // its parameters are contact.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("tip_surface_samples", self.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
   }
@@ -45,6 +46,7 @@ struct ObjectDynamicsOptions {
   // them the physics may run in every frame (activation_motion_m = 0), the table carrying a
   // resting object. docs/method.md ("Support contacts").
   bool support_contacts = false;
+  static constexpr const char* kParameterStage = "dynamics";  // its parameters are dynamics.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("object_mass_kg", self.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
     f.real("gravity_m_s2", self.gravity_m_s2, 0.0, 100.0, "magnitude of gravity (m/s^2)");
@@ -83,6 +85,7 @@ struct ContactOptimizerOptions {
   bool contact_set_search = false;
   int max_alternations = 50;
   int max_iterations = 15;  // Levenberg-Marquardt
+  static constexpr const char* kParameterStage = "optimizer";  // its parameters are optimizer.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("friction_mu", self.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
     f.real("weight_force", self.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
@@ -111,6 +114,7 @@ struct ConfidenceOptions {
   // paper's): every depth point. perturbed-gt and the workbench's re-solve of one frame have no
   // segmentation and count every point. docs/method.md: a tie on the dev split.
   bool hand_points_only = false;
+  static constexpr const char* kParameterStage = "confidence";  // its parameters are confidence.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("saturation_points", self.saturation_points, 1, 100000, "Eq. 12: N_s (paper 75)");
     f.flag("hand_points_only", self.hand_points_only,
@@ -124,6 +128,7 @@ struct SlidePreventionOptions {
   double alpha = 0.3;      // Eq. 14: F_N >= alpha G_o marks a loaded contact
   double beta_m = 0.005;   // Eq. 14: beta = 5 mm
   double gamma = 0.5;      // Eq. 14: smoothed slide blend
+  static constexpr const char* kParameterStage = "slide";  // its parameters are slide.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("alpha", self.alpha, 0.0, 100.0, "Eq. 14: loaded if F_N >= alpha G_o (paper 0.3)");
     f.real("beta_m", self.beta_m, 0.0, 1.0, "Eq. 14: beta (paper 5 mm)");
@@ -134,6 +139,7 @@ struct SlidePreventionOptions {
 
 struct ContactEvaluationOptions {
   double contact_eps_m = 0.004;  // a tip within this distance of the surface is in contact (Table 2)
+  static constexpr const char* kParameterStage = "eval";  // its parameters are eval.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("contact_eps_m", self.contact_eps_m, 0.0, 0.1, "Table 2: a tip this close to the surface is in contact (m)");
   }

@@ -97,8 +97,7 @@ class TipIkCost : public ceres::CostFunction {
 }  // namespace
 
 void TipIkOptions::validate() const {
-  OptionRangeCheck check("ik");
-  describe(*this, check);
+  checkOptionRanges(*this);
   if (!(function_tolerance > 0.0) || !std::isfinite(function_tolerance))
     throw InputError("ik.function_tolerance", "must be positive");
 }

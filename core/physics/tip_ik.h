@@ -35,6 +35,7 @@ struct TipIkOptions {
   bool hold_wrist = true;
   int max_iterations = 15;
   double function_tolerance = 1e-10;
+  static constexpr const char* kParameterStage = "ik";  // its parameters are ik.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("regularization_rad_weight", self.regularization_rad_weight, 0.0, 1e3, "tip IK: pull towards theta_kin (m^2/rad^2)");
     f.real("regularization_trans_weight", self.regularization_trans_weight, 0.0, 1e3, "tip IK: pull of the wrist translation");

@@ -63,10 +63,10 @@ class RegistryFields {
   std::string stage_;
 };
 
-// Registers every field `Options::describe` lists, under `stage`.
+// Registers every field `Options::describe` lists, under Options::kParameterStage.
 template <class Options>
-void registerOptions(ParameterRegistry& registry, const std::string& stage, Options& options) {
-  RegistryFields fields(registry, stage);
+void registerOptions(ParameterRegistry& registry, Options& options) {
+  RegistryFields fields(registry, Options::kParameterStage);
   Options::describe(options, fields);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "geometry/rigid_transform.h"
@@ -57,18 +58,16 @@ std::vector<SupportContact> PhysicsRefiner::supportContacts(const Eigen::Isometr
   std::array<double, 4> extreme = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                                    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   std::array<Eigen::Vector3d, 4> at;
-  bool any = false;
   for (const Eigen::Vector3d& v : object_->mesh().vertices) {
     const Eigen::Vector3d p = W * v;
     if (down.dot(p) < *support_level_ - options_.dynamics.support_tolerance_m) continue;  // above the table
-    any = true;
     const double a = level_a.dot(p), b = level_b.dot(p);
     if (a < extreme[0]) extreme[0] = a, at[0] = p;
     if (a > extreme[1]) extreme[1] = a, at[1] = p;
     if (b < extreme[2]) extreme[2] = b, at[2] = p;
     if (b > extreme[3]) extreme[3] = b, at[3] = p;
   }
-  if (!any) return supports;
+  if (!std::isfinite(extreme[0])) return supports;  // no point on the table: lifted
   for (const Eigen::Vector3d& p : at) {
     const bool repeated = std::any_of(supports.begin(), supports.end(),
                                       [&p](const SupportContact& s) { return (s.point_m - p).norm() < 1e-6; });
@@ -82,6 +81,10 @@ void PhysicsRefiner::setGravityDirection(const Eigen::Vector3d& direction) {
     throw InputError("gravity direction", "is zero or NaN", "give a direction in the camera frame");
   gravity_direction_ = direction.normalized();
   if (first_pose_) support_level_ = lowestPointAlongGravity(*first_pose_);
+}
+
+void PhysicsRefiner::useSupportPlane(const Eigen::Vector3d& normal_towards_camera) {
+  if (options_.dynamics.gravity_from_support_plane) setGravityDirection(-normal_towards_camera);
 }
 
 bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {

@@ -38,6 +38,9 @@ class PhysicsRefiner {
   // it (ObjectDynamicsOptions::gravity_from_support_plane). Set before the first frame: the
   // support level is measured along it. Throws InputError for a direction that is not finite or zero.
   void setGravityDirection(const Eigen::Vector3d& direction);
+  // The support plane fitted to the first frame (its normal towards the camera's side, up for a
+  // camera above the table): gravity against it, where ObjectDynamicsOptions::gravity_from_support_plane.
+  void useSupportPlane(const Eigen::Vector3d& normal_towards_camera);
   const Eigen::Vector3d& gravityDirection() const { return gravity_direction_; }
   const PipelineOptions& options() const { return options_; }
   RefinementMode mode() const { return mode_; }

@@ -8,8 +8,7 @@
 namespace hoi {
 
 void PerturbationOptions::validate() const {
-  OptionRangeCheck check("perturb");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 void PipelineOptions::validate() const {
@@ -28,25 +27,25 @@ void PipelineOptions::validate() const {
 
 ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   ParameterRegistry r;
-  registerOptions(r, "preprocess", o.preprocess);
-  registerOptions(r, "contact", o.contact);
-  registerOptions(r, "dynamics", o.dynamics);
-  registerOptions(r, "optimizer", o.optimizer);
-  registerOptions(r, "confidence", o.confidence);
-  registerOptions(r, "slide", o.slide);
-  registerOptions(r, "ik", o.ik);
-  registerOptions(r, "eval", o.eval);
-  registerOptions(r, "perturb", o.perturb);
+  registerOptions(r, o.preprocess);
+  registerOptions(r, o.contact);
+  registerOptions(r, o.dynamics);
+  registerOptions(r, o.optimizer);
+  registerOptions(r, o.confidence);
+  registerOptions(r, o.slide);
+  registerOptions(r, o.ik);
+  registerOptions(r, o.eval);
+  registerOptions(r, o.perturb);
   // Stage I (the depth tracker).
   TrackerOptions& t = o.tracker;
-  registerOptions(r, "segment", t.segment);
-  registerOptions(r, "object_icp", t.object_icp);
-  registerOptions(r, "hand_icp", t.hand_icp);
-  registerOptions(r, "tsdf", t.tsdf);
-  registerOptions(r, "tracker", t);
-  registerOptions(r, "detect", t.detect);
-  registerOptions(r, "calibrate", o.calibrate);
-  registerOptions(r, "tracker", t.completion);
+  registerOptions(r, t.segment);
+  registerOptions(r, t.object_icp);
+  registerOptions(r, t.hand_icp);
+  registerOptions(r, t.tsdf);
+  registerOptions(r, t);
+  registerOptions(r, t.detect);
+  registerOptions(r, o.calibrate);
+  registerOptions(r, t.completion);
   return r;
 }
 

@@ -38,6 +38,7 @@ struct PerturbationOptions {
   double object_rotation_noise_rad = 0.005;
   double pose_noise_correlation = 0.99;     // frame-to-frame correlation of the wrist and object noise (0: white)
   double joint_noise_correlation = 0.95;    // ... of a seen finger joint's noise (0: white)
+  static constexpr const char* kParameterStage = "perturb";  // its parameters are perturb.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("seed", self.seed, 0, 1000000, "perturbed-gt: random seed");
     f.real("joint_noise_rad", self.joint_noise_rad, 0, 1, "perturbed-gt: white joint noise");

@@ -11,6 +11,12 @@
 namespace hoi {
 namespace {
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json coefficients(const Eigen::Vector4d& f) { return {f[0], f[1], f[2], f[3]}; }
+// A contact's cone_coefficients, where the file holds all four.
+void readCoefficients(const nlohmann::json& contact, Eigen::Vector4d* f) {
+  if (contact.contains("cone_coefficients") && contact["cone_coefficients"].size() == 4)
+    for (int e = 0; e < 4; ++e) (*f)[e] = contact["cone_coefficients"][e].get<double>();
+}
 Eigen::Vector3d vec3(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) throw InputError(where, "must be 3 numbers");
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
@@ -44,8 +50,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
                              {"final_distance_m", t.final_distance_m},
                              {"force_n", vec(t.optimized.force)},
                              {"normal_force_n", t.optimized.normal_force_n},
-                             {"cone_coefficients", {t.optimized.cone_coefficients[0], t.optimized.cone_coefficients[1],
-                                                    t.optimized.cone_coefficients[2], t.optimized.cone_coefficients[3]}},
+                             {"cone_coefficients", coefficients(t.optimized.cone_coefficients)},
                              {"confidence", t.confidence.confidence},
                              {"supporting_points", t.confidence.supporting_points},
                              {"slide_branch", slideBranchName(t.slide.branch)},
@@ -58,8 +63,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
                              {"normal", vec(-s.contact.push_normal)},
                              {"force_n", vec(s.optimized.force)},
                              {"normal_force_n", s.optimized.normal_force_n},
-                             {"cone_coefficients", {s.optimized.cone_coefficients[0], s.optimized.cone_coefficients[1],
-                                                    s.optimized.cone_coefficients[2], s.optimized.cone_coefficients[3]}}});
+                             {"cone_coefficients", coefficients(s.optimized.cone_coefficients)}});
   j["object_pose"] = matrixToJson(r.object_pose.matrix());
   j["energies"] = {{"force", r.energies.force}, {"torque", r.energies.torque}, {"regularization", r.energies.regularization},
                    {"tactile", r.energies.tactile}, {"smooth", r.energies.smooth}, {"total", r.energies.total()}};
@@ -148,8 +152,7 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
     t.optimized.distance_after_m = c.value("distance_after_m", 0.0);
     t.optimized.force = c.contains("force_n") ? vec3(c["force_n"], cw + ": force_n") : Eigen::Vector3d::Zero();
     t.optimized.normal_force_n = c.value("normal_force_n", 0.0);
-    if (c.contains("cone_coefficients") && c["cone_coefficients"].size() == 4)
-      for (int e = 0; e < 4; ++e) t.optimized.cone_coefficients[e] = c["cone_coefficients"][e].get<double>();
+    readCoefficients(c, &t.optimized.cone_coefficients);
     const Eigen::Vector3d outward = -t.candidate.push_normal;
     if (outward.norm() > 0.5) t.optimized.cone = frictionConeBasis(t.candidate.push_normal, friction_mu);
     t.optimized.refined_tip = t.candidate.surface_point + t.optimized.distance_after_m * outward;
@@ -176,8 +179,7 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
         throw InputError(sw, "holds NaN or a zero normal", "re-run the sequence");
       s.optimized.force = vec3(requireField(c, "force_n", sw), sw + ": force_n");
       s.optimized.normal_force_n = requireNumber(c, "normal_force_n", sw);
-      if (c.contains("cone_coefficients") && c["cone_coefficients"].size() == 4)
-        for (int e = 0; e < 4; ++e) s.optimized.cone_coefficients[e] = c["cone_coefficients"][e].get<double>();
+      readCoefficients(c, &s.optimized.cone_coefficients);
       s.optimized.cone = frictionConeBasis(s.contact.push_normal, friction_mu);
       s.optimized.refined_tip = s.contact.point_m;
       r.supports.push_back(s);

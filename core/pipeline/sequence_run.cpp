@@ -58,10 +58,10 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
     const Frame frame = source.read(gt.index);
     const cv::Mat depth_m = depthToMetres(frame.depth, source.info().depth_scale_m, options.preprocess);
     kinematics.next(gt, depth_m, source.info().cameras.depth, &theta_kin, &object_pose);
-    if (i == 0 && options.dynamics.gravity_from_support_plane) {  // as TrackingPipeline: gravity against the table's normal
+    if (i == 0 && options.dynamics.gravity_from_support_plane) {  // the table the tracker would fit, as TrackingPipeline
       DepthPreprocessor preprocessor(options.preprocess);
       const DepthPointCloud& cloud = preprocessor.process(frame.depth, source.info().depth_scale_m, source.info().cameras.depth);
-      if (const auto plane = fitTablePlane(cloud, options.tracker.segment)) refiner.setGravityDirection(-plane->normal.cast<double>());
+      if (const auto plane = fitTablePlane(cloud, options.tracker.segment)) refiner.useSupportPlane(plane->normal.cast<double>());
     }
     results.push_back(refiner.process(gt.index, theta_kin, object_pose, depth_m));
     // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.

@@ -17,10 +17,8 @@ TrackingPipeline::TrackingPipeline(const HandModel& hand, const RgbdCameraRig& c
 
 std::unique_ptr<PhysicsRefiner> TrackingPipeline::makeRefiner(const ObjectShape& model) const {
   auto refiner = std::make_unique<PhysicsRefiner>(hand_, model, options_, mode_, fps_, cameras_);
-  // Gravity against the table's normal (the normal points to the camera's side, up for a camera
-  // above the table): a head-mounted camera looks down, and +y of the camera is not down.
-  const std::optional<SupportPlane>& plane = tracker_.supportPlane();
-  if (options_.dynamics.gravity_from_support_plane && plane) refiner->setGravityDirection(-plane->normal.cast<double>());
+  // A head-mounted camera looks down: +y of the camera is not down, the table's normal is up.
+  if (const std::optional<SupportPlane>& plane = tracker_.supportPlane()) refiner->useSupportPlane(plane->normal.cast<double>());
   return refiner;
 }
 

@@ -14,8 +14,7 @@ void requireRange(double value, double lo, double hi, const char* field) {
 }  // namespace
 
 void DepthPreprocessOptions::validate() const {
-  OptionRangeCheck check("preprocess");
-  describe(*this, check);
+  checkOptionRanges(*this);
   if (max_depth_m <= min_depth_m)
     throw InputError("preprocess.max_depth_m", "must be greater than preprocess.min_depth_m");
 }

@@ -20,6 +20,7 @@ struct DepthPreprocessOptions {
   double max_normal_depth_jump_m = 0.02;  // no normal across a depth discontinuity larger than this
 
   // Throws InputError naming "preprocess.<field>" and its range.
+  static constexpr const char* kParameterStage = "preprocess";  // its parameters are preprocess.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("min_depth_m", self.min_depth_m, 0.0, 10.0, "nearest depth kept (m)");
     f.real("max_depth_m", self.max_depth_m, 0.0, 20.0, "farthest depth kept (m)");

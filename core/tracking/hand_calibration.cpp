@@ -10,8 +10,7 @@
 namespace hoi {
 
 void HandCalibrationOptions::validate() const {
-  OptionRangeCheck check("calibrate");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 std::string HandCalibration::summary() const {

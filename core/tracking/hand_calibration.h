@@ -28,6 +28,7 @@ struct HandCalibrationOptions {
   double max_scale_change = 0.15;  // candidates within 1 +- this
   int steps = 3;                  // candidates on each side of 1, per factor
   double band_m = 0.004;          // the score's band (tighter than the tracker's health band)
+  static constexpr const char* kParameterStage = "calibrate";  // its parameters are calibrate.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.flag("automatic", self.automatic,
            "hand calibration: hoi run fits the default hand's size by itself (no --hand, no hand model with the sequence)");

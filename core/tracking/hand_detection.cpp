@@ -11,8 +11,7 @@
 namespace hoi {
 
 void HandDetectionOptions::validate() const {
-  OptionRangeCheck check("detect");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 std::string HandDetection::summary() const {

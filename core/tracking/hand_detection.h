@@ -46,6 +46,7 @@ struct HandDetectionOptions {
   int min_object_points = 30;
   double recovery_radius_m = 0.15;  // recovery: the blob must have points this near the last good palm
   double seed_margin = 0.25;        // recovery: a fresh hypothesis must beat the best seed by this score (dev)
+  static constexpr const char* kParameterStage = "detect";  // its parameters are detect.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("rotation_hypotheses", self.rotation_hypotheses, 1, 64, "automatic start: turns of the palm about the arm tried");
     f.integer("fit_iterations", self.fit_iterations, 1, 200, "automatic start: hand ICP iterations per hypothesis");

@@ -12,8 +12,7 @@
 namespace hoi {
 
 void HandIcpOptions::validate() const {
-  OptionRangeCheck check("hand_icp");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 NearestMaskPixel::NearestMaskPixel(const cv::Mat& mask) {

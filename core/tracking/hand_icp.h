@@ -64,6 +64,7 @@ struct HandIcpOptions {
   double penetration_tolerance_mm = 3.0;  // the fused model's own error: shallower overlaps are free
   bool penetration_in_hull = true;  // ask the fused hull (TsdfVolume::hullDistance), not only the voxels a view reached
   double initial_damping = 1e-3;     // LM lambda, relative to the diagonal
+  static constexpr const char* kParameterStage = "hand_icp";  // its parameters are hand_icp.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("max_iterations", self.max_iterations, 0, 200, "Stage I: hand LM iterations");
     f.integer("max_points", self.max_points, 10, 100000, "Stage I: hand points used by the articulated ICP");

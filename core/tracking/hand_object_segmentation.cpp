@@ -13,8 +13,7 @@
 namespace hoi {
 
 void SegmentationOptions::validate() const {
-  OptionRangeCheck check("segment");
-  describe(*this, check);
+  checkOptionRanges(*this);
   if (skin_cr_max < skin_cr_min) throw InputError("segment.skin_cr_max", "must be at least segment.skin_cr_min");
   if (skin_cb_max < skin_cb_min) throw InputError("segment.skin_cb_max", "must be at least segment.skin_cb_min");
 }

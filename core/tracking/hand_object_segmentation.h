@@ -56,6 +56,7 @@ struct SegmentationOptions {
   bool use_colour = true;
   // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).
   double skin_cr_min = 133, skin_cr_max = 180, skin_cb_min = 77, skin_cb_max = 135;
+  static constexpr const char* kParameterStage = "segment";  // its parameters are segment.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.real("roi_margin_m", self.roi_margin_m, 0.0, 0.5, "Stage I: margin of the hand and object regions of interest (m)");
     f.real("hand_band_m", self.hand_band_m, 0.001, 0.1, "Stage I: a point this near the predicted hand may be hand (m)");

@@ -18,8 +18,7 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 void ObjectCompletionOptions::validate() const {
-  OptionRangeCheck check("tracker");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 void TrackerOptions::validate() const {
@@ -29,8 +28,7 @@ void TrackerOptions::validate() const {
   tsdf.validate();
   completion.validate();
   detect.validate();
-  OptionRangeCheck check("tracker");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 

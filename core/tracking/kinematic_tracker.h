@@ -32,6 +32,7 @@ struct ObjectCompletionOptions {
   double growth_ratio = 0.02;
   int min_frames = 20;
   int complete_at_frame = -1;
+  static constexpr const char* kParameterStage = "tracker";  // its parameters are tracker.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("completion_window_frames", self.window_frames, 1, 100000, "object complete when the model grew little over this many frames");
     f.real("completion_growth_ratio", self.growth_ratio, 0.0, 10.0, "... by less than this fraction");
@@ -85,6 +86,7 @@ struct TrackerOptions {
   bool recover = true;
   int recovery_interval = 3;
   // Its own fields; the nested options describe theirs.
+  static constexpr const char* kParameterStage = "tracker";  // its parameters are tracker.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.flag("feedback_fingers_only", self.feedback_fingers_only,
            "feed only the refined finger joints back to the tracker (false: the whole pose, as the paper)");

@@ -11,8 +11,7 @@
 namespace hoi {
 
 void ObjectIcpOptions::validate() const {
-  OptionRangeCheck check("object_icp");
-  describe(*this, check);
+  checkOptionRanges(*this);
 }
 
 namespace {

@@ -32,6 +32,7 @@ struct ObjectIcpOptions {
   // turn on frame after frame: those whose information is below this fraction of the best
   // constrained direction's (rotations measured as surface motion at the points' mean radius). 0: off.
   double unobservable_ratio = 1e-4;
+  static constexpr const char* kParameterStage = "object_icp";  // its parameters are object_icp.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("max_iterations", self.max_iterations, 0, 200, "Stage I: object ICP iterations");
     f.integer("max_points", self.max_points, 10, 1000000, "Stage I: object points used by the ICP");
