@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.18)
 # Debian's VTK exports an MPI target that needs the C language enabled.
 project(hoi VERSION 0.1.0 LANGUAGES C CXX)
 

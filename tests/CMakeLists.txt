@@ -4,12 +4,13 @@ include(GoogleTest)
 # Core tests: mirror core/. Labelled "core" so the sanitizer build can run exactly these.
 add_executable(hoi_core_tests
   core/test_support.cpp
+  core/module_graph_test.cpp
   core/geometry/camera_test.cpp
   core/geometry/rigid_transform_test.cpp
   core/io/sequence_folder_test.cpp
   core/io/sequence_info_test.cpp
   core/io/openni_source_test.cpp
-  core/io/json_io_test.cpp
+  core/base/json_io_test.cpp
   core/eval/fingertip_labels_test.cpp
   core/eval/label_editor_test.cpp
   core/eval/coco_keypoints_test.cpp
@@ -53,7 +54,8 @@ add_executable(hoi_core_tests
 target_include_directories(hoi_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Reference data beside the project (absent in a plain clone: the tests that need it skip).
 get_filename_component(HOI_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
-target_compile_definitions(hoi_core_tests PRIVATE HOI_SHARED_DATA_DIR="${HOI_SHARED_DATA_DIR}")
+target_compile_definitions(hoi_core_tests PRIVATE HOI_SHARED_DATA_DIR="${HOI_SHARED_DATA_DIR}"
+  HOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOI_MODULE_GRAPH_FILE="${HOI_CORE_MODULE_GRAPH_FILE}")
 target_link_libraries(hoi_core_tests PRIVATE hoi_sim hoi_core GTest::gtest GTest::gtest_main)
 target_compile_options(hoi_core_tests PRIVATE ${HOI_WARNINGS})
 gtest_discover_tests(hoi_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "widgets/image_conversion.h"
 
 namespace hoi {

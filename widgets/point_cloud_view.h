@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 #include "physics/physics_options.h"
 #include "tracking/depth_preprocessing.h"
 #include "tracking/model_segmentation.h"

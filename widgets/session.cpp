@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "io/open_frame_source.h"
-#include "io/json_io.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
 #include "pipeline/sequence_run.h"
 #include "tracking/depth_preprocessing.h"

@@ -14,8 +14,8 @@
 
 #include "cli/commands.h"
 #include "eval/metric_plots.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "pipeline/parameter_registry.h"
 #include "pipeline/pipeline_options.h"
 #include "pipeline/results_io.h"

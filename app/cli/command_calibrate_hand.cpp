@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
 #include "pipeline/pipeline_options.h"
 #include "pipeline/sequence_run.h"

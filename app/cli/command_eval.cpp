@@ -12,11 +12,11 @@
 #include "eval/metric_plots.h"
 #include "eval/metrics.h"
 #include "eval/physical_metrics.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
 #include "pipeline/sequence_run.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi::cli {
 

@@ -8,10 +8,10 @@
 #include "cli/commands.h"
 #include "eval/coco_keypoints.h"
 #include "eval/fingertip_labels.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi::cli {
 

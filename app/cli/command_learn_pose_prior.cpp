@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "io/error.h"
-#include "synth/ground_truth.h"
+#include "base/error.h"
+#include "io/ground_truth.h"
 #include "synth/ijcv16_import.h"
 #include "tracking/hand_pose_prior.h"
 

@@ -13,8 +13,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/commands.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
 #include "object/object_shape.h"
 #include "pipeline/perturbed_ground_truth.h"
@@ -23,7 +23,7 @@
 #include "pipeline/sequence_run.h"
 #include "pipeline/tracking_pipeline.h"
 #include "tracking/segmentation_image.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi::cli {
 namespace {

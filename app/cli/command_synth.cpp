@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "cli/commands.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "synth/ijcv16_import.h"
 #include "synth/scenario_writer.h"
 

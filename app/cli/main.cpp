@@ -4,7 +4,7 @@
 #include <map>
 
 #include "cli/commands.h"
-#include "io/error.h"
+#include "base/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hoi: reconstruct hand-object interaction from RGB-D with physics (Hu et al. 2022)"};

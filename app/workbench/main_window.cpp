@@ -27,8 +27,8 @@
 #include "eval/frame_events.h"
 #include "eval/metric_plots.h"
 #include "hand/hand_mesh.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include <nlohmann/json.hpp>
 #include "physics/friction_cone.h"
 #include "widgets/contact_choice_text.h"

@@ -3,8 +3,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
 #include "io/sequence_info.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <map>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "eval/fingertip_labels.h"
 #include "pipeline/results_io.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi {
 

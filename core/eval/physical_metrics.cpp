@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -9,7 +9,7 @@
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
 #include "pipeline/results_io.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi {
 

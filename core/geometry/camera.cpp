@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -3,7 +3,7 @@
 // sphere, the tangent cone frustum of every pill and wedge edge, and the two tangent triangles of
 // every wedge. Overlapping pieces render as their union under a z-buffer.
 #include "hand/hand_model.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace hoi {
 

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "io/openni_source.h"
 #include "io/sequence_folder.h"
 

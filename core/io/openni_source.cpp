@@ -7,7 +7,7 @@
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

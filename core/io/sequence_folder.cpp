@@ -5,8 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <system_error>
 
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 
 namespace hoi {
 namespace fs = std::filesystem;

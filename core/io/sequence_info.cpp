@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 
 namespace hoi {
 namespace {

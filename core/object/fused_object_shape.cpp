@@ -3,7 +3,7 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <tuple>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "object/triangle_mesh_distance.h"
 
 namespace hoi {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace hoi {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "geometry/camera.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace hoi {
 

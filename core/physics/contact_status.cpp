@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <string>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

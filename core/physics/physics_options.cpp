@@ -1,6 +1,6 @@
 #include "physics/physics_options.h"
 
-#include "io/option_fields.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Options of the physics stages (paper Secs. 4.2-4.3) with the paper's defaults. Units are in the
-// field names. Each struct describes its fields once (describe: name, range, help; io/option_fields.h):
+// field names. Each struct describes its fields once (describe: name, range, help; base/option_fields.h):
 // validate() checks those ranges, naming the bad field, and the parameter registry binds them.
 namespace hoi {
 
@@ -16,7 +16,7 @@ struct ContactStatusOptions {
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.integer("tip_surface_samples", self.tip_surface_samples, 4, 4096, "Eq. 3: samples on each fingertip sphere");
   }
-  void validate() const;  // describe's ranges (io/option_fields.h)
+  void validate() const;  // describe's ranges (base/option_fields.h)
 };
 
 struct ObjectDynamicsOptions {

@@ -45,7 +45,7 @@ class ParameterRegistry {
   std::vector<std::function<void(double)>> setters_;
 };
 
-// Binds an options struct's describe(self, fields) (io/option_fields.h) into the registry as
+// Binds an options struct's describe(self, fields) (base/option_fields.h) into the registry as
 // "stage.field", with the ranges and help the struct gives.
 class RegistryFields {
  public:

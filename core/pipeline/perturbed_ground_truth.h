@@ -10,7 +10,7 @@
 #include "geometry/camera.h"
 #include "hand/hand_model.h"
 #include "pipeline/pipeline_options.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi {
 

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "physics/tip_ik.h"
 
 namespace hoi {

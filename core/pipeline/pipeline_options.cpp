@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "io/error.h"
-#include "io/option_fields.h"
+#include "base/error.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 

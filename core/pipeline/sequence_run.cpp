@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "object/fused_object_shape.h"
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/tracking_pipeline.h"

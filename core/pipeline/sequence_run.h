@@ -13,7 +13,7 @@
 #include "object/object_shape.h"
 #include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 #include "tracking/hand_pose_prior.h"
 
 namespace hoi {

@@ -6,7 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -13,7 +13,7 @@
 #include "hand/hand_model.h"
 #include "pipeline/frame_result.h"
 #include "sim/interaction_simulation.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi {
 

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "hand/hand_model.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/sequence_folder.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 #include "sim/skinned_hand.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sensor_noise.h"

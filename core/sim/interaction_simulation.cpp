@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "physics/tip_ik.h"
 
 namespace hoi {

@@ -21,7 +21,7 @@
 
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 #include "physics/physics_options.h"
 #include "sim/object_primitives.h"
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "object/object_shape.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace hoi {
 

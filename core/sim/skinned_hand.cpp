@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

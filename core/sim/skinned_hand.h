@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "hand/hand_model.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 #include "sim/interaction_simulation.h"
 
 namespace hoi {

@@ -7,12 +7,12 @@
 #include <sstream>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/sequence_folder.h"
 #include "object/object_shape.h"
 #include "physics/contact_wrench.h"
 #include "physics/physics_options.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sensor_noise.h"
 #include "synth/sphere_mesh_fit.h"

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "hand/hand_model.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace hoi {
 

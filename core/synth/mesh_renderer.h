@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "geometry/camera.h"
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 #include "synth/primitive_scene.h"
 
 namespace hoi {

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "physics/contact_wrench.h"
 #include "physics/tip_ik.h"
 

@@ -16,7 +16,7 @@
 #include "hand/hand_model.h"
 #include "object/object_shape.h"
 #include "physics/physics_options.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi {
 

@@ -3,10 +3,10 @@
 #include <vector>
 
 #include "hand/hand_mesh.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/sequence_folder.h"
 #include "synth/demo_scenario.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 #include "synth/mesh_renderer.h"
 #include "synth/scenario.h"
 #include "synth/sensor_noise.h"

@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <random>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -3,16 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "io/error.h"
-#include "io/option_fields.h"
+#include "base/error.h"
+#include "base/option_fields.h"
 
 namespace hoi {
-namespace {
-void requireRange(double value, double lo, double hi, const char* field) {
-  requireInRange(value, lo, hi, std::string("preprocess.") + field);
-}
-}  // namespace
-
 void DepthPreprocessOptions::validate() const {
   checkOptionRanges(*this);
   if (max_depth_m <= min_depth_m)

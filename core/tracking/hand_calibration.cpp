@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "io/error.h"
-#include "io/option_fields.h"
+#include "base/error.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "io/error.h"
-#include "io/option_fields.h"
+#include "base/error.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
-#include "io/error.h"
-#include "io/option_fields.h"
+#include "base/error.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 

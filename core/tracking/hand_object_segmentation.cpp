@@ -7,8 +7,8 @@
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
-#include "io/error.h"
-#include "io/option_fields.h"
+#include "base/error.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 
 namespace hoi {
 

@@ -4,9 +4,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "object/fused_object_shape.h"
-#include "io/option_fields.h"
+#include "base/option_fields.h"
 
 namespace hoi {
 namespace {

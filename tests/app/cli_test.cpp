@@ -11,7 +11,7 @@
 #include "io/sequence_folder.h"
 #include "hand/hand_model.h"
 #include "pipeline/results_io.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace {
 namespace fs = std::filesystem;

@@ -21,7 +21,7 @@
 #include "widgets/point_cloud_view.h"
 #include <QDockWidget>
 #include <QSettings>
-#include "io/json_io.h"
+#include "base/json_io.h"
 #include "io/sequence_folder.h"
 #include "widgets/timeline_widget.h"
 #include "widgets/tuning_panel.h"

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/sequence_info.h"
 
 namespace hoi {

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/fingertip_labels.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

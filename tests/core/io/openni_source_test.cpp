@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/open_frame_source.h"
 
 namespace hoi {

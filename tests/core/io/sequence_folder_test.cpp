@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "object/object_shape.h"
 
 namespace hoi {

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <map>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "object/fused_object_shape.h"
 #include "object/object_shape.h"
 #include "synth/sr300_cameras.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "object/object_shape.h"
 
 namespace hoi {

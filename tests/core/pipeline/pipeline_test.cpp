@@ -5,7 +5,7 @@
 #include <random>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
@@ -45,7 +45,7 @@ TEST(ParameterRegistry, SetValidatesAndRoundTripsThroughJson) {
   EXPECT_THROW(registry.applyJson(nlohmann::json{{"slide", {{"alpha", "x"}}}}, "bad.json"), InputError);
 }
 
-// Each options struct describes its fields once (describe: io/option_fields.h): the registry's range
+// Each options struct describes its fields once (describe: base/option_fields.h): the registry's range
 // is the one validate() enforces. Every parameter set to either end of its registered range passes
 // the range checks of validate() (only a cross-field rule, such as max_depth_m > min_depth_m, may
 // refuse it), and a value past the end is refused by both, naming the parameter.
@@ -296,9 +296,12 @@ TEST(PhysicsRefiner, SupportAndWeightFollowTheGravityDirection) {
     for (int k = 10; k < 30; ++k) {
       const FrameResult r = refiner.process(k, open, moved, cv::Mat());
       if (k >= 20) carried += r.object_carried;  // after the window has settled
-      if (gravity) EXPECT_LT((r.gravity_direction - *gravity).norm(), 1e-12);
-      if (r.physics_active && k >= 20)
+      if (gravity) {
+        EXPECT_LT((r.gravity_direction - *gravity).norm(), 1e-12);
+      }
+      if (r.physics_active && k >= 20) {
         EXPECT_LT((r.required_force_n + 0.2 * 9.81 * r.gravity_direction).norm(), 1e-6);  // held still
+      }
     }
     return carried;
   };

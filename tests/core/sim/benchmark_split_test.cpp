@@ -9,8 +9,8 @@
 #include <set>
 
 #include "hand/hand_mesh.h"
-#include "io/error.h"
-#include "synth/ground_truth.h"
+#include "base/error.h"
+#include "io/ground_truth.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sr300_cameras.h"
 

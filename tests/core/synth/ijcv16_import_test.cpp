@@ -5,9 +5,9 @@
 #include "core/test_support.h"
 #include "geometry/rigid_transform.h"
 #include "hand/hand_model.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/sequence_folder.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 namespace hoi {
 namespace {

@@ -5,7 +5,7 @@
 #include <map>
 
 #include "hand/hand_mesh.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "synth/mesh_renderer.h"
 #include "synth/sr300_cameras.h"
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "io/sequence_folder.h"
 
 namespace hoi {

@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "synth/sr300_cameras.h"
 
 namespace hoi {

@@ -4,7 +4,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

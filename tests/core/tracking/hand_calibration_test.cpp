@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/tracking/tracking_scene.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "object/object_shape.h"
 #include "synth/primitive_scene.h"
 #include "synth/scenario.h"

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "io/error.h"
+#include "base/error.h"
 #include "object/object_shape.h"
 #include "synth/sr300_cameras.h"
 #include "tracking/hand_icp.h"

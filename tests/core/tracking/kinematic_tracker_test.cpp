@@ -5,13 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "eval/frame_events.h"
 #include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
 #include "physics/tip_ik.h"
 #include "pipeline/tracking_pipeline.h"
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 #include "synth/scenario_writer.h"
 #include "core/test_support.h"
 #include "core/tracking/tracking_scene.h"

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "geometry/rigid_transform.h"
-#include "io/error.h"
+#include "base/error.h"
 #include "object/object_shape.h"
 #include "synth/sr300_cameras.h"
 #include "core/tracking/tracking_scene.h"

@@ -1,6 +1,6 @@
-#include "io/option_fields.h"
+#include "base/option_fields.h"
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 

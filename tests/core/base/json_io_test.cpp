@@ -1,9 +1,9 @@
-#include "io/json_io.h"
+#include "base/json_io.h"
 
 #include <gtest/gtest.h>
 
 #include "core/test_support.h"
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace {

@@ -1,4 +1,4 @@
-#include "io/json_io.h"
+#include "base/json_io.h"
 
 #include <cmath>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include <vector>
 #include <unistd.h>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "object/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/conversions.h>
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <map>
 
-#include "io/error.h"
+#include "base/error.h"
 
 namespace hoi {
 

@@ -1,9 +1,9 @@
-#include "synth/ground_truth.h"
+#include "io/ground_truth.h"
 
 #include <nlohmann/json.hpp>
 
-#include "io/error.h"
-#include "io/json_io.h"
+#include "base/error.h"
+#include "base/json_io.h"
 #include "physics/physics_options.h"
 
 namespace hoi {
