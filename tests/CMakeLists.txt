@@ -69,6 +69,14 @@ add_dependencies(hoi_cli_tests hoi)
 gtest_discover_tests(hoi_cli_tests PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
 
 if(HOI_BUILD_GUI)
+  # The widgets' pure functions (overlays, inspector text, markers, palette): no display needed.
+  add_executable(hoi_widgets_tests
+    widgets/physics_overlay_test.cpp
+    widgets/inspector_text_test.cpp
+  )
+  target_link_libraries(hoi_widgets_tests PRIVATE hoi_widgets GTest::gtest GTest::gtest_main)
+  target_compile_options(hoi_widgets_tests PRIVATE ${HOI_WARNINGS})
+  gtest_discover_tests(hoi_widgets_tests PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60)
   add_subdirectory(gui)
 endif()
 

@@ -13,11 +13,15 @@ add_library(hoi_widgets
   frame_prefetcher.cpp
   image_conversion.cpp
   image_view.cpp
+  inspector_text.cpp
   labeling_controller.cpp
   evaluation_panel.cpp
+  finger_palette.cpp
+  physics_overlay.cpp
   tuning_panel.cpp
   plots_panel.cpp
   point_cloud_view.cpp
+  view_layers.cpp
   timeline_widget.cpp
 )
 target_include_directories(hoi_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

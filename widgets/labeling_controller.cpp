@@ -2,15 +2,10 @@
 
 #include <QKeyEvent>
 
+#include "widgets/finger_palette.h"
 #include "widgets/session.h"
 
 namespace hoi {
-
-QColor fingerColour(int finger) {
-  static const QColor colours[kFingerCount] = {QColor(242, 77, 77), QColor(242, 191, 51), QColor(89, 217, 89),
-                                               QColor(77, 166, 242), QColor(191, 102, 242)};
-  return colours[((finger % kFingerCount) + kFingerCount) % kFingerCount];
-}
 
 LabelingController::LabelingController(Session* session, ImageView* color_view, QObject* parent)
     : QObject(parent), session_(session), view_(color_view) {

@@ -56,7 +56,4 @@ class LabelingController : public QObject {
   int selected_tip_ = 0;
 };
 
-// Colour of fingertip f (thumb .. pinky), shared by every 2D and 3D overlay.
-QColor fingerColour(int finger);
-
 }  // namespace hoi

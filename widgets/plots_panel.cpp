@@ -7,7 +7,7 @@
 #include <map>
 
 #include "eval/metrics.h"
-#include "widgets/labeling_controller.h"
+#include "widgets/finger_palette.h"
 #include "widgets/session.h"
 
 namespace hoi {

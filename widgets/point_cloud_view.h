@@ -1,6 +1,7 @@
 #pragma once
-// VTK 3D view of the current frame's depth point cloud. VTK stays out of this header so that
-// including it is cheap.
+// VTK 3D view of the current frame: the depth point cloud, the hand and object surfaces, the
+// fingertips and the physics, each drawn by its layer (widgets/view_layers.h). VTK stays out of this
+// header so that including it is cheap.
 #include <QPointF>
 #include <QWidget>
 #include <memory>
@@ -11,48 +12,13 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
-#include "physics/physics_options.h"
 #include "tracking/depth_preprocessing.h"
 #include "tracking/model_segmentation.h"
+#include "widgets/physics_overlay.h"
 
 class QWindow;
 
 namespace hoi {
-
-// What the physics computed for one frame, as the 3D view draws it (world = depth-camera frame).
-struct ContactOverlay {
-  int finger = 0;
-  bool candidate = false;                                    // took part in Eqs. 5-11
-  Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();   // p_i
-  Eigen::Vector3d outward_normal = Eigen::Vector3d::Zero();  // -n_i
-  Eigen::Vector3d tip_before = Eigen::Vector3d::Zero();      // kinematic candidate tip T (distance d_i)
-  Eigen::Vector3d tip_after = Eigen::Vector3d::Zero();       // final tip after IK
-  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();         // on the object
-  double normal_force_n = 0.0;
-  double cone_margin = 0.0;                                  // > 0 inside the cone (frictionConeMargin)
-  double distance_before_m = 0.0, distance_after_m = 0.0, final_distance_m = 0.0;
-  double confidence = 0.0;
-  std::string slide_branch;
-};
-struct PhysicsOverlay {
-  std::vector<ContactOverlay> contacts;
-  // The table's support contacts (finger -1, candidate true): cones and forces like a tip's, in the
-  // table's colour, with no label.
-  std::vector<ContactOverlay> supports;
-  double friction_mu = kPaperFrictionMu;
-  bool has_dynamics = false;
-  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
-  Eigen::Vector3d gravity_force_n = Eigen::Vector3d::Zero();  // m_o g
-  Eigen::Vector3d residual_force_n = Eigen::Vector3d::Zero();
-  Eigen::Vector3d residual_torque_nm = Eigen::Vector3d::Zero();
-  // Optional ghost: contact points and forces of the previous frames, drawn faded.
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> ghost_forces;
-};
-// Layers of the physics overlay; each can be hidden, as can each fingertip.
-struct PhysicsLayers {
-  bool cones = true, forces = true, distances = true, labels = true, dynamics = true, ghost = false;
-  std::array<bool, 5> fingers{true, true, true, true, true};
-};
 
 // Rows for text labels at anchors on screen (display pixels, y up), each label `widths_px` wide and
 // centred on its anchor: in order of the anchors' height, a label that would cover one already

@@ -208,4 +208,14 @@ void TimelineWidget::advanceOnTimer() {
   emit frameRequested(current_ + 1);
 }
 
+std::vector<TimelineWidget::Marker> frameEventMarkers(const std::vector<FrameEvent>& events) {
+  static const QColor kColours[kFrameEventKindCount] = {QColor(230, 60, 60),  QColor(80, 140, 240), QColor(245, 150, 40),
+                                                        QColor(150, 70, 200), QColor(150, 150, 150), QColor(90, 90, 90),
+                                                        QColor(60, 180, 90)};
+  std::vector<TimelineWidget::Marker> markers;
+  for (const FrameEvent& e : events)
+    markers.push_back({e.frame, kColours[static_cast<int>(e.kind)], QString(frameEventName(e.kind))});
+  return markers;
+}
+
 }  // namespace hoi

@@ -8,6 +8,8 @@
 #include <QWidget>
 #include <vector>
 
+#include "eval/frame_events.h"
+
 class QSlider;
 class QSpinBox;
 class QToolButton;
@@ -68,5 +70,9 @@ class TimelineWidget : public QWidget {
   int frame_count_ = 0;
   int current_ = 0;
 };
+
+// The timeline's markers of a run's frame events (findFrameEvents), one colour per kind of event,
+// the event's name as the tip.
+std::vector<TimelineWidget::Marker> frameEventMarkers(const std::vector<FrameEvent>& events);
 
 }  // namespace hoi

@@ -35,11 +35,13 @@
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
 #include "widgets/image_view.h"
+#include "widgets/inspector_text.h"
 #include "widgets/labeling_controller.h"
 #include "widgets/point_cloud_view.h"
 #include "widgets/session.h"
 #include "widgets/timeline_widget.h"
 #include "widgets/plots_panel.h"
+#include "widgets/finger_palette.h"
 #include "widgets/tuning_panel.h"
 
 namespace hoi {
@@ -367,14 +369,10 @@ void MainWindow::showTimelineMarkers() {
     const GroundTruth* truth = session_->groundTruth();
     const auto held = [this, truth](const FrameResult& r) {
       if (truth)
-        if (const GroundTruthFrame* gt = session_->groundTruthFrame(r.index)) return gt->held;
+        if (const GroundTruthFrame* gt = session_->groundTruthFrame(r.index); gt && gt->held_known) return gt->held;
       return r.object_carried;
     };
-    static const QColor colours[kFrameEventKindCount] = {QColor(230, 60, 60),   QColor(80, 140, 240), QColor(245, 150, 40),
-                                                         QColor(150, 70, 200),  QColor(150, 150, 150), QColor(90, 90, 90),
-                                                         QColor(60, 180, 90)};
-    for (const FrameEvent& e : findFrameEvents(session_->loadedResults(static_cast<size_t>(mode)).frames, held))
-      markers.push_back({e.frame, colours[static_cast<int>(e.kind)], QString(frameEventName(e.kind))});
+    markers = frameEventMarkers(findFrameEvents(session_->loadedResults(static_cast<size_t>(mode)).frames, held));
   }
   timeline_->setMarkers(std::move(markers));
 }
@@ -389,63 +387,28 @@ void MainWindow::showPhysics(int index) {
     return;
   }
   const LoadedResults& run = session_->loadedResults(static_cast<size_t>(mode));
-  PhysicsOverlay overlay;
-  overlay.friction_mu = tuned ? session_->options().optimizer.friction_mu : run.friction_mu;
-  const double max_candidate_m = tuned ? session_->options().optimizer.max_candidate_distance_m : run.max_candidate_distance_m;
-  for (int f = 0; f < kFingerCount; ++f) {
-    const TipResult& t = r->tips[f];
-    ContactOverlay c;
-    c.finger = f;
-    c.candidate = r->physics_active && t.candidate.distance_m <= max_candidate_m;
-    c.surface_point = t.candidate.surface_point;
-    c.outward_normal = -t.candidate.push_normal;
-    c.tip_before = t.candidate.tip_point;
-    c.tip_after = t.final_tip;
-    c.force_n = t.optimized.force;
-    c.normal_force_n = t.optimized.normal_force_n;
-    c.cone_margin = frictionConeMargin(t.optimized.force, t.candidate.push_normal, overlay.friction_mu);
-    c.distance_before_m = t.candidate.distance_m;
-    c.distance_after_m = t.optimized.distance_after_m;
-    c.final_distance_m = t.final_distance_m;
-    c.confidence = t.confidence.confidence;
-    c.slide_branch = slideBranchName(t.slide.branch);
-    overlay.contacts.push_back(c);
-  }
-  for (const SupportResult& support : r->supports) {
-    ContactOverlay c;
-    c.finger = -1;
-    c.candidate = true;
-    c.surface_point = support.contact.point_m;
-    c.outward_normal = -support.contact.push_normal;
-    c.force_n = support.optimized.force;
-    c.normal_force_n = support.optimized.normal_force_n;
-    c.cone_margin = frictionConeMargin(support.optimized.force, support.contact.push_normal, overlay.friction_mu);
-    overlay.supports.push_back(c);
-  }
-  if (!session_->shownObjectMesh().empty() && r->physics_active) {
+  PhysicsOverlayInputs inputs;
+  inputs.friction_mu = tuned ? session_->options().optimizer.friction_mu : run.friction_mu;
+  inputs.max_candidate_distance_m = tuned ? session_->options().optimizer.max_candidate_distance_m : run.max_candidate_distance_m;
+  const TriangleMesh& shown_mesh = session_->shownObjectMesh();
+  if (!shown_mesh.empty()) {
     const GroundTruth* truth = session_->groundTruth();
     const ObjectDynamicsOptions& dynamics = session_->options().dynamics;
-    const double mass = truth ? truth->object_mass_kg : dynamics.object_mass_kg;
-    overlay.has_dynamics = true;
+    inputs.has_object_model = true;
+    inputs.object_mass_kg = truth ? truth->object_mass_kg : dynamics.object_mass_kg;
+    inputs.gravity_m_s2 = dynamics.gravity_m_s2;
     // Eq. 4 of the model the run used (the fused surface for tracker runs).
-    const Eigen::Vector3d centre = &session_->shownObjectMesh() == &session_->objectMesh()
+    inputs.centre_of_mass_object = &shown_mesh == &session_->objectMesh()
                                        ? session_->objectCentreOfMass()
-                                       : hollowMassProperties(session_->shownObjectMesh().vertices, mass).centre_of_mass;
-    overlay.centre_of_mass = r->object_pose * centre;
-    overlay.gravity_force_n = mass * dynamics.gravity_m_s2 * r->gravity_direction;
-    overlay.residual_force_n = r->residual_force_n;
-    overlay.residual_torque_nm = r->residual_torque_nm;
+                                       : hollowMassProperties(shown_mesh.vertices, inputs.object_mass_kg).centre_of_mass;
   }
   if (const FrameResult* ghost = session_->tunedGhost()) {
-    // After a parameter change: the result shown before it.
-    for (const TipResult& t : ghost->tips)
-      if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
+    inputs.ghosts.push_back(ghost);  // after a parameter change: the result shown before it
   } else {
     for (int back = 1; back <= 5; ++back)
-      if (const FrameResult* earlier = session_->fullResultFrame(static_cast<size_t>(mode), index - back))
-        for (const TipResult& t : earlier->tips)
-          if (t.optimized.force.norm() > 1e-6) overlay.ghost_forces.emplace_back(t.candidate.surface_point, t.optimized.force);
+      inputs.ghosts.push_back(session_->fullResultFrame(static_cast<size_t>(mode), index - back));
   }
+  const PhysicsOverlay overlay = physicsOverlayOf(*r, inputs);
   cloud_view_->setPhysicsOverlay(overlay);
   if (const HandModel* hand = session_->inspectedHandModel()) {  // the run's own hand where it carries one
     const HandSurfaceMesh surface = tessellateHand(*hand, hand->pose(r->theta), 1, 12);
@@ -500,50 +463,15 @@ void MainWindow::showInspector() {
     inspector_->setPlainText(tr("No results for frame %1 (File > Load results).").arg(index));
     return;
   }
-  QString html = QString("<b>%1</b>%4, frame %2, physics %3%5<br>").arg(QString::fromStdString(session_->results()[mode].mode))
-                     .arg(index).arg(r->physics_active ? tr("on") : tr("off"))
-                     .arg(tuned ? tr(" (re-solved with the tuning panel's parameters)") : QString())
-                     .arg(QString(r->object_lost ? tr(", <b>object lost</b> (the tracker kept its last pose)") : QString()) +
-                          (r->hand_lost ? tr(", <b>hand not seen</b> (the tracker kept its last pose)") : QString()) +
-                          (r->lost && !r->hand_lost && !r->object_lost
-                               ? tr(", <b>hand lost</b> (its fit explains %1 % of the hand points, %2 % of the model lacks depth)")
-                                     .arg(100.0 * r->hand_explained_ratio, 0, 'f', 0)
-                                     .arg(100.0 * r->hand_unsupported_ratio, 0, 'f', 0)
-                               : QString()) +
-                          (r->recovered ? tr(", <b>recovered</b> by the automatic start") : QString()));
-  html += QString("energies: force %1, torque %2, reg %3, tactile %4, smooth %5<br>")
-              .arg(r->energies.force, 0, 'g', 3).arg(r->energies.torque, 0, 'g', 3)
-              .arg(r->energies.regularization, 0, 'g', 3).arg(r->energies.tactile, 0, 'g', 3)
-              .arg(r->energies.smooth, 0, 'g', 3);
-  html += QString("residual force %1 N, torque %2 N m<br>").arg(r->residual_force_n.norm(), 0, 'f', 4)
-              .arg(r->residual_torque_nm.norm(), 0, 'f', 5);
-  html += "<table border=1 cellspacing=0 cellpadding=2><tr><th>tip</th><th>d before mm</th><th>d~ mm</th><th>final mm</th>"
-          "<th>F_N N</th><th>|F| N</th><th>cone margin</th><th>confidence</th><th>points</th><th>slide</th><th>contact</th></tr>";
-  const double mu = tuned ? session_->options().optimizer.friction_mu : session_->loadedResults(static_cast<size_t>(mode)).friction_mu;
-  for (int f = 0; f < kFingerCount; ++f) {
-    if (inspected_finger_ >= 0 && f != inspected_finger_) continue;
-    const TipResult& t = r->tips[f];
-    html += QString("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td><td>%6</td><td>%7</td><td>%8</td><td>%9</td>"
-                    "<td>%10</td><td>%11</td></tr>")
-                .arg(QString::fromStdString(fingerNames()[f]))
-                .arg(1000 * t.candidate.distance_m, 0, 'f', 1).arg(1000 * t.optimized.distance_after_m, 0, 'f', 1)
-                .arg(1000 * t.final_distance_m, 0, 'f', 1).arg(t.optimized.normal_force_n, 0, 'f', 3)
-                .arg(t.optimized.force.norm(), 0, 'f', 3)
-                .arg(frictionConeMargin(t.optimized.force, t.candidate.push_normal, mu), 0, 'f', 3)
-                .arg(t.confidence.confidence, 0, 'f', 2).arg(t.confidence.supporting_points)
-                .arg(slideBranchName(t.slide.branch)).arg(t.in_contact ? tr("yes") : tr("no"));
-  }
-  html += "</table>";
-  if (!r->supports.empty()) {
-    double push_n = 0.0;
-    for (const SupportResult& support : r->supports) push_n += support.optimized.normal_force_n;
-    html += tr("the table: %1 support contacts push %2 N against gravity (weight %3 N)<br>")
-                .arg(r->supports.size())
-                .arg(push_n, 0, 'f', 3)
-                .arg(session_->options().dynamics.object_mass_kg * session_->options().dynamics.gravity_m_s2, 0, 'f', 3);
-  }
-  html += contactChoiceHtml(*r, session_->options().optimizer, inspected_finger_);
-  if (inspected_finger_ >= 0) html += tr("<br>(picked in 3D; click empty space in the 3D view to show all five)");
+  InspectorInputs inputs;
+  inputs.mode = session_->results()[mode].mode;
+  inputs.re_solved = tuned != nullptr;
+  inputs.friction_mu = tuned ? session_->options().optimizer.friction_mu : session_->loadedResults(static_cast<size_t>(mode)).friction_mu;
+  inputs.optimizer = session_->options().optimizer;
+  inputs.object_mass_kg = session_->options().dynamics.object_mass_kg;
+  inputs.gravity_m_s2 = session_->options().dynamics.gravity_m_s2;
+  inputs.only_finger = inspected_finger_;
+  const QString html = inspectorHtml(*r, inputs);
   inspector_->setHtml(html);
 }
 

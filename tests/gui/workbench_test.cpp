@@ -32,6 +32,7 @@
 #include "widgets/frame_prefetcher.h"
 #include "widgets/image_view.h"
 #include "widgets/labeling_controller.h"
+#include "widgets/finger_palette.h"
 #include "widgets/session.h"
 #include "workbench/main_window.h"
 
