@@ -4,15 +4,12 @@
 #include <QActionGroup>
 #include <QDockWidget>
 #include <QCloseEvent>
-#include <QDir>
 #include <QSettings>
 #include <QTextBrowser>
 #include <QToolBar>
 #include <QApplication>
-#include <QPainter>
 #include <QFileDialog>
 #include <QMenuBar>
-#include <QMessageBox>
 #include <QAbstractSpinBox>
 #include <QKeyEvent>
 #include <QLineEdit>
@@ -20,18 +17,13 @@
 #include <QStatusBar>
 #include <QVBoxLayout>
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 
 #include "eval/coco_keypoints.h"
 #include "eval/frame_events.h"
 #include "eval/metric_plots.h"
 #include "hand/hand_mesh.h"
-#include "base/error.h"
 #include "base/json_io.h"
 #include <nlohmann/json.hpp>
-#include "physics/friction_cone.h"
-#include "widgets/contact_choice_text.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
 #include "widgets/image_view.h"
@@ -43,33 +35,24 @@
 #include "widgets/plots_panel.h"
 #include "widgets/finger_palette.h"
 #include "widgets/tuning_panel.h"
+#include "workbench/capture_controller.h"
+#include "workbench/error_reporter.h"
+#include "workbench/export_controller.h"
 
 namespace hoi {
 
 MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
-    : QMainWindow(parent), session_(session), interactive_(interactive) {
+    : QMainWindow(parent), session_(session), interactive_(interactive), errors_(this, interactive) {
   setWindowTitle(tr("hoi workbench"));
+  capture_ = new CaptureController(session_, &errors_, this);
+  connect(capture_, &CaptureController::message, this, [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
   auto* central = new QWidget(this);
   auto* layout = new QVBoxLayout(central);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* splitter = new QSplitter(Qt::Horizontal, central);
   splitter->setObjectName("view_splitter");
   depth_view_ = new ImageView(tr("Depth"), splitter);
-  connect(depth_view_, &ImageView::pixelClicked, this, [this](const QPointF& pixel) {
-    if (placement_step_ == 1) {
-      placement_hand_pixel_ = pixel;
-      placement_step_ = 2;
-      statusBar()->showMessage(tr("Place the tracker: now click the object in the depth view"));
-    } else if (placement_step_ == 2) {
-      placement_step_ = 0;
-      try {
-        session_->placeTrackerStart(Eigen::Vector2d(placement_hand_pixel_.x(), placement_hand_pixel_.y()), Eigen::Vector2d(pixel.x(), pixel.y()));
-        statusBar()->showMessage(tr("tracker placed: Capture > Track the stream, then start the stream"), 8000);
-      } catch (const InputError& e) {
-        reportError(tr("Cannot place the tracker"), QString::fromStdString(e.what()));
-      }
-    }
-  });
+  connect(depth_view_, &ImageView::pixelClicked, this, [this](const QPointF& pixel) { capture_->takeDepthClick(pixel); });
   depth_view_->setObjectName("depth_view");
   color_view_ = new ImageView(tr("Colour"), splitter);
   color_view_->setObjectName("color_view");
@@ -84,6 +67,9 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   layout->addWidget(timeline_);
   setCentralWidget(central);
   labeling_ = new LabelingController(session_, color_view_, this);
+  connect(capture_, &CaptureController::captureStarting, timeline_, &TimelineWidget::stop);
+  exporter_ = new ExportController(session_, &errors_, {this, depth_view_, color_view_, cloud_view_});
+  connect(exporter_, &ExportController::message, this, [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
   // Panels: docks named "<name>_dock", hidden until asked for (View menu, --panels).
   const auto add_dock = [this](QWidget* panel, const QString& title, const QString& name, Qt::DockWidgetArea area) {
     panel->setObjectName(name + "_panel");
@@ -103,7 +89,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   auto* tuning_dock = add_dock(tuning_, tr("Tuning"), "tuning", Qt::LeftDockWidgetArea);
   auto* inspector_dock = add_dock(inspector_, tr("Inspector"), "inspector", Qt::RightDockWidgetArea);
   connect(plots_, &PlotsPanel::frameRequested, this, [this](int frame) { session_->setCurrentFrame(frame); });
-  connect(tuning_, &TuningPanel::errorOccurred, this, [this](const QString& m) { reportError(tr("Parameters"), m); });
+  connect(tuning_, &TuningPanel::errorOccurred, this, [this](const QString& m) { errors_.report(tr("Parameters"), m); });
   connect(session_, &Session::tunedResultChanged, this, [this] { showPhysics(session_->currentFrameIndex()); });
   buildMenus();
   buildLabelMenu();
@@ -131,7 +117,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   });
   connect(labeling_, &LabelingController::frameRequested, this, [this](int index) { session_->setCurrentFrame(index); });
   connect(labeling_, &LabelingController::message, this, [this](const QString& text) { statusBar()->showMessage(text, 4000); });
-  connect(evaluation_, &EvaluationPanel::errorOccurred, this, [this](const QString& m) { reportError(tr("Evaluation"), m); });
+  connect(evaluation_, &EvaluationPanel::errorOccurred, this, [this](const QString& m) { errors_.report(tr("Evaluation"), m); });
 
   connect(timeline_, &TimelineWidget::frameRequested, this, [this](int index) {
     if (!session_->setCurrentFrame(index)) timeline_->stop();
@@ -140,7 +126,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   connect(session_, &Session::currentFrameChanged, this, &MainWindow::showFrame);
   connect(session_, &Session::errorOccurred, this, [this](const QString& message) {
     timeline_->stop();
-    reportError(tr("Cannot read frame"), message);
+    errors_.report(tr("Cannot read frame"), message);
   });
 
   // Left/Right/Space reach the timeline from anywhere in the window (also from the 3D view,
@@ -185,66 +171,20 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Save results of the inspected mode..."), this, [this] {
     const int mode = session_->inspectedMode();
     if (mode < 0) {
-      reportError(tr("Save results"), tr("No results are loaded."));
+      errors_.report(tr("Save results"), tr("No results are loaded."));
       return;
     }
     const QString path = QFileDialog::getSaveFileName(this, tr("Save results"), QString(), tr("Results (*.json)"));
     if (path.isEmpty()) return;
-    try {
-      session_->saveResults(static_cast<size_t>(mode), path.toStdString());
-    } catch (const std::exception& e) {
-      reportError(tr("Cannot save results"), QString::fromStdString(e.what()));
-    }
+    errors_.attempt(tr("Cannot save results"), [&] { session_->saveResults(static_cast<size_t>(mode), path.toStdString()); });
   });
   file->addSeparator();
   file->addAction(tr("&Quit"), qApp, &QApplication::quit, QKeySequence::Quit);
   QMenu* capture = menuBar()->addMenu(tr("&Capture"));
-  capture->addAction(tr("&Start the stream"), this, [this] { startCapture(); });
-  capture->addAction(tr("Start and &record to a folder..."), this, [this] {
-    const QString folder = QFileDialog::getSaveFileName(this, tr("New sequence folder for the recording"));
-    if (!folder.isEmpty()) startCapture(folder);
-  });
-  capture->addAction(tr("S&top"), this, [this] { stopCapture(); });
-  capture->addSeparator();
-  track_stream_action_ = capture->addAction(tr("&Track the stream (Stage I + physics, mode full)"));
-  track_stream_action_->setCheckable(true);
-  capture->addAction(tr("&Place the tracker: click the hand, then the object"), this, [this] { beginTrackerPlacement(); });
-  capture->addAction(tr("Use a &known object model..."), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Object mesh (metres, the object's frame)"), QString(),
-                                                      tr("Meshes (*.ply *.obj)"));
-    if (path.isEmpty()) return;
-    try {
-      session_->setKnownObjectModel(path.toStdString());
-      statusBar()->showMessage(tr("live tracking uses %1 instead of fusing the object").arg(path), 5000);
-    } catch (const InputError& e) {
-      reportError(tr("Known object model"), QString::fromStdString(e.what()));
-    }
-  });
-  capture->addAction(tr("&Fuse the object (no known model)"), this, [this] {
-    session_->setKnownObjectModel("");
-    statusBar()->showMessage(tr("live tracking fuses the object"), 5000);
-  });
-  capture->addAction(tr("Object model &complete now"), this, [this] {
-    session_->forceObjectComplete();
-    statusBar()->showMessage(tr("the object model counts as complete from frame %1").arg(session_->currentFrameIndex()), 5000);
-  });
+  capture_->fillMenu(capture);
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName("view_menu");
-  QMenu* shots = view->addMenu(tr("&Screenshot"));
-  for (const char* name : {"window", "depth", "colour", "3d"}) {
-    shots->addAction(tr("of the %1...").arg(name), this, [this, name] {
-      const QString path = QFileDialog::getSaveFileName(this, tr("Save screenshot"), QString(), tr("PNG (*.png)"));
-      if (!path.isEmpty()) saveViewImage(name, path);
-    });
-  }
-  view->addAction(tr("Export frame range as PNG..."), this, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Folder for the frames"));
-    if (folder.isEmpty()) return;
-    const int first = timeline_->currentFrame();
-    const int last = std::min(session_->frameCount() - 1, first + 99);
-    const int written = exportFrameRange("window", first, last, folder);
-    statusBar()->showMessage(tr("wrote %1 frames to %2").arg(written).arg(folder), 5000);
-  });
+  exporter_->fillMenu(view, [this] { return timeline_->currentFrame(); });
   QAction* segment = view->addAction(tr("Colour the cloud by segmentation"), this, [this](bool on) {
     segment_cloud_ = on;
     if (session_->hasSequence()) showFrame(session_->currentFrameIndex());
@@ -285,21 +225,14 @@ void MainWindow::buildLabelMenu() {
     const QString path = QFileDialog::getSaveFileName(this, tr("Save fingertip labels"), session_->labelsPath(),
                                                       tr("Labels (*.json)"));
     if (path.isEmpty()) return;
-    try {
-      session_->saveLabelsAs(path);
-    } catch (const InputError& e) {
-      reportError(tr("Cannot save labels"), QString::fromStdString(e.what()));
-    }
+    errors_.attempt(tr("Cannot save labels"), [&] { session_->saveLabelsAs(path); });
   });
   labels->addAction(tr("Export as &COCO keypoints..."), this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, tr("Export COCO keypoints"), QString(), tr("COCO (*.json)"));
     if (path.isEmpty()) return;
-    try {
-      writeJsonFileAtomically(path.toStdString(),
-                              labelsToCoco(session_->labels().labels(), session_->info().color_extension));
-    } catch (const InputError& e) {
-      reportError(tr("Cannot export labels"), QString::fromStdString(e.what()));
-    }
+    errors_.attempt(tr("Cannot export labels"), [&] {
+      writeJsonFileAtomically(path.toStdString(), labelsToCoco(session_->labels().labels(), session_->info().color_extension));
+    });
   });
 
   auto* tips = addToolBar(tr("Fingertip"));
@@ -419,39 +352,6 @@ void MainWindow::showPhysics(int index) {
   showInspector();
 }
 
-ScrubProfile MainWindow::profileScrub(int frames, double pace_fps) {
-  PhysicsLayers all;
-  all.ghost = true;
-  cloud_view_->setPhysicsLayers(all);
-  QApplication::processEvents();
-  ScrubProfile profile;
-  const int count = std::max(1, session_->frameCount());
-  const int start = session_->currentFrameIndex();
-  const auto ms = [](auto from, auto to) { return std::chrono::duration<double, std::milli>(to - from).count(); };
-  auto next_step = std::chrono::steady_clock::now();
-  for (int k = 1; k <= frames; ++k) {
-    if (pace_fps > 0) {  // as playback: the next step when its time comes (the events of the wait handled)
-      next_step += std::chrono::microseconds(static_cast<long long>(1e6 / pace_fps));
-      while (std::chrono::steady_clock::now() < next_step) QApplication::processEvents(QEventLoop::AllEvents, 1);
-    }
-    // One step as the timeline makes it, done to the end: the frame (from the prefetch cache when the
-    // worker has it), the 3D view rendered, then the event loop's turn as in the application: the 2D
-    // views and the timeline painted in one pass (one flush to the screen), the plots' cursor.
-    const auto begin = std::chrono::steady_clock::now();
-    session_->setCurrentFrame((start + k) % count);
-    const auto shown = std::chrono::steady_clock::now();
-    cloud_view_->renderNow();
-    const auto rendered = std::chrono::steady_clock::now();
-    QApplication::processEvents();
-    const auto end = std::chrono::steady_clock::now();
-    profile.frame_ms.push_back(ms(begin, shown));
-    profile.view3d_ms.push_back(ms(shown, rendered));
-    profile.views2d_ms.push_back(ms(rendered, end));
-    profile.total_ms.push_back(ms(begin, end));
-  }
-  return profile;
-}
-
 QString MainWindow::inspectorText() const { return inspector_->toPlainText(); }
 
 void MainWindow::showInspector() {
@@ -477,7 +377,7 @@ void MainWindow::showInspector() {
 
 void MainWindow::setLabelingMode(bool on) {
   if (on && !session_->canLabel()) {
-    reportError(tr("Labelling"), tr("Labels are placed on colour images: open a sequence with a colour stream first."));
+    errors_.report(tr("Labelling"), tr("Labels are placed on colour images: open a sequence with a colour stream first."));
     on = false;
   }
   labeling_->setActive(on);
@@ -499,7 +399,7 @@ void MainWindow::setLabelingMode(bool on) {
 bool MainWindow::showPanel(const QString& name) {
   auto* dock = findChild<QDockWidget*>(name + "_dock");
   if (!dock) {
-    reportError(tr("Panels"), tr("%1: unknown panel (evaluation, tuning, plots, inspector)").arg(name));
+    errors_.report(tr("Panels"), tr("%1: unknown panel (evaluation, tuning, plots, inspector)").arg(name));
     return false;
   }
   dock->show();
@@ -527,24 +427,13 @@ void MainWindow::focus3dOnHand() {
 }
 
 bool MainWindow::loadResults(const QString& path) {
-  try {
-    session_->loadResults(path);
-    findChild<QDockWidget*>("evaluation_dock")->show();
-    return true;
-  } catch (const InputError& e) {
-    reportError(tr("Cannot load results"), QString::fromStdString(e.what()));
-  }
-  return false;
+  if (!errors_.attempt(tr("Cannot load results"), [&] { session_->loadResults(path); })) return false;
+  findChild<QDockWidget*>("evaluation_dock")->show();
+  return true;
 }
 
 bool MainWindow::openLabels(const QString& path) {
-  try {
-    session_->openLabels(path);
-    return true;
-  } catch (const InputError& e) {
-    reportError(tr("Cannot open labels"), QString::fromStdString(e.what()));
-  }
-  return false;
+  return errors_.attempt(tr("Cannot open labels"), [&] { session_->openLabels(path); });
 }
 
 void MainWindow::chooseFolder() {
@@ -559,15 +448,7 @@ void MainWindow::chooseOniFile() {
 }
 
 bool MainWindow::openSequence(const QString& spec) {
-  try {
-    session_->openSequence(spec);
-    return true;
-  } catch (const InputError& e) {
-    reportError(tr("Cannot open sequence"), QString::fromStdString(e.what()));
-  } catch (const std::exception& e) {
-    reportError(tr("Cannot open sequence"), QString::fromStdString(e.what()));
-  }
-  return false;
+  return errors_.attempt(tr("Cannot open sequence"), [&] { session_->openSequence(spec); });
 }
 
 void MainWindow::showSequence() {
@@ -577,8 +458,8 @@ void MainWindow::showSequence() {
   camera_restored_ = false;  // a restored camera serves the first sequence only
   setWindowTitle(tr("hoi workbench - %1").arg(session_->sequenceSpec()));
   if (!session_->groundTruthWarning().isEmpty())
-    reportError(tr("Ground truth"), session_->groundTruthWarning());
-  if (!session_->labelsWarning().isEmpty()) reportError(tr("Labels not loaded"), session_->labelsWarning());
+    errors_.report(tr("Ground truth"), session_->groundTruthWarning());
+  if (!session_->labelsWarning().isEmpty()) errors_.report(tr("Labels not loaded"), session_->labelsWarning());
   if (labeling_->isActive() && !session_->canLabel()) setLabelingMode(false);
 }
 
@@ -684,116 +565,7 @@ void MainWindow::showMarkers2d() {
   depth_view_->setMarkers(depth_markers);
 }
 
-void MainWindow::reportError(const QString& title, const QString& message) {
-  last_error_ = message;
-  std::fprintf(stderr, "error: %s\n", message.toLocal8Bit().constData());
-  if (interactive_) QMessageBox::warning(this, title, message);
-}
 
-bool MainWindow::saveViewImage(const QString& view, const QString& path) {
-  QApplication::processEvents();
-  QImage image;
-  if (view == "window") return saveScreenshot(path);
-  if (view == "3d") image = cloud_view_->renderToImage();
-  else if (view == "depth") image = depth_view_->grab().toImage();
-  else if (view == "colour" || view == "color") image = color_view_->grab().toImage();
-  else {
-    reportError(tr("Screenshot"), tr("%1: unknown view (depth, colour, 3d or window)").arg(view));
-    return false;
-  }
-  if (image.isNull() || !image.save(path)) {
-    reportError(tr("Screenshot"), tr("%1: cannot be written").arg(path));
-    return false;
-  }
-  return true;
-}
-
-int MainWindow::exportFrameRange(const QString& view, int first, int last, const QString& folder) {
-  if (!QDir().mkpath(folder)) {
-    reportError(tr("Export"), tr("%1: cannot be created").arg(folder));
-    return 0;
-  }
-  int written = 0;
-  for (int i = std::max(0, first); i <= std::min(last, session_->frameCount() - 1); ++i) {
-    if (!session_->setCurrentFrame(i)) break;
-    if (!saveViewImage(view, QDir(folder).filePath(QString("frame_%1.png").arg(i, 6, 10, QChar('0'))))) break;
-    ++written;
-  }
-  return written;
-}
-
-void MainWindow::setTrackStream(bool on) { track_stream_action_->setChecked(on); }
-bool MainWindow::tracksStream() const { return track_stream_action_->isChecked(); }
-
-void MainWindow::beginTrackerPlacement() {
-  if (!session_->hasSequence()) {
-    reportError(tr("Place the tracker"), tr("Open a live device, an .oni file or a sequence first."));
-    return;
-  }
-  placement_step_ = 1;
-  statusBar()->showMessage(tr("Place the tracker: click the middle of the hand in the depth view"));
-}
-
-void MainWindow::startCapture(const QString& record_folder) {
-  if (!session_->hasSequence()) {
-    reportError(tr("Capture"), tr("Open a live device or an .oni file first (File menu)."));
-    return;
-  }
-  if (tracksStream()) {
-    try {
-      session_->startLiveTracking(RefinementMode::kFull);
-    } catch (const InputError& e) {
-      reportError(tr("Cannot track the stream"), QString::fromStdString(e.what()));
-      return;
-    }
-  }
-  if (!record_folder.isEmpty()) {
-    try {
-      session_->startRecording(record_folder);
-    } catch (const InputError& e) {
-      reportError(tr("Cannot record"), QString::fromStdString(e.what()));
-      return;
-    }
-  }
-  timeline_->stop();
-  if (!capture_timer_) {
-    capture_timer_ = new QTimer(this);
-    capture_timer_->setInterval(0);  // as fast as frames come (a device's read blocks until the next)
-    connect(capture_timer_, &QTimer::timeout, this, [this] {
-      if (!session_->nextStreamFrame()) {
-        stopCapture();
-        return;
-      }
-      QString tracking;
-      if (const KinematicEstimate* e = session_->lastLiveEstimate(); e && session_->isLiveTracking())
-        tracking = tr(", Stage I %1 ms, object model %2%3%4%5")
-                       .arg(e->total_ms, 0, 'f', 1)
-                       .arg(e->object_complete ? tr("complete") : tr("fusing"))
-                       .arg(e->object_lost ? tr(", object lost: it stays where it was last seen until it is back there") : QString())
-                       .arg(e->hand_lost ? tr(", hand not seen: it keeps its pose and is picked up again when seen") : QString())
-                       .arg(e->hand_tracking_lost ? tr(", hand lost (unhealthy fit): searching for it")
-                            : e->hand_recovered   ? tr(", hand recovered")
-                                                  : QString());
-      statusBar()->showMessage(tr("capturing: frame %1, %2 fps%3%4")
-                                   .arg(session_->streamedFrames())
-                                   .arg(session_->streamFps(), 0, 'f', 1)
-                                   .arg(session_->isRecording() ? tr(", recording") : QString())
-                                   .arg(tracking));
-    });
-  }
-  capture_timer_->start();
-}
-
-void MainWindow::stopCapture() {
-  if (capture_timer_) capture_timer_->stop();
-  session_->stopLiveTracking();
-  if (session_->isRecording()) {
-    const int kept = session_->stopRecording();
-    statusBar()->showMessage(tr("recording finished: %1 frames").arg(kept), 8000);
-  }
-}
-
-bool MainWindow::isCapturing() const { return capture_timer_ && capture_timer_->isActive(); }
 
 void MainWindow::saveLayout() const {
   QSettings settings("hoi", "workbench");
@@ -820,23 +592,6 @@ void MainWindow::restoreLayout() {
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (interactive_) saveLayout();
   QMainWindow::closeEvent(event);
-}
-
-bool MainWindow::saveScreenshot(const QString& path) {
-  QApplication::processEvents();
-  // The 3D view is a native OpenGL window that grab() does not see: its own image goes where it is.
-  // (Rendered before grab(), which leaves the view's OpenGL state unfit for a render of its own.)
-  const QImage view3d = cloud_view_->isVisible() ? cloud_view_->renderToImage() : QImage();  // full detail
-  QImage image = grab().toImage();
-  if (!view3d.isNull()) {
-    QPainter painter(&image);
-    painter.drawImage(QRect(cloud_view_->mapTo(this, QPoint(0, 0)), cloud_view_->size()), view3d);
-  }
-  if (image.isNull() || !image.save(path)) {
-    reportError(tr("Screenshot"), tr("%1: cannot be written").arg(path));
-    return false;
-  }
-  return true;
 }
 
 }  // namespace hoi

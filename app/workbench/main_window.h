@@ -1,7 +1,15 @@
 #pragma once
-// The workbench window: depth, colour and 3D views of the current frame over a timeline.
+// The workbench window: depth, colour and 3D views of the current frame over a timeline, the panels
+// in docks, the menus. It lays out and wires: capture and the tracker's placement live in
+// CaptureController, images out and the scrub profile in ExportController, error reporting in
+// ErrorReporter; what the views draw comes from the pure functions of widgets/ (physics_overlay.h,
+// inspector_text.h, frameEventMarkers).
 #include <QMainWindow>
 #include <vector>
+
+#include "workbench/capture_controller.h"
+#include "workbench/error_reporter.h"
+#include "workbench/export_controller.h"
 
 namespace hoi {
 struct FrameResult;
@@ -21,12 +29,6 @@ class EvaluationPanel;
 class TuningPanel;
 class PlotsPanel;
 
-// Per scrub step, in ms: the whole step and its parts (the frame made current with its overlays'
-// geometry, the 3D render, the 2D views with the events the step queued).
-struct ScrubProfile {
-  std::vector<double> total_ms, frame_ms, view3d_ms, views2d_ms;
-};
-
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
@@ -35,35 +37,29 @@ class MainWindow : public QMainWindow {
 
   // Opens a sequence; on failure reports the error (dialog or stderr) and returns false.
   bool openSequence(const QString& spec);
-  // Renders every view now and writes the window image; false (and a message) on failure.
-  bool saveScreenshot(const QString& path);
-  // One view ("depth", "colour", "3d") or the window ("window") as a PNG; false and a message on failure.
-  bool saveViewImage(const QString& view, const QString& path);
-  // Frames first..last (inclusive) of `view` as folder/frame_NNNNNN.png; returns the number written.
-  int exportFrameRange(const QString& view, int first, int last, const QString& folder);
+  // Images out (ExportController).
+  bool saveScreenshot(const QString& path) { return exporter_->saveScreenshot(path); }
+  bool saveViewImage(const QString& view, const QString& path) { return exporter_->saveViewImage(view, path); }
+  int exportFrameRange(const QString& view, int first, int last, const QString& folder) {
+    return exporter_->exportFrameRange(view, first, last, folder);
+  }
   // Window layout, docks and the 3D camera, kept between sessions (QSettings).
   void saveLayout() const;
   void restoreLayout();
-  // Capture: reads the open stream frame after frame (as fast as it comes) until stopped, the
-  // stream ends or the device fails; with a folder, records it there.
-  void startCapture(const QString& record_folder = QString());
-  void stopCapture();
-  bool isCapturing() const;
-  // Whether captures run the depth tracker and the physics on the stream (Capture menu).
-  void setTrackStream(bool on);
-  bool tracksStream() const;
-  // The next two clicks on the depth view place the tracker: the hand's palm, then the object.
-  void beginTrackerPlacement();
+  // Capture and the tracker's placement (CaptureController).
+  void startCapture(const QString& record_folder = QString()) { capture_->startCapture(record_folder); }
+  void stopCapture() { capture_->stopCapture(); }
+  bool isCapturing() const { return capture_->isCapturing(); }
+  void setTrackStream(bool on) { capture_->setTrackStream(on); }
+  bool tracksStream() const { return capture_->tracksStream(); }
+  void beginTrackerPlacement() { capture_->beginTrackerPlacement(); }
   // Loads results.json of one mode / a label file; on failure reports the error and returns false.
   bool loadResults(const QString& path);
   bool openLabels(const QString& path);
   void setLabelingMode(bool on);
   // Shows a dock: "evaluation", "tuning", "plots" or "inspector"; false (and a message) otherwise.
   bool showPanel(const QString& name);
-  // Steps through `frames` frames (wrapping) with every overlay on, rendering every view each step,
-  // and returns the time of each step in ms (the frame's reading and preprocessing included). With
-  // pace_fps > 0 a step starts every 1/pace_fps s (playback), else right after the last.
-  ScrubProfile profileScrub(int frames, double pace_fps = 0.0);
+  ScrubProfile profileScrub(int frames, double pace_fps = 0.0) { return exporter_->profileScrub(frames, pace_fps); }
   // Zooms the colour view on the fingertip markers of the current frame (after layout).
   void focusColourViewOnHand();
   // Points the 3D camera at the fingertips of the current frame (results, else ground truth).
@@ -74,7 +70,7 @@ class MainWindow : public QMainWindow {
   TuningPanel* tuningPanel() const { return tuning_; }
   PlotsPanel* plotsPanel() const { return plots_; }
   QString inspectorText() const;
-  QString lastError() const { return last_error_; }
+  QString lastError() const { return errors_.lastError(); }
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -94,7 +90,6 @@ class MainWindow : public QMainWindow {
   void showTimelineMarkers();
   void buildLayerMenu(QMenu* view);
   void buildLabelMenu();
-  void reportError(const QString& title, const QString& message);
   void chooseFolder();
   void chooseOniFile();
 
@@ -114,11 +109,9 @@ class MainWindow : public QMainWindow {
   int inspected_finger_ = -1;  // picked in 3D; -1: all five
   bool camera_restored_ = false;
   bool segment_cloud_ = true;
-  class QTimer* capture_timer_ = nullptr;
-  class QAction* track_stream_action_ = nullptr;
-  int placement_step_ = 0;  // 1: waiting for the hand click, 2: for the object click
-  QPointF placement_hand_pixel_;
-  QString last_error_;
+  ErrorReporter errors_;
+  CaptureController* capture_ = nullptr;
+  ExportController* exporter_ = nullptr;
 };
 
 }  // namespace hoi
