@@ -101,7 +101,7 @@ void EvaluationPanel::refresh() {
   breakdown_->setColumnCount(0);
   const bool have_labels = !session_->labels().labels().frames.empty();
   const bool use_labels = reference_->currentIndex() == 0;
-  if (session_->results().empty()) {
+  if (session_->runs().empty()) {
     status_->setText(tr("Load results (File > Load results) to evaluate them."));
     return;
   }
@@ -122,7 +122,8 @@ void EvaluationPanel::refresh() {
   }
   reference_name_ = QString::fromStdString(reference.name);
   QStringList problems;
-  for (const auto& results : session_->results()) {
+  for (const LoadedRun& run : session_->runs()) {
+    const ResultSummary& results = run.summary;
     try {
       metrics_.push_back(evaluateResults(results, reference, session_->options().eval.contact_eps_m));
     } catch (const InputError& e) {
@@ -180,7 +181,8 @@ void EvaluationPanel::refreshPhysical() {
   if (!truth) return;
   const auto& hand = session_->handModel();
   const HandModel* hand_model = hand ? &*hand : nullptr;
-  for (const auto& results : session_->results()) {
+  for (const LoadedRun& run : session_->runs()) {
+    const ResultSummary& results = run.summary;
     try {
       physical_metrics_.push_back(evaluatePhysicalAccuracy(results, *truth, session_->sequenceObject(), hand_model));
     } catch (const InputError&) {

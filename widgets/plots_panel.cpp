@@ -103,9 +103,9 @@ void PlotsPanel::refresh() {
         reference = referenceFromLabels(session_->labels().labels(), "labels", session_->groundTruth());
       else if (session_->groundTruth())
         reference = referenceFromGroundTruth(*session_->groundTruth());
-      for (size_t k = 0; k < session_->results().size() && !reference.frames.empty(); ++k) {
+      for (size_t k = 0; k < session_->runs().size() && !reference.frames.empty(); ++k) {
         try {
-          const ModeMetrics m = evaluateResults(session_->results()[k], reference, session_->options().eval.contact_eps_m);
+          const ModeMetrics m = evaluateResults(session_->runs()[k].summary, reference, session_->options().eval.contact_eps_m);
           QCPGraph* g = add(QString::fromStdString(m.mode), QColor(60 + 80 * int(k % 3), 100, 220 - 60 * int(k % 3)));
           for (size_t i = 0; i < m.frame_indices.size(); ++i) g->addData(m.frame_indices[i], m.per_frame_px_error[i]);
         } catch (const InputError&) {

@@ -105,8 +105,7 @@ void Session::startLiveTracking(RefinementMode mode) {
   live.friction_mu = options_.optimizer.friction_mu;
   live.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
   setResults(std::move(live));
-  for (size_t k = 0; k < results_.size(); ++k)
-    if (results_[k].mode == refinementModeName(mode)) live_results_index_ = k;
+  live_results_index_ = *runs_.find(refinementModeName(mode));
 }
 
 void Session::stopLiveTracking() { live_.reset(); }
@@ -132,10 +131,8 @@ void Session::trackStreamFrame(const Frame& frame) {
     FrameResult result = live_->process(frame, info().depth_scale_m);
     // Append to the live mode's results; its object model is the tracker's.
     const size_t k = live_results_index_;
-    mode_objects_[k] = live_->objectModel();
-    results_[k].frames.push_back(summarizeFrame(result));
-    loaded_[k].frames.push_back(std::move(result));
-    result_frame_of_index_[k][frame.index] = loaded_[k].frames.size() - 1;
+    runs_[k].object_model = live_->objectModel();
+    runs_[k].append(std::move(result));
     emit resultsChanged();
   } catch (const InputError& e) {
     stopLiveTracking();
@@ -191,12 +188,12 @@ void Session::loadParameters(const QString& path) {
 void Session::saveParameters(const QString& path) const { writeJsonFileAtomically(path.toStdString(), registry_.toJson()); }
 
 const HandModel* Session::runHandModel(size_t mode_index) const {
-  if (mode_index < loaded_.size() && loaded_[mode_index].hand_model) return &*loaded_[mode_index].hand_model;
+  if (mode_index < runs_.size() && runs_[mode_index].full.hand_model) return &*runs_[mode_index].full.hand_model;
   return hand_model_ ? &*hand_model_ : nullptr;
 }
 
 const HandModel* Session::inspectedHandModel() const {
-  if (inspected_mode_ >= 0) return runHandModel(static_cast<size_t>(inspected_mode_));
+  if (runs_.inspected() >= 0) return runHandModel(static_cast<size_t>(runs_.inspected()));
   return hand_model_ ? &*hand_model_ : nullptr;
 }
 
@@ -204,7 +201,7 @@ QString Session::resolveUnavailableReason() const {
   if (!hasSequence()) return tr("open a sequence");
   if (!inspectedHandModel()) return tr("the sequence has no hand model (hand.json) and the results hold none");
   if (!physicsObject()) return tr("the sequence has no object model the physics can use");
-  if (inspected_mode_ < 0) return tr("load results (File > Load results) to re-solve their frames");
+  if (runs_.inspected() < 0) return tr("load results (File > Load results) to re-solve their frames");
   return QString();
 }
 
@@ -212,8 +209,8 @@ bool Session::canResolve() const { return resolveUnavailableReason().isEmpty(); 
 
 void Session::resolveCurrentFrame() {
   if (!canResolve()) return;
-  const LoadedResults& run = loaded_[static_cast<size_t>(inspected_mode_)];
-  if (!fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_)) return;
+  const LoadedResults& run = runs_.inspectedRun()->full;
+  if (!fullResultFrame(static_cast<size_t>(runs_.inspected()), current_index_)) return;
   try {
     const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, options_.preprocess);
     FrameResult solved = resolveFrame(run, current_index_, *inspectedHandModel(), *physicsObject(), options_, info().fps,
@@ -222,7 +219,7 @@ void Session::resolveCurrentFrame() {
     if (tuned_ && tuned_->index == current_index_)
       tuned_ghost_ = tuned_;
     else
-      tuned_ghost_ = *fullResultFrame(static_cast<size_t>(inspected_mode_), current_index_);
+      tuned_ghost_ = *fullResultFrame(static_cast<size_t>(runs_.inspected()), current_index_);
     tuned_ = std::move(solved);
   } catch (const InputError& e) {
     emit errorOccurred(QString::fromStdString(e.what()));
@@ -241,9 +238,9 @@ const FrameResult* Session::tunedGhost() const {
 
 bool Session::startApplyToSequence() {
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
-  if (apply_thread_ || !folder || inspected_mode_ < 0) return false;
-  apply_mode_ = results_[static_cast<size_t>(inspected_mode_)].mode;
-  apply_kinematics_ = loaded_[static_cast<size_t>(inspected_mode_)].kinematics == "tracker" ? "tracker" : "perturbed-gt";
+  if (apply_thread_ || !folder || runs_.inspected() < 0) return false;
+  apply_mode_ = runs_.inspectedRun()->full.mode;
+  apply_kinematics_ = runs_.inspectedRun()->full.kinematics == "tracker" ? "tracker" : "perturbed-gt";
   if (apply_kinematics_ == "perturbed-gt" && !ground_truth_) return false;
   apply_cancel_ = false;
   apply_done_ = 0;
@@ -252,7 +249,7 @@ bool Session::startApplyToSequence() {
   apply_model_.reset();
   apply_error_.clear();
   // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
-  apply_hand_ = loaded_[static_cast<size_t>(inspected_mode_)].hand_model;
+  apply_hand_ = runs_.inspectedRun()->full.hand_model;
   const std::filesystem::path path = folder->folder();
   const PipelineOptions options = options_;
   const RefinementMode mode = parseRefinementMode(apply_mode_);
@@ -345,11 +342,7 @@ void Session::openSequence(const QString& spec) {
     }
   }
   loadGroundTruth();
-  results_.clear();
-  loaded_.clear();
-  mode_objects_.clear();
-  inspected_mode_ = -1;
-  result_frame_of_index_.clear();
+  runs_.clear();
   loadDefaultLabels();
   current_index_ = -1;
   current_.reset();
@@ -457,25 +450,20 @@ void Session::afterLabelEdit() {
 }
 
 void Session::setInspectedMode(int mode_index) {
-  if (mode_index < -1 || mode_index >= static_cast<int>(results_.size())) return;
-  inspected_mode_ = mode_index;
-  emit resultsChanged();
+  if (runs_.setInspected(mode_index)) emit resultsChanged();
 }
 
 const FrameResult* Session::fullResultFrame(size_t mode_index, int index) const {
-  if (mode_index >= loaded_.size()) return nullptr;
-  const auto& lookup = result_frame_of_index_[mode_index];
-  const auto it = lookup.find(index);
-  return it == lookup.end() ? nullptr : &loaded_[mode_index].frames[it->second];
+  return mode_index < runs_.size() ? runs_[mode_index].frame(index) : nullptr;
 }
 
 void Session::saveResults(size_t mode_index, const std::filesystem::path& path) const {
-  if (mode_index >= loaded_.size()) throw InputError("save results", "no results of that mode are loaded");
-  const LoadedResults& run = loaded_[mode_index];
+  if (mode_index >= runs_.size()) throw InputError("save results", "no results of that mode are loaded");
+  const LoadedResults& run = runs_[mode_index].full;
   std::string model_file =
       run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string();
   bool model_exact = run.object_model_exact;
-  const ObjectShape* own = mode_index < mode_objects_.size() ? mode_objects_[mode_index].get() : nullptr;
+  const ObjectShape* own = runs_[mode_index].object_model.get();
   if (model_file.empty() && own && !own->mesh().empty()) {
     const std::filesystem::path model = path.parent_path() / (path.stem().string() + ".object.ply");
     saveTriangleMeshPly(own->mesh(), model);
@@ -487,8 +475,7 @@ void Session::saveResults(size_t mode_index, const std::filesystem::path& path) 
 }
 
 const ObjectShape* Session::physicsObject() const {
-  if (inspected_mode_ >= 0 && static_cast<size_t>(inspected_mode_) < mode_objects_.size() && mode_objects_[inspected_mode_])
-    return mode_objects_[inspected_mode_].get();
+  if (const LoadedRun* run = runs_.inspectedRun(); run && run->object_model) return run->object_model.get();
   return physics_object_.get();
 }
 
@@ -507,34 +494,14 @@ void Session::loadResults(const QString& path) {
 }
 
 void Session::setResults(LoadedResults loaded, std::shared_ptr<const ObjectShape> object_model) {
-  ResultSummary results = summarizeResults(loaded);
   tuned_.reset();
   tuned_ghost_.reset();
-  std::map<int, size_t> by_index;
-  for (size_t k = 0; k < results.frames.size(); ++k) by_index[results.frames[k].index] = k;
-  for (size_t k = 0; k < results_.size(); ++k)
-    if (results_[k].mode == results.mode) {
-      results_[k] = std::move(results);
-      loaded_[k] = std::move(loaded);
-      mode_objects_[k] = std::move(object_model);
-      result_frame_of_index_[k] = std::move(by_index);
-      emit resultsChanged();
-      return;
-    }
-  results_.push_back(std::move(results));
-  loaded_.push_back(std::move(loaded));
-  mode_objects_.push_back(std::move(object_model));
-  result_frame_of_index_.push_back(std::move(by_index));
-  // The most refined mode loaded is the one inspected in 3D.
-  inspected_mode_ = static_cast<int>(results_.size()) - 1;
+  runs_.set(std::move(loaded), std::move(object_model));
   emit resultsChanged();
 }
 
 const ResultFrameSummary* Session::resultFrame(size_t mode_index, int index) const {
-  if (mode_index >= results_.size()) return nullptr;
-  const auto& lookup = result_frame_of_index_[mode_index];
-  const auto it = lookup.find(index);
-  return it == lookup.end() ? nullptr : &results_[mode_index].frames[it->second];
+  return mode_index < runs_.size() ? runs_[mode_index].summaryFrame(index) : nullptr;
 }
 
 const GroundTruthFrame* Session::groundTruthFrame(int index) const {

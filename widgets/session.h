@@ -26,6 +26,7 @@
 #include "io/ground_truth.h"
 #include "tracking/depth_preprocessing.h"
 #include "widgets/frame_prefetcher.h"
+#include "widgets/loaded_runs.h"
 
 namespace hoi {
 
@@ -77,9 +78,10 @@ class Session : public QObject {
   // Results of each mode (results.json of `hoi run`); a file of a mode already loaded replaces it.
   // Throws InputError naming the file; nothing changes then.
   void loadResults(const QString& path);
-  const std::vector<ResultSummary>& results() const { return results_; }
-  // Everything the run of `mode_index` holds (contacts, forces, energies, parameters).
-  const LoadedResults& loadedResults(size_t mode_index) const { return loaded_[mode_index]; }
+  // The loaded runs, one per mode: runs()[k].summary for the metrics, .full for everything the file
+  // holds (contacts, forces, energies, parameters), .object_model for the model its physics used.
+  const LoadedRuns& runs() const { return runs_; }
+  const LoadedResults& loadedResults(size_t mode_index) const { return runs_[mode_index].full; }
   // The hand a loaded run tracked with (its results file's hand_model, a calibrated hand say), else
   // the sequence's (handModel()); null where neither exists.
   const HandModel* runHandModel(size_t mode_index) const;
@@ -93,7 +95,7 @@ class Session : public QObject {
   const ResultFrameSummary* resultFrame(size_t mode_index, int index) const;
   const FrameResult* fullResultFrame(size_t mode_index, int index) const;
   // The mode whose physics the 3D view shows (-1: none loaded).
-  int inspectedMode() const { return inspected_mode_; }
+  int inspectedMode() const { return runs_.inspected(); }
   void setInspectedMode(int mode_index);
   // Centre of mass of the object mesh in its own frame (Eq. 4, hollow), when a mesh is loaded.
   const Eigen::Vector3d& objectCentreOfMass() const { return object_centre_of_mass_; }
@@ -219,12 +221,8 @@ class Session : public QObject {
   std::optional<HandModel> hand_model_;
   TriangleMesh object_mesh_;
   QString ground_truth_warning_;
-  std::vector<ResultSummary> results_;
-  std::vector<LoadedResults> loaded_;
-  std::vector<std::shared_ptr<const ObjectShape>> mode_objects_;  // per loaded_: the run's own object model
-  int inspected_mode_ = -1;
+  LoadedRuns runs_;
   Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
-  std::vector<std::map<int, size_t>> result_frame_of_index_;  // per results_, frame index -> position
   std::unique_ptr<LabelEditor> labels_;
   std::unique_ptr<SequenceFolderWriter> recorder_;
   double stream_fps_ = 0.0;

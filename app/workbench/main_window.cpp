@@ -286,8 +286,8 @@ void MainWindow::buildLayerMenu(QMenu* view) {
   QMenu* modes = view->addMenu(tr("&Inspect mode"));
   connect(modes, &QMenu::aboutToShow, this, [this, modes] {
     modes->clear();
-    for (size_t k = 0; k < session_->results().size(); ++k) {
-      QAction* a = modes->addAction(QString::fromStdString(session_->results()[k].mode));
+    for (size_t k = 0; k < session_->runs().size(); ++k) {
+      QAction* a = modes->addAction(QString::fromStdString(session_->runs()[k].summary.mode));
       a->setCheckable(true);
       a->setChecked(static_cast<int>(k) == session_->inspectedMode());
       connect(a, &QAction::triggered, this, [this, k] { session_->setInspectedMode(static_cast<int>(k)); });
@@ -364,7 +364,7 @@ void MainWindow::showInspector() {
     return;
   }
   InspectorInputs inputs;
-  inputs.mode = session_->results()[mode].mode;
+  inputs.mode = session_->runs()[mode].summary.mode;
   inputs.re_solved = tuned != nullptr;
   inputs.friction_mu = tuned ? session_->options().optimizer.friction_mu : session_->loadedResults(static_cast<size_t>(mode)).friction_mu;
   inputs.optimizer = session_->options().optimizer;
@@ -531,7 +531,7 @@ void MainWindow::showMarkers2d() {
   std::vector<ImageView::Marker> color_markers, depth_markers;
   const bool labelling = labeling_->isActive();
   // Fingertips of each loaded mode: small, in the mode's plot colour.
-  for (size_t k = 0; k < session_->results().size(); ++k) {
+  for (size_t k = 0; k < session_->runs().size(); ++k) {
     const ResultFrameSummary* r = session_->resultFrame(k, index);
     if (!r) continue;
     const auto c = seriesColour(k);
@@ -540,7 +540,7 @@ void MainWindow::showMarkers2d() {
       m.pixel = QPointF(r->tips_px[f].x(), r->tips_px[f].y());
       m.colour = QColor(c[0], c[1], c[2]);
       m.radius = 3.0;
-      if (f == 0) m.label = QString::fromStdString(session_->results()[k].mode);
+      if (f == 0) m.label = QString::fromStdString(session_->runs()[k].summary.mode);
       color_markers.push_back(m);
       const Eigen::Vector2d d = session_->info().cameras.depth.project(r->tips_m[f]);
       depth_markers.push_back({QPointF(d.x(), d.y()), m.colour, QString(), false, -1, Qt::SolidLine, false, 2.5});

@@ -794,7 +794,7 @@ class WorkbenchTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(session.streamedFrames() >= 40, 60000);
     window.stopCapture();
     QVERIFY(!session.isLiveTracking());
-    QCOMPARE(session.results().size(), size_t(1));
+    QCOMPARE(session.runs().size(), size_t(1));
     const LoadedResults& live = session.loadedResults(0);
     QCOMPARE(QString::fromStdString(live.kinematics), QString("tracker (live)"));
     QVERIFY(live.frames.size() >= 40);
