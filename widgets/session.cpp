@@ -17,12 +17,7 @@ constexpr int kPrefetchedFrames = 8;  // prepared ahead of the current frame (th
 }  // namespace
 
 Session::Session(QObject* parent) : QObject(parent), labels_(std::make_unique<LabelEditor>(FingertipLabels{})) {}
-Session::~Session() {
-  if (apply_thread_) {
-    apply_cancel_ = true;
-    apply_thread_->join();
-  }
-}
+Session::~Session() = default;
 
 bool Session::nextStreamFrame() {
   if (!source_) return false;
@@ -238,68 +233,37 @@ const FrameResult* Session::tunedGhost() const {
 
 bool Session::startApplyToSequence() {
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
-  if (apply_thread_ || !folder || runs_.inspected() < 0) return false;
-  apply_mode_ = runs_.inspectedRun()->full.mode;
-  apply_kinematics_ = runs_.inspectedRun()->full.kinematics == "tracker" ? "tracker" : "perturbed-gt";
-  if (apply_kinematics_ == "perturbed-gt" && !ground_truth_) return false;
-  apply_cancel_ = false;
-  apply_done_ = 0;
-  apply_total_ = apply_kinematics_ == "tracker" ? frameCount() : static_cast<int>(ground_truth_->frames.size());
-  apply_output_.clear();
-  apply_model_.reset();
-  apply_error_.clear();
-  // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
-  apply_hand_ = runs_.inspectedRun()->full.hand_model;
-  const std::filesystem::path path = folder->folder();
-  const PipelineOptions options = options_;
-  const RefinementMode mode = parseRefinementMode(apply_mode_);
+  const LoadedRun* inspected = runs_.inspectedRun();
+  if (apply_.running() || !folder || !inspected) return false;
+  apply_mode_ = inspected->full.mode;
+  apply_kinematics_ = inspected->full.kinematics == "tracker" ? "tracker" : "perturbed-gt";
   const bool tracker = apply_kinematics_ == "tracker";
-  apply_thread_ = std::make_unique<std::thread>([this, path, options, mode, tracker] {
-    try {
-      const auto progress = [this](int done, int total) { apply_done_ = done, apply_total_ = total; };
-      if (tracker) {
-        TrackerInputs inputs = loadTrackerInputs(path);  // its own reader: nothing shared
-        if (apply_hand_) {
-          *inputs.hand = *apply_hand_;
-          inputs.default_hand = false;
-        }
-        calibrateDefaultHand(inputs, options);  // as hoi run: the default hand fitted to the first frames
-        apply_hand_ = *inputs.hand;
-        apply_output_ = runTracker(inputs, options, mode, 0, progress, &apply_cancel_, &apply_model_);
-      } else {
-        PerturbedGtInputs inputs = loadPerturbedGtInputs(path);
-        apply_output_ = runPerturbedGroundTruth(inputs, options, mode, 0, progress, &apply_cancel_);
-      }
-    } catch (const std::exception& e) {
-      apply_error_ = e.what();
-    }
-    apply_done_ = -1;  // finished
-  });
+  if (!tracker && !ground_truth_) return false;
+  // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
+  apply_.start(folder->folder(), options_, parseRefinementMode(apply_mode_), tracker,
+               tracker ? frameCount() : static_cast<int>(ground_truth_->frames.size()), inspected->full.hand_model);
   if (!apply_timer_) {
     apply_timer_ = new QTimer(this);
     apply_timer_->setInterval(100);
     connect(apply_timer_, &QTimer::timeout, this, [this] {
-      if (apply_done_.load() < 0) {
+      if (apply_.finished()) {
         finishApply();
         return;
       }
-      emit applyProgress(apply_done_.load(), apply_total_.load());
+      emit applyProgress(apply_.done(), apply_.total());
     });
   }
   apply_timer_->start();
   return true;
 }
 
-void Session::cancelApplyToSequence() { apply_cancel_ = true; }
+void Session::cancelApplyToSequence() { apply_.cancel(); }
 
 void Session::finishApply() {
   apply_timer_->stop();
-  apply_thread_->join();
-  apply_thread_.reset();
-  const bool completed = !apply_cancel_ && apply_error_.empty() &&
-                         static_cast<int>(apply_output_.size()) == apply_total_.load();
-  if (!apply_error_.empty()) emit errorOccurred(QString::fromStdString(apply_error_));
-  if (completed) {
+  BackgroundRun::Outcome outcome = apply_.take();
+  if (!outcome.error.empty()) emit errorOccurred(QString::fromStdString(outcome.error));
+  if (outcome.completed) {
     LoadedResults results;
     results.sequence = info().name;
     results.mode = apply_mode_;
@@ -307,23 +271,20 @@ void Session::finishApply() {
     results.parameters_json = registry_.toJson().dump();
     results.friction_mu = options_.optimizer.friction_mu;
     results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
-    results.frames = std::move(apply_output_);
+    results.frames = std::move(outcome.frames);
     results.object_model_spacing_m = options_.tracker.tsdf.voxelSizeM();
-    if (apply_kinematics_ == "tracker") results.hand_model = apply_hand_;
-    setResults(std::move(results), std::move(apply_model_));
+    if (apply_kinematics_ == "tracker") results.hand_model = outcome.hand;
+    setResults(std::move(results), std::move(outcome.object_model));
   }
-  apply_output_.clear();
-  emit applyFinished(completed);
+  emit applyFinished(outcome.completed);
 }
 
 void Session::openSequence(const QString& spec) {
   auto source = openFrameSource(spec.toStdString());  // throws InputError; state unchanged
-  if (apply_thread_) {  // a run of the previous sequence: stop it, drop what it made
-    apply_cancel_ = true;
-    apply_thread_->join();
-    apply_thread_.reset();
+  if (apply_.running()) {  // a run of the previous sequence: stop it, drop what it made
+    apply_.cancel();
+    apply_.take();
     apply_timer_->stop();
-    apply_output_.clear();
     emit applyFinished(false);
   }
   tuned_.reset();

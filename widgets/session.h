@@ -25,6 +25,7 @@
 #include "geometry/triangle_mesh.h"
 #include "io/ground_truth.h"
 #include "tracking/depth_preprocessing.h"
+#include "widgets/background_run.h"
 #include "widgets/frame_prefetcher.h"
 #include "widgets/loaded_runs.h"
 
@@ -126,7 +127,7 @@ class Session : public QObject {
   // mode's results. Progress and cancel.
   bool startApplyToSequence();
   void cancelApplyToSequence();
-  bool isApplying() const { return apply_thread_ != nullptr; }
+  bool isApplying() const { return apply_.running(); }
   // Adds results computed in memory (replacing those of the same mode), with the object model the
   // run used when it is not the sequence's.
   void setResults(LoadedResults results, std::shared_ptr<const ObjectShape> object_model = nullptr);
@@ -232,14 +233,9 @@ class Session : public QObject {
   ParameterRegistry registry_ = makeParameterRegistry(options_);
   std::unique_ptr<ObjectShape> physics_object_;  // the model re-solving uses
   std::optional<FrameResult> tuned_, tuned_ghost_;
-  // Background run.
-  std::unique_ptr<std::thread> apply_thread_;
-  std::atomic<bool> apply_cancel_{false};
-  std::atomic<int> apply_done_{0}, apply_total_{0};
-  std::vector<FrameResult> apply_output_;
-  std::string apply_mode_, apply_kinematics_, apply_error_;
-  std::shared_ptr<const ObjectShape> apply_model_;  // the tracker's fused model of the run
-  std::optional<HandModel> apply_hand_;             // the hand it tracked with
+  // Apply to the sequence.
+  BackgroundRun apply_;
+  std::string apply_mode_, apply_kinematics_;
   QTimer* apply_timer_ = nullptr;
   void finishApply();
   QString labels_warning_;
