@@ -74,6 +74,7 @@ if(HOI_BUILD_GUI)
     widgets/physics_overlay_test.cpp
     widgets/inspector_text_test.cpp
     widgets/loaded_runs_test.cpp
+    widgets/live_capture_test.cpp
   )
   target_link_libraries(hoi_widgets_tests PRIVATE hoi_widgets GTest::gtest GTest::gtest_main)
   target_compile_options(hoi_widgets_tests PRIVATE ${HOI_WARNINGS})

@@ -16,6 +16,7 @@ add_library(hoi_widgets
   image_view.cpp
   inspector_text.cpp
   labeling_controller.cpp
+  live_capture.cpp
   loaded_runs.cpp
   evaluation_panel.cpp
   finger_palette.cpp

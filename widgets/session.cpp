@@ -24,74 +24,41 @@ bool Session::nextStreamFrame() {
   try {
     std::optional<Frame> frame = source_->next();
     if (!frame) {
-      if (recorder_) stopRecording();
+      if (capture_.recording()) stopRecording();
       return false;
     }
-    if (recorder_) recorder_->write(*frame);
-    frame->index = streamed_frames_++;
+    if (capture_.recording()) capture_.record(*frame);
+    frame->index = capture_.countFrame();
     current_ = std::make_shared<const PreparedFrame>(prepareFrame(std::move(*frame), source_->info(), preprocessor_));
     current_index_ = current_->index;
   } catch (const InputError& e) {
-    const int kept = recorder_ ? stopRecording() : -1;
+    const int kept = capture_.recording() ? stopRecording() : -1;
     QString message = QString::fromStdString(e.what());
     if (kept >= 0) message += tr("\nThe recording was finished: %1 frames were kept.").arg(kept);
     emit errorOccurred(message);
     return false;
   }
-  const auto now = std::chrono::steady_clock::now();
-  if (streamed_frames_ > 1) {
-    const double dt = std::chrono::duration<double>(now - last_stream_frame_).count();
-    if (dt > 0) stream_fps_ = stream_fps_ > 0 ? 0.9 * stream_fps_ + 0.1 / dt : 1.0 / dt;
-  }
-  last_stream_frame_ = now;
-  if (live_) trackStreamFrame(current_->frame);
+  if (capture_.pipeline()) trackStreamFrame(current_->frame);
   emit currentFrameChanged(current_index_);
   return true;
 }
 
 void Session::setTrackerStart(const HandPose& theta, const Eigen::Isometry3d& object_pose) {
-  if (!theta.allFinite() || !object_pose.matrix().allFinite())
-    throw InputError("tracker start pose", "holds NaN or infinity", "place the hand and the object again");
-  tracker_start_ = std::make_pair(theta, object_pose);
+  capture_.setTrackerStart(theta, object_pose);
 }
 
 void Session::placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel) {
   if (!hasSequence()) throw InputError("tracker placement", "nothing is open", "open a device, an .oni file or a sequence");
-  const SequenceInfo& sequence = info();
-  const cv::Mat depth_m = depthToMetres(currentFrame().depth, sequence.depth_scale_m, preprocessor_.options());
-  // The median depth of the valid pixels in a 7x7 window about the click.
-  auto pointAt = [&](const Eigen::Vector2d& pixel, const char* what) {
-    std::vector<float> values;
-    for (int dv = -3; dv <= 3; ++dv)
-      for (int du = -3; du <= 3; ++du) {
-        const int u = static_cast<int>(std::lround(pixel.x())) + du, v = static_cast<int>(std::lround(pixel.y())) + dv;
-        if (u >= 0 && v >= 0 && u < depth_m.cols && v < depth_m.rows && depth_m.at<float>(v, u) > 0) values.push_back(depth_m.at<float>(v, u));
-      }
-    if (values.empty())
-      throw InputError(std::string("tracker placement: the ") + what, "was clicked where the depth has no data", "click on the " + std::string(what) + " itself");
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    return sequence.cameras.depth.backProject(pixel.x(), pixel.y(), values[values.size() / 2]);
-  };
-  const Eigen::Vector3d hand_point = pointAt(hand_pixel, "hand"), object_point = pointAt(object_pixel, "object");
+  const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, preprocessor_.options());
   if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
-  HandPose theta = hand_model_->restPose();
-  const PosedHand rest = hand_model_->pose(theta);
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& c : rest.centres) centre += c / static_cast<double>(rest.centres.size());
-  theta.head<3>() += hand_point + Eigen::Vector3d(0, 0, 0.015) - centre;  // the palm's middle, behind its skin
-  Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
-  W.translation() = object_point + Eigen::Vector3d(0, 0, 0.02);
-  setTrackerStart(theta, W);
+  const auto [theta, object_pose] = placedTrackerStart(depth_m, info().cameras.depth, *hand_model_, hand_pixel, object_pixel);
+  setTrackerStart(theta, object_pose);
 }
 
 void Session::startLiveTracking(RefinementMode mode) {
   if (!hasSequence()) throw InputError("live tracking", "nothing is open", "open a device, an .oni file or a sequence");
-  if (!tracker_start_)
-    throw InputError("live tracking", "has no start pose", "Capture > Place the tracker: click the hand, then the object");
   if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
-  live_ = std::make_unique<TrackingPipeline>(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, options_, mode,
-                                             tracker_start_->first, tracker_start_->second);
-  if (known_object_) live_->useKnownObject(known_object_);
+  capture_.startTracking(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, options_, mode);
   LoadedResults live;
   live.sequence = info().name;
   live.mode = refinementModeName(mode);
@@ -103,31 +70,26 @@ void Session::startLiveTracking(RefinementMode mode) {
   live_results_index_ = *runs_.find(refinementModeName(mode));
 }
 
-void Session::stopLiveTracking() { live_.reset(); }
+void Session::stopLiveTracking() { capture_.stopTracking(); }
 
 void Session::setKnownObjectModel(const std::string& path) {
-  if (path.empty()) {
-    known_object_.reset();
-    known_object_path_.clear();
-    return;
-  }
-  known_object_ = loadKnownObjectModel(path, options_.tracker.tsdf.voxelSizeM());
-  known_object_path_ = path;
+  capture_.setKnownObjectModel(path, options_.tracker.tsdf.voxelSizeM());
 }
 
 void Session::forceObjectComplete() {
-  if (live_) live_->forceObjectComplete();
+  if (TrackingPipeline* live = capture_.pipeline()) live->forceObjectComplete();
   registry_.set("tracker.complete_at_frame", std::max(0, current_index_));  // runs from here on complete it too
   emit parametersChanged();
 }
 
 void Session::trackStreamFrame(const Frame& frame) {
   try {
-    FrameResult result = live_->process(frame, info().depth_scale_m);
+    TrackingPipeline& live = *capture_.pipeline();
+    FrameResult result = live.process(frame, info().depth_scale_m);
     // Append to the live mode's results; its object model is the tracker's.
-    const size_t k = live_results_index_;
-    runs_[k].object_model = live_->objectModel();
-    runs_[k].append(std::move(result));
+    LoadedRun& run = runs_[live_results_index_];
+    run.object_model = live.objectModel();
+    run.append(std::move(result));
     emit resultsChanged();
   } catch (const InputError& e) {
     stopLiveTracking();
@@ -137,21 +99,13 @@ void Session::trackStreamFrame(const Frame& frame) {
 
 void Session::startRecording(const QString& folder) {
   if (!source_) throw InputError(folder.toStdString(), "nothing to record", "open a device or an .oni file first");
-  SequenceInfo info = source_->info();
-  info.frame_count = 0;
-  if (info.name.empty()) info.name = std::filesystem::path(folder.toStdString()).filename().string();
-  recorder_ = std::make_unique<SequenceFolderWriter>(folder.toStdString(), info);  // throws InputError
+  capture_.startRecording(folder.toStdString(), source_->info());
 }
 
 int Session::stopRecording() {
-  if (!recorder_) return 0;
-  int written = recorder_->framesWritten();
-  try {
-    recorder_->finish();
-  } catch (const InputError& e) {
-    emit errorOccurred(QString::fromStdString(e.what()));
-  }
-  recorder_.reset();
+  std::string error;
+  const int written = capture_.stopRecording(&error);
+  if (!error.empty()) emit errorOccurred(QString::fromStdString(error));
   return written;
 }
 
@@ -289,9 +243,8 @@ void Session::openSequence(const QString& spec) {
   }
   tuned_.reset();
   tuned_ghost_.reset();
-  if (recorder_) stopRecording();
-  streamed_frames_ = 0;
-  stream_fps_ = 0.0;
+  if (capture_.recording()) stopRecording();
+  capture_.reset();
   prefetcher_.reset();
   source_ = std::move(source);
   spec_ = spec;
@@ -312,8 +265,6 @@ void Session::openSequence(const QString& spec) {
 }
 
 void Session::loadGroundTruth() {
-  tracker_start_.reset();
-  stopLiveTracking();
   ground_truth_.reset();
   hand_model_.reset();
   physics_object_.reset();
@@ -330,8 +281,11 @@ void Session::loadGroundTruth() {
     ground_truth_warning_ = QString::fromStdString(e.what());
     return;
   }
-  if (!ground_truth_->frames.empty() && ground_truth_->frames.front().has_theta)
-    tracker_start_ = std::make_pair(ground_truth_->frames.front().theta, Eigen::Isometry3d(ground_truth_->frames.front().object_pose));
+  if (!ground_truth_->frames.empty()) {  // the tracker starts from the truth's first frame
+    const GroundTruthFrame& first = ground_truth_->frames.front();
+    if (first.has_theta && first.theta.allFinite() && first.object_pose.allFinite())
+      capture_.setTrackerStart(first.theta, Eigen::Isometry3d(first.object_pose));
+  }
   // The models it names: without them the truth still gives the tips and the flags the evaluation
   // compares with (as `hoi eval` keeps them), only the physics and the penetration lack the object.
   try {

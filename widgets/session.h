@@ -27,6 +27,7 @@
 #include "tracking/depth_preprocessing.h"
 #include "widgets/background_run.h"
 #include "widgets/frame_prefetcher.h"
+#include "widgets/live_capture.h"
 #include "widgets/loaded_runs.h"
 
 namespace hoi {
@@ -137,14 +138,14 @@ class Session : public QObject {
   // false at the end of the stream or when the device fails (errorOccurred says why; the recording
   // is finished so that what was recorded stays readable). streamFps() is the measured rate.
   bool nextStreamFrame();
-  double streamFps() const { return stream_fps_; }
-  int streamedFrames() const { return streamed_frames_; }
+  double streamFps() const { return capture_.fps(); }
+  int streamedFrames() const { return capture_.streamedFrames(); }
   // Stage I and the physics on the stream (paper Sec. 4, frame after frame): the depth tracker starts
   // from the tracker start pose (the ground truth's first frame where the source has one, else placed
   // by the user with placeTrackerStart) and each streamed frame adds a FrameResult to the results of
   // `mode` (kinematics "tracker (live)"), so every view, plot and the inspector show it; the fused
   // model is that mode's object model. A tracker error stops the tracking with a message.
-  bool hasTrackerStart() const { return tracker_start_.has_value(); }
+  bool hasTrackerStart() const { return capture_.hasTrackerStart(); }
   void setTrackerStart(const HandPose& theta, const Eigen::Isometry3d& object_pose);
   // The user's placement on the current depth frame: the rest hand with its palm at hand_pixel and
   // the object's frame at object_pixel (identity rotation), each a little behind the seen surface.
@@ -155,18 +156,20 @@ class Session : public QObject {
   // tracker instead of fusing one (loadKnownObjectModel at the TSDF voxel); an empty path goes back
   // to fusion. Takes effect at the next startLiveTracking. Throws InputError naming the file.
   void setKnownObjectModel(const std::string& path);
-  const std::string& knownObjectModelPath() const { return known_object_path_; }
+  const std::string& knownObjectModelPath() const { return capture_.knownObjectModelPath(); }
   void stopLiveTracking();
-  bool isLiveTracking() const { return live_ != nullptr; }
+  bool isLiveTracking() const { return capture_.pipeline() != nullptr; }
   // The object model counts as complete from now on (the physics may start).
   void forceObjectComplete();
-  const KinematicEstimate* lastLiveEstimate() const { return live_ ? &live_->lastEstimate() : nullptr; }
+  const KinematicEstimate* lastLiveEstimate() const {
+    return capture_.pipeline() ? &capture_.pipeline()->lastEstimate() : nullptr;
+  }
 
   // Records the incoming frames to a new sequence folder (InputError when it cannot be created).
   void startRecording(const QString& folder);
   // Finishes sequence.json; returns the number of frames written.
   int stopRecording();
-  bool isRecording() const { return recorder_ != nullptr; }
+  bool isRecording() const { return capture_.recording(); }
 
   // Fingertip labels (annotations/README.md) on the colour images. Opening a sequence folder loads
   // <folder>/fingertip_labels.json when it exists, else starts empty and autosaves there after the first
@@ -225,10 +228,6 @@ class Session : public QObject {
   LoadedRuns runs_;
   Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::unique_ptr<LabelEditor> labels_;
-  std::unique_ptr<SequenceFolderWriter> recorder_;
-  double stream_fps_ = 0.0;
-  int streamed_frames_ = 0;
-  std::chrono::steady_clock::time_point last_stream_frame_;
   PipelineOptions options_;
   ParameterRegistry registry_ = makeParameterRegistry(options_);
   std::unique_ptr<ObjectShape> physics_object_;  // the model re-solving uses
@@ -240,11 +239,8 @@ class Session : public QObject {
   void finishApply();
   QString labels_warning_;
   // Live tracking.
-  std::optional<std::pair<HandPose, Eigen::Isometry3d>> tracker_start_;
-  std::unique_ptr<TrackingPipeline> live_;
-  std::shared_ptr<const ObjectShape> known_object_;  // for live tracking; null: fuse
-  std::string known_object_path_;
-  size_t live_results_index_ = 0;
+  LiveCapture capture_;
+  size_t live_results_index_ = 0;  // the run the live frames go to
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
 };
 
