@@ -75,6 +75,7 @@ if(HOI_BUILD_GUI)
     widgets/inspector_text_test.cpp
     widgets/loaded_runs_test.cpp
     widgets/live_capture_test.cpp
+    widgets/tuning_test.cpp
   )
   target_link_libraries(hoi_widgets_tests PRIVATE hoi_widgets GTest::gtest GTest::gtest_main)
   target_compile_options(hoi_widgets_tests PRIVATE ${HOI_WARNINGS})

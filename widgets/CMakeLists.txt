@@ -26,6 +26,7 @@ add_library(hoi_widgets
   point_cloud_view.cpp
   view_layers.cpp
   timeline_widget.cpp
+  tuning.cpp
 )
 target_include_directories(hoi_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hoi_widgets PUBLIC hoi_core Qt5::Widgets PRIVATE ${VTK_LIBRARIES} QCustomPlot::QCustomPlot)

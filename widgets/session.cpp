@@ -58,14 +58,14 @@ void Session::placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::
 void Session::startLiveTracking(RefinementMode mode) {
   if (!hasSequence()) throw InputError("live tracking", "nothing is open", "open a device, an .oni file or a sequence");
   if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
-  capture_.startTracking(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, options_, mode);
+  capture_.startTracking(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, tuning_.options(), mode);
   LoadedResults live;
   live.sequence = info().name;
   live.mode = refinementModeName(mode);
   live.kinematics = "tracker (live)";
-  live.parameters_json = registry_.toJson().dump();
-  live.friction_mu = options_.optimizer.friction_mu;
-  live.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
+  live.parameters_json = tuning_.parameters().toJson().dump();
+  live.friction_mu = tuning_.options().optimizer.friction_mu;
+  live.max_candidate_distance_m = tuning_.options().optimizer.max_candidate_distance_m;
   setResults(std::move(live));
   live_results_index_ = *runs_.find(refinementModeName(mode));
 }
@@ -73,12 +73,12 @@ void Session::startLiveTracking(RefinementMode mode) {
 void Session::stopLiveTracking() { capture_.stopTracking(); }
 
 void Session::setKnownObjectModel(const std::string& path) {
-  capture_.setKnownObjectModel(path, options_.tracker.tsdf.voxelSizeM());
+  capture_.setKnownObjectModel(path, tuning_.options().tracker.tsdf.voxelSizeM());
 }
 
 void Session::forceObjectComplete() {
   if (TrackingPipeline* live = capture_.pipeline()) live->forceObjectComplete();
-  registry_.set("tracker.complete_at_frame", std::max(0, current_index_));  // runs from here on complete it too
+  tuning_.parameters().set("tracker.complete_at_frame", std::max(0, current_index_));  // runs from here on complete it too
   emit parametersChanged();
 }
 
@@ -110,31 +110,24 @@ int Session::stopRecording() {
 }
 
 void Session::setParameter(const std::string& name, double value) {
-  registry_.set(name, value);  // throws InputError with the range
+  tuning_.set(name, value);  // throws InputError with the range
   emit parametersChanged();
   resolveCurrentFrame();
 }
 
 void Session::resetParameters() {
-  registry_.resetToDefaults();
+  tuning_.resetToDefaults();
   emit parametersChanged();
   resolveCurrentFrame();
 }
 
 void Session::loadParameters(const QString& path) {
-  PipelineOptions backup = options_;
-  try {
-    registry_.applyJson(readJsonFile(path.toStdString()), path.toStdString());
-    options_.validate();
-  } catch (const InputError&) {
-    options_ = backup;  // nothing changes on a bad file
-    throw;
-  }
+  tuning_.load(path.toStdString());  // all of it, or nothing on an InputError
   emit parametersChanged();
   resolveCurrentFrame();
 }
 
-void Session::saveParameters(const QString& path) const { writeJsonFileAtomically(path.toStdString(), registry_.toJson()); }
+void Session::saveParameters(const QString& path) const { tuning_.save(path.toStdString()); }
 
 const HandModel* Session::runHandModel(size_t mode_index) const {
   if (mode_index < runs_.size() && runs_[mode_index].full.hand_model) return &*runs_[mode_index].full.hand_model;
@@ -161,15 +154,10 @@ void Session::resolveCurrentFrame() {
   const LoadedResults& run = runs_.inspectedRun()->full;
   if (!fullResultFrame(static_cast<size_t>(runs_.inspected()), current_index_)) return;
   try {
-    const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, options_.preprocess);
-    FrameResult solved = resolveFrame(run, current_index_, *inspectedHandModel(), *physicsObject(), options_, info().fps,
+    const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, tuning_.options().preprocess);
+    FrameResult solved = resolveFrame(run, current_index_, *inspectedHandModel(), *physicsObject(), tuning_.options(), info().fps,
                                       info().cameras, depth_m);
-    // The ghost is what was shown before: the previous re-solve of this frame, else the run's frame.
-    if (tuned_ && tuned_->index == current_index_)
-      tuned_ghost_ = tuned_;
-    else
-      tuned_ghost_ = *fullResultFrame(static_cast<size_t>(runs_.inspected()), current_index_);
-    tuned_ = std::move(solved);
+    tuning_.setResolved(std::move(solved), *fullResultFrame(static_cast<size_t>(runs_.inspected()), current_index_));
   } catch (const InputError& e) {
     emit errorOccurred(QString::fromStdString(e.what()));
     return;
@@ -177,13 +165,9 @@ void Session::resolveCurrentFrame() {
   emit tunedResultChanged();
 }
 
-const FrameResult* Session::tunedFrame() const {
-  return tuned_ && tuned_->index == current_index_ ? &*tuned_ : nullptr;
-}
+const FrameResult* Session::tunedFrame() const { return tuning_.resolved(current_index_); }
 
-const FrameResult* Session::tunedGhost() const {
-  return tuned_ghost_ && tuned_ghost_->index == current_index_ && tunedFrame() ? &*tuned_ghost_ : nullptr;
-}
+const FrameResult* Session::tunedGhost() const { return tuning_.ghost(current_index_); }
 
 bool Session::startApplyToSequence() {
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
@@ -194,7 +178,7 @@ bool Session::startApplyToSequence() {
   const bool tracker = apply_kinematics_ == "tracker";
   if (!tracker && !ground_truth_) return false;
   // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
-  apply_.start(folder->folder(), options_, parseRefinementMode(apply_mode_), tracker,
+  apply_.start(folder->folder(), tuning_.options(), parseRefinementMode(apply_mode_), tracker,
                tracker ? frameCount() : static_cast<int>(ground_truth_->frames.size()), inspected->full.hand_model);
   if (!apply_timer_) {
     apply_timer_ = new QTimer(this);
@@ -222,11 +206,11 @@ void Session::finishApply() {
     results.sequence = info().name;
     results.mode = apply_mode_;
     results.kinematics = apply_kinematics_;
-    results.parameters_json = registry_.toJson().dump();
-    results.friction_mu = options_.optimizer.friction_mu;
-    results.max_candidate_distance_m = options_.optimizer.max_candidate_distance_m;
+    results.parameters_json = tuning_.parameters().toJson().dump();
+    results.friction_mu = tuning_.options().optimizer.friction_mu;
+    results.max_candidate_distance_m = tuning_.options().optimizer.max_candidate_distance_m;
     results.frames = std::move(outcome.frames);
-    results.object_model_spacing_m = options_.tracker.tsdf.voxelSizeM();
+    results.object_model_spacing_m = tuning_.options().tracker.tsdf.voxelSizeM();
     if (apply_kinematics_ == "tracker") results.hand_model = outcome.hand;
     setResults(std::move(results), std::move(outcome.object_model));
   }
@@ -241,8 +225,7 @@ void Session::openSequence(const QString& spec) {
     apply_timer_->stop();
     emit applyFinished(false);
   }
-  tuned_.reset();
-  tuned_ghost_.reset();
+  tuning_.forgetResolved();
   if (capture_.recording()) stopRecording();
   capture_.reset();
   prefetcher_.reset();
@@ -409,8 +392,7 @@ void Session::loadResults(const QString& path) {
 }
 
 void Session::setResults(LoadedResults loaded, std::shared_ptr<const ObjectShape> object_model) {
-  tuned_.reset();
-  tuned_ghost_.reset();
+  tuning_.forgetResolved();
   runs_.set(std::move(loaded), std::move(object_model));
   emit resultsChanged();
 }

@@ -29,6 +29,7 @@
 #include "widgets/frame_prefetcher.h"
 #include "widgets/live_capture.h"
 #include "widgets/loaded_runs.h"
+#include "widgets/tuning.h"
 
 namespace hoi {
 
@@ -111,8 +112,8 @@ class Session : public QObject {
   // The parameters (one registry, the paper's defaults): the tuning panel edits them; each change
   // re-solves the current frame of the inspected mode (tunedFrame), keeping the result shown before
   // as a ghost (tunedGhost). setParameter throws InputError for an unknown name or a bad value.
-  ParameterRegistry& parameters() { return registry_; }
-  const PipelineOptions& options() const { return options_; }
+  ParameterRegistry& parameters() { return tuning_.parameters(); }
+  const PipelineOptions& options() const { return tuning_.options(); }
   void setParameter(const std::string& name, double value);
   void resetParameters();
   void loadParameters(const QString& path);        // throws InputError
@@ -228,10 +229,8 @@ class Session : public QObject {
   LoadedRuns runs_;
   Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::unique_ptr<LabelEditor> labels_;
-  PipelineOptions options_;
-  ParameterRegistry registry_ = makeParameterRegistry(options_);
+  Tuning tuning_;
   std::unique_ptr<ObjectShape> physics_object_;  // the model re-solving uses
-  std::optional<FrameResult> tuned_, tuned_ghost_;
   // Apply to the sequence.
   BackgroundRun apply_;
   std::string apply_mode_, apply_kinematics_;
