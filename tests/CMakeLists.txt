@@ -76,6 +76,7 @@ if(HOI_BUILD_GUI)
     widgets/loaded_runs_test.cpp
     widgets/live_capture_test.cpp
     widgets/tuning_test.cpp
+    widgets/sequence_truth_test.cpp
   )
   target_link_libraries(hoi_widgets_tests PRIVATE hoi_widgets GTest::gtest GTest::gtest_main)
   target_compile_options(hoi_widgets_tests PRIVATE ${HOI_WARNINGS})

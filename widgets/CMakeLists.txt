@@ -9,6 +9,7 @@ find_package(VTK REQUIRED COMPONENTS
 set(CMAKE_AUTOMOC ON)
 add_library(hoi_widgets
   session.cpp
+  sequence_truth.cpp
   background_run.cpp
   contact_choice_text.cpp
   frame_prefetcher.cpp

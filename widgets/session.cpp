@@ -50,15 +50,15 @@ void Session::setTrackerStart(const HandPose& theta, const Eigen::Isometry3d& ob
 void Session::placeTrackerStart(const Eigen::Vector2d& hand_pixel, const Eigen::Vector2d& object_pixel) {
   if (!hasSequence()) throw InputError("tracker placement", "nothing is open", "open a device, an .oni file or a sequence");
   const cv::Mat depth_m = depthToMetres(currentFrame().depth, info().depth_scale_m, preprocessor_.options());
-  if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
-  const auto [theta, object_pose] = placedTrackerStart(depth_m, info().cameras.depth, *hand_model_, hand_pixel, object_pixel);
+  if (!truth_.hand) truth_.hand = HandModel::makeDefaultRightHand();
+  const auto [theta, object_pose] = placedTrackerStart(depth_m, info().cameras.depth, *truth_.hand, hand_pixel, object_pixel);
   setTrackerStart(theta, object_pose);
 }
 
 void Session::startLiveTracking(RefinementMode mode) {
   if (!hasSequence()) throw InputError("live tracking", "nothing is open", "open a device, an .oni file or a sequence");
-  if (!hand_model_) hand_model_ = HandModel::makeDefaultRightHand();
-  capture_.startTracking(*hand_model_, info().cameras, info().fps > 0 ? info().fps : 30.0, tuning_.options(), mode);
+  if (!truth_.hand) truth_.hand = HandModel::makeDefaultRightHand();
+  capture_.startTracking(*truth_.hand, info().cameras, info().fps > 0 ? info().fps : 30.0, tuning_.options(), mode);
   LoadedResults live;
   live.sequence = info().name;
   live.mode = refinementModeName(mode);
@@ -131,12 +131,12 @@ void Session::saveParameters(const QString& path) const { tuning_.save(path.toSt
 
 const HandModel* Session::runHandModel(size_t mode_index) const {
   if (mode_index < runs_.size() && runs_[mode_index].full.hand_model) return &*runs_[mode_index].full.hand_model;
-  return hand_model_ ? &*hand_model_ : nullptr;
+  return truth_.hand ? &*truth_.hand : nullptr;
 }
 
 const HandModel* Session::inspectedHandModel() const {
   if (runs_.inspected() >= 0) return runHandModel(static_cast<size_t>(runs_.inspected()));
-  return hand_model_ ? &*hand_model_ : nullptr;
+  return truth_.hand ? &*truth_.hand : nullptr;
 }
 
 QString Session::resolveUnavailableReason() const {
@@ -176,10 +176,10 @@ bool Session::startApplyToSequence() {
   apply_mode_ = inspected->full.mode;
   apply_kinematics_ = inspected->full.kinematics == "tracker" ? "tracker" : "perturbed-gt";
   const bool tracker = apply_kinematics_ == "tracker";
-  if (!tracker && !ground_truth_) return false;
+  if (!tracker && !truth_.ground_truth) return false;
   // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
   apply_.start(folder->folder(), tuning_.options(), parseRefinementMode(apply_mode_), tracker,
-               tracker ? frameCount() : static_cast<int>(ground_truth_->frames.size()), inspected->full.hand_model);
+               tracker ? frameCount() : static_cast<int>(truth_.ground_truth->frames.size()), inspected->full.hand_model);
   if (!apply_timer_) {
     apply_timer_ = new QTimer(this);
     apply_timer_->setInterval(100);
@@ -248,42 +248,12 @@ void Session::openSequence(const QString& spec) {
 }
 
 void Session::loadGroundTruth() {
-  ground_truth_.reset();
-  hand_model_.reset();
-  physics_object_.reset();
-  object_mesh_ = TriangleMesh();
-  ground_truth_warning_.clear();
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
-  if (!folder) return;
-  const std::filesystem::path gt_path = folder->folder() / "ground_truth.json";
-  if (!std::filesystem::exists(gt_path)) return;
-  try {
-    ground_truth_ = readGroundTruth(gt_path);
-  } catch (const InputError& e) {
-    ground_truth_.reset();
-    ground_truth_warning_ = QString::fromStdString(e.what());
-    return;
-  }
-  if (!ground_truth_->frames.empty()) {  // the tracker starts from the truth's first frame
-    const GroundTruthFrame& first = ground_truth_->frames.front();
+  truth_ = folder ? loadSequenceTruth(folder->folder()) : SequenceTruth();
+  if (truth_.ground_truth && !truth_.ground_truth->frames.empty()) {  // the tracker starts from the truth's first frame
+    const GroundTruthFrame& first = truth_.ground_truth->frames.front();
     if (first.has_theta && first.theta.allFinite() && first.object_pose.allFinite())
       capture_.setTrackerStart(first.theta, Eigen::Isometry3d(first.object_pose));
-  }
-  // The models it names: without them the truth still gives the tips and the flags the evaluation
-  // compares with (as `hoi eval` keeps them), only the physics and the penetration lack the object.
-  try {
-    if (!ground_truth_->hand_model_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->hand_model_file))
-      hand_model_ = HandModel::load(folder->folder() / ground_truth_->hand_model_file);
-    if (!ground_truth_->object_mesh_file.empty() && std::filesystem::exists(folder->folder() / ground_truth_->object_mesh_file))
-      object_mesh_ = loadTriangleMesh(folder->folder() / ground_truth_->object_mesh_file);
-    physics_object_ = loadObjectModel(folder->folder(), *ground_truth_);
-    if (!object_mesh_.empty())
-      object_centre_of_mass_ = hollowMassProperties(object_mesh_.vertices, ground_truth_->object_mass_kg).centre_of_mass;
-  } catch (const InputError& e) {
-    hand_model_.reset();
-    physics_object_.reset();
-    object_mesh_ = TriangleMesh();
-    ground_truth_warning_ = tr("Its tips are shown and evaluated, but not its models: %1").arg(QString::fromStdString(e.what()));
   }
 }
 
@@ -374,12 +344,12 @@ void Session::saveResults(size_t mode_index, const std::filesystem::path& path) 
 
 const ObjectShape* Session::physicsObject() const {
   if (const LoadedRun* run = runs_.inspectedRun(); run && run->object_model) return run->object_model.get();
-  return physics_object_.get();
+  return truth_.object.get();
 }
 
 const TriangleMesh& Session::shownObjectMesh() const {
   const ObjectShape* object = physicsObject();
-  return object && object != physics_object_.get() ? object->mesh() : object_mesh_;
+  return object && object != truth_.object.get() ? object->mesh() : truth_.object_mesh;
 }
 
 void Session::loadResults(const QString& path) {
@@ -402,8 +372,8 @@ const ResultFrameSummary* Session::resultFrame(size_t mode_index, int index) con
 }
 
 const GroundTruthFrame* Session::groundTruthFrame(int index) const {
-  if (!ground_truth_) return nullptr;
-  const auto& frames = ground_truth_->frames;
+  if (!truth_.ground_truth) return nullptr;
+  const auto& frames = truth_.ground_truth->frames;
   // Frames are stored in increasing index order, usually one per frame.
   if (index >= 0 && index < static_cast<int>(frames.size()) && frames[index].index == index) return &frames[index];
   for (const auto& f : frames)

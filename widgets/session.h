@@ -1,6 +1,11 @@
 #pragma once
-// The document of the workbench: the open sequence and the current frame. Views observe it
-// through its signals; it never draws.
+// The document of the workbench. Views observe it through its signals; it never draws. It holds
+// the open sequence and its current frame, and one model per concern, each without Qt and tested
+// on its own:
+//   SequenceTruth (ground_truth.json and its models)   LoadedRuns (one run per mode)
+//   Tuning (the parameter registry, the re-solve)        LiveCapture (stream, recording, live tracker)
+//   BackgroundRun (Apply to the sequence)                LabelEditor (the fingertip labels)
+// Session turns their changes into signals and reports their errors.
 #include <QObject>
 #include <QTimer>
 #include <QString>
@@ -29,6 +34,7 @@
 #include "widgets/frame_prefetcher.h"
 #include "widgets/live_capture.h"
 #include "widgets/loaded_runs.h"
+#include "widgets/sequence_truth.h"
 #include "widgets/tuning.h"
 
 namespace hoi {
@@ -67,16 +73,16 @@ class Session : public QObject {
 
   // Ground truth of a generated sequence (ground_truth.json, hand.json, object.ply beside the
   // frames), when present. groundTruthFrame() is null for frames it does not cover.
-  bool hasGroundTruth() const { return ground_truth_.has_value(); }
-  const GroundTruth* groundTruth() const { return ground_truth_ ? &*ground_truth_ : nullptr; }
+  bool hasGroundTruth() const { return truth_.ground_truth.has_value(); }
+  const GroundTruth* groundTruth() const { return truth_.ground_truth ? &*truth_.ground_truth : nullptr; }
   const GroundTruthFrame* groundTruthFrame(int index) const;
-  const std::optional<HandModel>& handModel() const { return hand_model_; }
-  const TriangleMesh& objectMesh() const { return object_mesh_; }
+  const std::optional<HandModel>& handModel() const { return truth_.hand; }
+  const TriangleMesh& objectMesh() const { return truth_.object_mesh; }
   // The sequence's own object (the ground truth's), whatever model a run used: what the physical
   // metrics measure the hand's penetration against. Null without a ground truth.
-  const ObjectShape* sequenceObject() const { return physics_object_.get(); }
+  const ObjectShape* sequenceObject() const { return truth_.object.get(); }
   // Problems met while loading the optional ground truth (shown, not fatal).
-  const QString& groundTruthWarning() const { return ground_truth_warning_; }
+  QString groundTruthWarning() const { return QString::fromStdString(truth_.warning); }
 
   // Results of each mode (results.json of `hoi run`); a file of a mode already loaded replaces it.
   // Throws InputError naming the file; nothing changes then.
@@ -101,7 +107,7 @@ class Session : public QObject {
   int inspectedMode() const { return runs_.inspected(); }
   void setInspectedMode(int mode_index);
   // Centre of mass of the object mesh in its own frame (Eq. 4, hollow), when a mesh is loaded.
-  const Eigen::Vector3d& objectCentreOfMass() const { return object_centre_of_mass_; }
+  const Eigen::Vector3d& objectCentreOfMass() const { return truth_.object_centre_of_mass; }
   // The object model the physics of the inspected mode uses: the run's own (the tracker's fused
   // surface, saved beside its results), else the sequence's (null without one).
   const ObjectShape* physicsObject() const;
@@ -222,22 +228,16 @@ class Session : public QObject {
   const PreparedFrame no_frame_;
   DepthPreprocessor preprocessor_;  // frames prepared on this thread (streams, prefetch misses)
   std::unique_ptr<FramePrefetcher> prefetcher_;
-  std::optional<GroundTruth> ground_truth_;
-  std::optional<HandModel> hand_model_;
-  TriangleMesh object_mesh_;
-  QString ground_truth_warning_;
+  SequenceTruth truth_;  // ground_truth.json and its models
   LoadedRuns runs_;
-  Eigen::Vector3d object_centre_of_mass_ = Eigen::Vector3d::Zero();
   std::unique_ptr<LabelEditor> labels_;
   Tuning tuning_;
-  std::unique_ptr<ObjectShape> physics_object_;  // the model re-solving uses
+  QString labels_warning_;
   // Apply to the sequence.
   BackgroundRun apply_;
   std::string apply_mode_, apply_kinematics_;
   QTimer* apply_timer_ = nullptr;
   void finishApply();
-  QString labels_warning_;
-  // Live tracking.
   LiveCapture capture_;
   size_t live_results_index_ = 0;  // the run the live frames go to
   SequenceInfo no_sequence_info_;  // what info() returns while nothing is open
