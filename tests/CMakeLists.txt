@@ -10,6 +10,7 @@ add_executable(hoi_core_tests
   core/io/sequence_folder_test.cpp
   core/io/sequence_info_test.cpp
   core/io/openni_source_test.cpp
+  core/io/ground_truth_test.cpp
   core/base/json_io_test.cpp
   core/eval/fingertip_labels_test.cpp
   core/eval/label_editor_test.cpp

@@ -1,5 +1,7 @@
 #include "base/error.h"
 
+#include <cstdio>
+
 #include <cmath>
 
 namespace hoi {
@@ -18,10 +20,15 @@ InputError::InputError(std::string where, std::string problem, std::string remed
       problem_(std::move(problem)),
       remedy_(std::move(remedy)) {}
 
+std::string formatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 void requireInRange(double value, double lo, double hi, const std::string& field) {
   if (!std::isfinite(value) || value < lo || value > hi)
-    throw InputError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                                std::to_string(value));
+    throw InputError(field, "must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(value));
 }
 
 }  // namespace hoi

@@ -22,6 +22,8 @@ class InputError : public std::runtime_error {
   std::string remedy_;
 };
 
+// A number for a message: shortest of fixed and scientific, 6 significant digits (%g).
+std::string formatNumber(double value);
 // Throws InputError naming `field` unless lo <= value <= hi (and value is finite).
 void requireInRange(double value, double lo, double hi, const std::string& field);
 

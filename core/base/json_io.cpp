@@ -131,6 +131,50 @@ std::string requireString(const nlohmann::json& object, const std::string& key,
   return value.get<std::string>();
 }
 
+namespace {
+const nlohmann::json* presentField(const nlohmann::json& object, const std::string& key, const std::string& context) {
+  if (!object.is_object()) throw InputError(context, "must be a JSON object");
+  const auto it = object.find(key);
+  return it == object.end() || it->is_null() ? nullptr : &*it;
+}
+}  // namespace
+
+std::string optionalString(const nlohmann::json& object, const std::string& key, const std::string& fallback,
+                           const std::string& context) {
+  const nlohmann::json* value = presentField(object, key, context);
+  if (!value) return fallback;
+  if (!value->is_string()) throw InputError(context + ": " + key, "must be a string, got " + std::string(value->type_name()));
+  return value->get<std::string>();
+}
+
+double optionalNumber(const nlohmann::json& object, const std::string& key, double fallback, const std::string& context) {
+  const nlohmann::json* value = presentField(object, key, context);
+  if (!value) return fallback;
+  if (!value->is_number()) throw InputError(context + ": " + key, "must be a number, got " + std::string(value->type_name()));
+  const double number = value->get<double>();
+  if (!std::isfinite(number)) throw InputError(context + ": " + key, "must be finite");
+  return number;
+}
+
+int optionalInt(const nlohmann::json& object, const std::string& key, int fallback, const std::string& context) {
+  const nlohmann::json* value = presentField(object, key, context);
+  if (!value) return fallback;
+  if (!value->is_number_integer()) throw InputError(context + ": " + key, "must be an integer, got " + std::string(value->type_name()));
+  return value->get<int>();
+}
+
+bool optionalBool(const nlohmann::json& object, const std::string& key, bool fallback, const std::string& context) {
+  const nlohmann::json* value = presentField(object, key, context);
+  if (!value) return fallback;
+  if (!value->is_boolean()) throw InputError(context + ": " + key, "must be true or false, got " + std::string(value->type_name()));
+  return value->get<bool>();
+}
+
+void throwJsonShapeError(const std::string& source, const std::string& library_message) {
+  throw InputError(source, "holds a value of the wrong type or shape (" + library_message + ")",
+                   "fix the file: docs/formats.md lists each field and its type");
+}
+
 nlohmann::json matrixToJson(const Eigen::Matrix4d& m) {
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});

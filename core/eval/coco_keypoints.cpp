@@ -71,7 +71,8 @@ nlohmann::json labelsToCoco(const FingertipLabels& labels, const std::string& co
   return coco;
 }
 
-FingertipLabels labelsFromCoco(const nlohmann::json& coco, const std::string& source, const SequenceInfo& info) {
+namespace {
+FingertipLabels parseCoco(const nlohmann::json& coco, const std::string& source, const SequenceInfo& info) {
   if (!coco.is_object()) throw InputError(source, "must be a COCO JSON object with images, annotations, categories");
   FingertipLabels labels;
   labels.sequence = info.name;
@@ -155,6 +156,11 @@ FingertipLabels labelsFromCoco(const nlohmann::json& coco, const std::string& so
   labels.validate(source);
   labels.dropEmptyFrames();
   return labels;
+}
+}  // namespace
+
+FingertipLabels labelsFromCoco(const nlohmann::json& coco, const std::string& source, const SequenceInfo& info) {
+  return parseJsonReporting(source, [&] { return parseCoco(coco, source, info); });
 }
 
 }  // namespace hoi

@@ -105,7 +105,8 @@ nlohmann::json labelsToJson(const FingertipLabels& labels) {
   return j;
 }
 
-FingertipLabels labelsFromJson(const nlohmann::json& j, const std::string& source) {
+namespace {
+FingertipLabels parseLabels(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source, "must be a JSON object with format, sequence, image_size, frames");
   const std::string format = requireString(j, "format", source);
   if (format != kLabelsFormatTag)
@@ -141,13 +142,18 @@ FingertipLabels labelsFromJson(const nlohmann::json& j, const std::string& sourc
         l.x = requireNumber(jl, "x", field);
         l.y = requireNumber(jl, "y", field);
       }
-      l.placement = parsePlacement(jl.value("placed", std::string("hand")), field + ": placed");
+      l.placement = parsePlacement(optionalString(jl, "placed", "hand", field), field + ": placed");
     }
     labels.frames[index] = tips;
   }
   labels.validate(source);
   labels.dropEmptyFrames();
   return labels;
+}
+}  // namespace
+
+FingertipLabels labelsFromJson(const nlohmann::json& j, const std::string& source) {
+  return parseJsonReporting(source, [&] { return parseLabels(j, source); });
 }
 
 FingertipLabels readLabels(const std::filesystem::path& path) {

@@ -466,7 +466,7 @@ HandModel HandModel::fromJson(const nlohmann::json& j, const std::string& source
     };
     for (const auto& jj : requireField(j, "joints", source)) {
       HandJoint joint;
-      joint.name = jj.value("name", std::string());
+      joint.name = optionalString(jj, "name", "", source + ": joints");
       joint.parent = jj.at("parent").get<int>();
       const auto& qj = jj.at("offset_rotation_wxyz");
       const Eigen::Quaterniond q(qj.at(0).get<double>(), qj.at(1).get<double>(), qj.at(2).get<double>(),

@@ -57,23 +57,39 @@ nlohmann::json groundTruthToJson(const GroundTruth& t) {
   return j;
 }
 
-GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& source) {
+namespace {
+GroundTruth parseGroundTruth(const nlohmann::json& j, const std::string& source) {
   GroundTruth t;
   if (requireString(j, "format", source) != kGroundTruthFormatTag)
     throw InputError(source + ": format", std::string("expected \"") + kGroundTruthFormatTag + "\"");
-  t.sequence = j.value("sequence", std::string());
+  if (!j.is_object()) throw InputError(source, "must contain a JSON object");
+  t.sequence = optionalString(j, "sequence", "", source);
   if (j.contains("object")) {
-    t.object_name = j["object"].value("name", std::string());
-    t.object_mesh_file = j["object"].value("mesh", std::string());
-    t.object_mass_kg = j["object"].value("mass_kg", kPaperObjectMassKg);
+    const std::string object = source + ": object";
+    t.object_name = optionalString(j["object"], "name", "", object);
+    t.object_mesh_file = optionalString(j["object"], "mesh", "", object);
+    t.object_mass_kg = optionalNumber(j["object"], "mass_kg", kPaperObjectMassKg, object);
+    if (t.object_mass_kg < kMinObjectMassKg || t.object_mass_kg > kMaxObjectMassKg)
+      throw InputError(object + ".mass_kg", "is " + formatNumber(t.object_mass_kg) + " kg",
+                       "give the object's mass in kilograms, from " + formatNumber(kMinObjectMassKg) + " to " +
+                           formatNumber(kMaxObjectMassKg));
   }
-  t.hand_model_file = j.value("hand_model", std::string());
-  t.friction_mu = j.value("friction_mu", kPaperFrictionMu);
-  if (j.contains("gravity_m_s2")) t.gravity = vec3(j["gravity_m_s2"], source + ": gravity_m_s2");
-  t.simulator = j.value("simulator", std::string());
-  t.camera = j.value("camera", std::string());
-  t.true_hand_file = j.value("true_hand_model", std::string());
-  t.tip_point = j.value("tip_point", std::string("sphere centre"));
+  t.hand_model_file = optionalString(j, "hand_model", "", source);
+  t.friction_mu = optionalNumber(j, "friction_mu", kPaperFrictionMu, source);
+  if (t.friction_mu < 0.0 || t.friction_mu > kMaxFrictionMu)
+    throw InputError(source + ": friction_mu", "is " + formatNumber(t.friction_mu),
+                     "give the friction coefficient, from 0 to " + formatNumber(kMaxFrictionMu));
+  if (j.contains("gravity_m_s2")) {
+    t.gravity = vec3(j["gravity_m_s2"], source + ": gravity_m_s2");
+    if (!t.gravity.allFinite() || t.gravity.norm() > kMaxGravityMS2)
+      throw InputError(source + ": gravity_m_s2", "has a magnitude of " + formatNumber(t.gravity.norm()) + " m/s^2",
+                       "give gravity in m/s^2 in the camera frame, at most " + formatNumber(kMaxGravityMS2) +
+                           " (the Earth's is 9.81)");
+  }
+  t.simulator = optionalString(j, "simulator", "", source);
+  t.camera = optionalString(j, "camera", "", source);
+  t.true_hand_file = optionalString(j, "true_hand_model", "", source);
+  t.tip_point = optionalString(j, "tip_point", "sphere centre", source);
   if (t.tip_point != "sphere centre" && t.tip_point != "distal surface")
     throw InputError(source + ": tip_point", "is \"" + t.tip_point + "\"", "use \"sphere centre\" or \"distal surface\"");
   if (j.contains("object") && j["object"].contains("centre_of_mass_m"))
@@ -111,18 +127,18 @@ GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& sour
       f.tips_visible[i] = jf.contains("tips_visible") ? jf["tips_visible"].at(i).get<bool>() : true;
       if (jf.contains("contacts")) {
         const auto& c = jf["contacts"].at(i);
-        f.contacts[i].in_contact = c.value("in_contact", false);
-        f.contacts[i].loaded = c.value("loaded", false);
+        f.contacts[i].in_contact = optionalBool(c, "in_contact", false, where + ".contacts");
+        f.contacts[i].loaded = optionalBool(c, "loaded", false, where + ".contacts");
         f.contacts[i].point = vec3(c.at("point_m"), where + ".contacts.point_m");
         f.contacts[i].normal = vec3(c.at("normal"), where + ".contacts.normal");
         f.contacts[i].force = vec3(c.at("force_n"), where + ".contacts.force_n");
       }
     }
     f.object_pose = matrixFromJson(requireField(jf, "object_pose", where), where + ".object_pose");
-    f.held = jf.value("held", false);
+    f.held = optionalBool(jf, "held", false, where);
     f.held_known = jf.contains("held");
     f.contacts_known = jf.contains("contacts");
-    f.object_on_support = jf.value("object_on_support", false);
+    f.object_on_support = optionalBool(jf, "object_on_support", false, where);
     if (jf.contains("object_linear_acceleration_m_s2"))
       f.object_linear_acceleration = vec3(jf["object_linear_acceleration_m_s2"], where);
     if (jf.contains("object_angular_velocity_rad_s"))
@@ -132,6 +148,11 @@ GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& sour
     t.frames.push_back(f);
   }
   return t;
+}
+}  // namespace
+
+GroundTruth groundTruthFromJson(const nlohmann::json& j, const std::string& source) {
+  return parseJsonReporting(source, [&] { return parseGroundTruth(j, source); });
 }
 
 void writeGroundTruth(const GroundTruth& truth, const std::filesystem::path& path) {

@@ -63,7 +63,8 @@ nlohmann::json sequenceInfoToJson(const SequenceInfo& info) {
   return j;
 }
 
-SequenceInfo sequenceInfoFromJson(const nlohmann::json& j, const std::string& source) {
+namespace {
+SequenceInfo parseSequenceInfo(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object()) throw InputError(source, "must contain a JSON object");
   const std::string format = requireString(j, "format", source);
   if (format != kSequenceFormatTag)
@@ -78,7 +79,7 @@ SequenceInfo sequenceInfoFromJson(const nlohmann::json& j, const std::string& so
   info.depth_scale_m = requireNumber(depth, "scale_m_per_unit", source + ": depth");
   if (j.contains("color") && !j["color"].is_null()) {
     info.cameras.color = intrinsicsFromJson(j["color"], source + ": color");
-    info.color_extension = j["color"].value("format", std::string("png"));
+    info.color_extension = optionalString(j["color"], "format", "png", source + ": color");
     if (j.contains("depth_to_color")) {
       const Eigen::Matrix4d m = matrixFromJson(j["depth_to_color"], source + ": depth_to_color");
       validateRigid(m, source + ": depth_to_color");
@@ -87,6 +88,11 @@ SequenceInfo sequenceInfoFromJson(const nlohmann::json& j, const std::string& so
   }
   info.validate(source);
   return info;
+}
+}  // namespace
+
+SequenceInfo sequenceInfoFromJson(const nlohmann::json& j, const std::string& source) {
+  return parseJsonReporting(source, [&] { return parseSequenceInfo(j, source); });
 }
 
 }  // namespace hoi

@@ -9,6 +9,11 @@ namespace hoi {
 inline constexpr double kPaperObjectMassKg = 0.2;
 inline constexpr double kPaperFrictionMu = 0.7;
 inline constexpr double kStandardGravityMS2 = 9.81;
+// The physical ranges of the object's properties: of the parameters, and of files that state them
+// (ground_truth.json).
+inline constexpr double kMinObjectMassKg = 1e-3, kMaxObjectMassKg = 100.0;
+inline constexpr double kMaxFrictionMu = 5.0;
+inline constexpr double kMaxGravityMS2 = 100.0;
 
 struct ContactStatusOptions {
   int tip_surface_samples = 64;  // Eq. 3: points sampled on each fingertip sphere
@@ -48,8 +53,8 @@ struct ObjectDynamicsOptions {
   bool support_contacts = false;
   static constexpr const char* kParameterStage = "dynamics";  // its parameters are dynamics.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
-    f.real("object_mass_kg", self.object_mass_kg, 1e-3, 100.0, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
-    f.real("gravity_m_s2", self.gravity_m_s2, 0.0, 100.0, "magnitude of gravity (m/s^2)");
+    f.real("object_mass_kg", self.object_mass_kg, kMinObjectMassKg, kMaxObjectMassKg, "Sec. 4.2: object mass m_o (paper 0.2 kg)");
+    f.real("gravity_m_s2", self.gravity_m_s2, 0.0, kMaxGravityMS2, "magnitude of gravity (m/s^2)");
     f.flag("gravity_from_support_plane", self.gravity_from_support_plane,
            "gravity against the normal of the table the tracker fits (false: along camera +y)");
     f.real("activation_motion_m", self.activation_motion_m, 0.0, 1.0,
@@ -87,7 +92,7 @@ struct ContactOptimizerOptions {
   int max_iterations = 15;  // Levenberg-Marquardt
   static constexpr const char* kParameterStage = "optimizer";  // its parameters are optimizer.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
-    f.real("friction_mu", self.friction_mu, 0.0, 5.0, "friction coefficient mu (paper 0.7)");
+    f.real("friction_mu", self.friction_mu, 0.0, kMaxFrictionMu, "friction coefficient mu (paper 0.7)");
     f.real("weight_force", self.weight_force, 0.0, 1e6, "Eq. 6 weight of E_f");
     f.real("weight_torque", self.weight_torque, 0.0, 1e6, "Eq. 7 weight of E_m");
     f.real("weight_regularization", self.weight_regularization, 0.0, 1e6, "Eq. 9 weight of E_reg");

@@ -91,7 +91,7 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
   if (!pose_file.empty()) {
     const nlohmann::json json = readJsonFile(pose_file);
     const std::string where = pose_file.string();
-    if (!json.is_object() || json.value("format", "") != "hoi-pose/1")
+    if (!json.is_object() || optionalString(json, "format", "", where) != "hoi-pose/1")
       throw InputError(where, "is not a hoi-pose/1 file", "write {\"format\": \"hoi-pose/1\", \"theta\": [...28], \"object_pose\": [[4x4]]}");
     if (!json.contains("theta") || !json["theta"].is_array() || json["theta"].size() != kHandDofCount)
       throw InputError(where + ": theta", "must hold 28 numbers");
@@ -103,7 +103,7 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
     const Eigen::Matrix4d m = matrixFromJson(requireField(json, "object_pose", where), where + ": object_pose");
     validateRigid(m, where + ": object_pose");
     inputs.initial_object_pose = Eigen::Isometry3d(m);
-    inputs.first_frame = json.value("frame", 0);
+    inputs.first_frame = optionalInt(json, "frame", 0, where);
     inputs.initialisation = "pose file " + where;
   } else if (start == TrackerStart::kAutomatic || (start == TrackerStart::kPoseTruthOrAutomatic && (!truth || truth->frames.empty()))) {
     inputs.initialisation.clear();  // startAutomatically's

@@ -68,6 +68,7 @@ TEST(FingertipLabels, BadFilesGiveMessagesNamingTheField) {
   expectRejected(head + R"([{"index": 1, "tips": {"thumb": {"x": 1, "y": 2, "v": 2},
                                                   "thumb": {"x": 5, "y": 2, "v": 2}}}]})", "twice");
   expectRejected(R"({"format": "hoi-results/1"})", "format");
+  expectRejected(head + R"([{"index": 1, "tips": {"thumb": {"x": 1, "y": 2, "v": 2, "placed": true}}}]})", "placed");
 }
 
 TEST(FingertipLabels, LabelsOfAnotherSequenceAreRejected) {

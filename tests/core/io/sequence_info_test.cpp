@@ -52,5 +52,25 @@ TEST(SequenceInfo, BadValuesAreNamed) {
   EXPECT_THROW(sequenceInfoFromJson(j, "s"), InputError);
 }
 
+TEST(SequenceInfo, AFieldOfTheWrongTypeIsNamedNeverAnInternalError) {
+  nlohmann::json j = sequenceInfoToJson(test::smallSequenceInfo(true));
+  j["color"]["format"] = 5;
+  try {
+    sequenceInfoFromJson(j, "seq/sequence.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "seq/sequence.json: color: format");
+    EXPECT_NE(std::string(e.what()).find("must be a string"), std::string::npos) << e.what();
+  }
+  j = sequenceInfoToJson(test::smallSequenceInfo(true));
+  j["depth_to_color"][1] = "row";  // reached through nlohmann's own accessors: named by the file
+  try {
+    sequenceInfoFromJson(j, "seq/sequence.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("seq/sequence.json"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hoi
