@@ -6,6 +6,7 @@ add_library(hoi_workbench_window
   main_window.cpp main_window.h
   capture_controller.cpp capture_controller.h
   export_controller.cpp export_controller.h
+  file_controller.cpp file_controller.h
   error_reporter.cpp error_reporter.h)
 target_include_directories(hoi_workbench_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hoi_workbench_window PUBLIC hoi_widgets Qt5::Widgets)

@@ -38,6 +38,7 @@
 #include "workbench/capture_controller.h"
 #include "workbench/error_reporter.h"
 #include "workbench/export_controller.h"
+#include "workbench/file_controller.h"
 
 namespace hoi {
 
@@ -45,6 +46,8 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
     : QMainWindow(parent), session_(session), interactive_(interactive), errors_(this, interactive) {
   setWindowTitle(tr("hoi workbench"));
   capture_ = new CaptureController(session_, &errors_, this);
+  files_ = new FileController(session_, &errors_, this);
+  connect(files_, &FileController::resultsLoaded, this, [this] { findChild<QDockWidget*>("evaluation_dock")->show(); });
   connect(capture_, &CaptureController::message, this, [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
   auto* central = new QWidget(this);
   auto* layout = new QVBoxLayout(central);
@@ -160,26 +163,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&Open sequence folder..."), this, &MainWindow::chooseFolder, QKeySequence::Open);
-  file->addAction(tr("Open .&oni recording..."), this, &MainWindow::chooseOniFile);
-  file->addAction(tr("Open live &device"), this, [this] { openSequence("device"); });
-  file->addAction(tr("Load &results..."), this, [this] {
-    const QStringList paths = QFileDialog::getOpenFileNames(this, tr("Load results of hoi run"), QString(),
-                                                            tr("Results (*.json)"));
-    for (const QString& path : paths) loadResults(path);
-  });
-  file->addAction(tr("&Save results of the inspected mode..."), this, [this] {
-    const int mode = session_->inspectedMode();
-    if (mode < 0) {
-      errors_.report(tr("Save results"), tr("No results are loaded."));
-      return;
-    }
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save results"), QString(), tr("Results (*.json)"));
-    if (path.isEmpty()) return;
-    errors_.attempt(tr("Cannot save results"), [&] { session_->saveResults(static_cast<size_t>(mode), path.toStdString()); });
-  });
-  file->addSeparator();
-  file->addAction(tr("&Quit"), qApp, &QApplication::quit, QKeySequence::Quit);
+  files_->fillFileMenu(file);
   QMenu* capture = menuBar()->addMenu(tr("&Capture"));
   capture_->fillMenu(capture);
   QMenu* view = menuBar()->addMenu(tr("&View"));
@@ -217,23 +201,7 @@ void MainWindow::buildLabelMenu() {
   labels->addAction(tr("Next unlabelled frame\tU"), this, [this] { labeling_->goToNextUnlabelledFrame(); });
   labels->addAction(tr("Zoom on the hand\tF"), this, [this] { focusColourViewOnHand(); });
   labels->addSeparator();
-  labels->addAction(tr("&Open labels..."), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open fingertip labels"), QString(), tr("Labels (*.json)"));
-    if (!path.isEmpty()) openLabels(path);
-  });
-  labels->addAction(tr("Save labels &as..."), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save fingertip labels"), session_->labelsPath(),
-                                                      tr("Labels (*.json)"));
-    if (path.isEmpty()) return;
-    errors_.attempt(tr("Cannot save labels"), [&] { session_->saveLabelsAs(path); });
-  });
-  labels->addAction(tr("Export as &COCO keypoints..."), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export COCO keypoints"), QString(), tr("COCO (*.json)"));
-    if (path.isEmpty()) return;
-    errors_.attempt(tr("Cannot export labels"), [&] {
-      writeJsonFileAtomically(path.toStdString(), labelsToCoco(session_->labels().labels(), session_->info().color_extension));
-    });
-  });
+  files_->fillLabelFileActions(labels);
 
   auto* tips = addToolBar(tr("Fingertip"));
   tips->setObjectName("fingertip_toolbar");
@@ -424,31 +392,6 @@ void MainWindow::focus3dOnHand() {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& t : tips) centre += t / static_cast<double>(tips.size());
   cloud_view_->focusOn(centre, 0.22);
-}
-
-bool MainWindow::loadResults(const QString& path) {
-  if (!errors_.attempt(tr("Cannot load results"), [&] { session_->loadResults(path); })) return false;
-  findChild<QDockWidget*>("evaluation_dock")->show();
-  return true;
-}
-
-bool MainWindow::openLabels(const QString& path) {
-  return errors_.attempt(tr("Cannot open labels"), [&] { session_->openLabels(path); });
-}
-
-void MainWindow::chooseFolder() {
-  const QString dir = QFileDialog::getExistingDirectory(this, tr("Open sequence folder"));
-  if (!dir.isEmpty()) openSequence(dir);
-}
-
-void MainWindow::chooseOniFile() {
-  const QString path = QFileDialog::getOpenFileName(this, tr("Open OpenNI2 recording"), QString(),
-                                                    tr("OpenNI2 recordings (*.oni)"));
-  if (!path.isEmpty()) openSequence(path);
-}
-
-bool MainWindow::openSequence(const QString& spec) {
-  return errors_.attempt(tr("Cannot open sequence"), [&] { session_->openSequence(spec); });
 }
 
 void MainWindow::showSequence() {

@@ -1,8 +1,8 @@
 #pragma once
 // The workbench window: depth, colour and 3D views of the current frame over a timeline, the panels
-// in docks, the menus. It lays out and wires: capture and the tracker's placement live in
-// CaptureController, images out and the scrub profile in ExportController, error reporting in
-// ErrorReporter; what the views draw comes from the pure functions of widgets/ (physics_overlay.h,
+// in docks, the menus. It lays out and wires: files in and out live in FileController, capture
+// and the tracker's placement in CaptureController, images out and the scrub profile in
+// ExportController, error reporting in ErrorReporter; what the views draw comes from the pure functions of widgets/ (physics_overlay.h,
 // inspector_text.h, frameEventMarkers).
 #include <QMainWindow>
 #include <vector>
@@ -10,6 +10,7 @@
 #include "workbench/capture_controller.h"
 #include "workbench/error_reporter.h"
 #include "workbench/export_controller.h"
+#include "workbench/file_controller.h"
 
 namespace hoi {
 struct FrameResult;
@@ -36,7 +37,7 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(Session* session, bool interactive, QWidget* parent = nullptr);
 
   // Opens a sequence; on failure reports the error (dialog or stderr) and returns false.
-  bool openSequence(const QString& spec);
+  bool openSequence(const QString& spec) { return files_->openSequence(spec); }
   // Images out (ExportController).
   bool saveScreenshot(const QString& path) { return exporter_->saveScreenshot(path); }
   bool saveViewImage(const QString& view, const QString& path) { return exporter_->saveViewImage(view, path); }
@@ -54,8 +55,8 @@ class MainWindow : public QMainWindow {
   bool tracksStream() const { return capture_->tracksStream(); }
   void beginTrackerPlacement() { capture_->beginTrackerPlacement(); }
   // Loads results.json of one mode / a label file; on failure reports the error and returns false.
-  bool loadResults(const QString& path);
-  bool openLabels(const QString& path);
+  bool loadResults(const QString& path) { return files_->loadResults(path); }
+  bool openLabels(const QString& path) { return files_->openLabels(path); }
   void setLabelingMode(bool on);
   // Shows a dock: "evaluation", "tuning", "plots" or "inspector"; false (and a message) otherwise.
   bool showPanel(const QString& name);
@@ -90,8 +91,6 @@ class MainWindow : public QMainWindow {
   void showTimelineMarkers();
   void buildLayerMenu(QMenu* view);
   void buildLabelMenu();
-  void chooseFolder();
-  void chooseOniFile();
 
   Session* session_;
   bool interactive_;
@@ -111,6 +110,7 @@ class MainWindow : public QMainWindow {
   bool segment_cloud_ = true;
   ErrorReporter errors_;
   CaptureController* capture_ = nullptr;
+  FileController* files_ = nullptr;
   ExportController* exporter_ = nullptr;
 };
 

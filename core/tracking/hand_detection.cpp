@@ -94,7 +94,8 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
   // 1. Candidates: above the table (or, when the tracker's table is not found, any plane that fills
   // a third of the view: a head-mounted camera looking down at it), in range; skin where there is
   // colour enough.
-  const std::optional<SupportPlane> support = plane ? plane : fitDominantPlane(cloud, 0.006, 0.3);
+  const std::optional<SupportPlane> support =
+      plane ? plane : fitDominantPlane(cloud, 0.006, 0.3, segment.support_min_extent_m);
   std::vector<std::uint8_t> scene(cloud.size(), 0), skin(cloud.size(), 0);
   int skin_count = 0;
   const bool have_colour = segment.use_colour && !colour.empty() && cameras.color;

@@ -1,6 +1,9 @@
 #include "tracking/hand_object_segmentation.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <limits>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
@@ -20,7 +23,18 @@ void SegmentationOptions::validate() const {
 
 namespace {
 
-std::optional<SupportPlane> fitPlane(const DepthPointCloud& cloud, double band_m, bool near_horizontal, double min_share) {
+// The 5th to 95th percentile spread of the points along a direction.
+float spread(std::vector<float> values) {
+  if (values.size() < 2) return 0.0f;
+  const size_t lo = values.size() / 20, hi = values.size() - 1 - values.size() / 20;
+  std::nth_element(values.begin(), values.begin() + lo, values.end());
+  const float low = values[lo];
+  std::nth_element(values.begin(), values.begin() + hi, values.end());
+  return values[hi] - low;
+}
+
+std::optional<SupportPlane> fitPlane(const DepthPointCloud& cloud, double band_m, bool near_horizontal, double min_share,
+                                     double min_extent_m) {
   if (cloud.size() < 100 || band_m <= 0.0) return std::nullopt;
   auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   const size_t stride = std::max<size_t>(1, cloud.size() / 8000);
@@ -51,6 +65,19 @@ std::optional<SupportPlane> fitPlane(const DepthPointCloud& cloud, double band_m
     plane.normal = -plane.normal;
     plane.offset = -plane.offset;
   }
+  // Larger than a hand both ways (kMinSupportPlaneExtentM): a palm before a camera that sees no
+  // table holds a third of the points too. The narrowest of the spreads along four in-plane
+  // directions, 45 degrees apart, bounds the width of a strip closely enough.
+  const Eigen::Vector3f a = plane.normal.unitOrthogonal(), b = plane.normal.cross(a);
+  const std::array<Eigen::Vector3f, 4> directions = {a, b, (a + b).normalized(), (a - b).normalized()};
+  float narrowest = std::numeric_limits<float>::max();
+  for (const Eigen::Vector3f& direction : directions) {
+    std::vector<float> along;
+    along.reserve(inliers.indices.size());
+    for (const int i : inliers.indices) along.push_back(direction.dot((*points)[static_cast<size_t>(i)].getVector3fMap()));
+    narrowest = std::min(narrowest, spread(std::move(along)));
+  }
+  if (narrowest < min_extent_m) return std::nullopt;
   return plane;
 }
 
@@ -64,18 +91,20 @@ int skinAtPoint(const Eigen::Vector3f& p, const cv::Mat& colour, const RgbdCamer
   return isSkinColour(colour.at<cv::Vec3b>(v, u), options) ? 1 : 0;
 }
 
-std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m) {
-  return fitPlane(cloud, band_m, true, 0.1);
+std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m, double min_extent_m) {
+  return fitPlane(cloud, band_m, true, 0.1, min_extent_m);
 }
 
-std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share) {
-  return fitPlane(cloud, band_m, false, min_share);
+std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share,
+                                             double min_extent_m) {
+  return fitPlane(cloud, band_m, false, min_share, min_extent_m);
 }
 
 std::optional<SupportPlane> fitTablePlane(const DepthPointCloud& cloud, const SegmentationOptions& options) {
-  std::optional<SupportPlane> plane = fitSupportPlane(cloud, options.support_band_m);
+  std::optional<SupportPlane> plane = fitSupportPlane(cloud, options.support_band_m, options.support_min_extent_m);
   // A head-mounted camera looks down at the table: a plane of any tilt that fills a third of the view.
-  if (!plane && options.support_plane_any_tilt) plane = fitDominantPlane(cloud, options.support_band_m, 0.3);
+  if (!plane && options.support_plane_any_tilt)
+    plane = fitDominantPlane(cloud, options.support_band_m, 0.3, options.support_min_extent_m);
   return plane;
 }
 

@@ -34,6 +34,11 @@
 
 namespace hoi {
 
+// A support plane spans at least this in both directions of the plane (the 5th to 95th percentile of
+// its points): more than a hand (an open hand spans about 0.2 m), so that the palm or a flat object
+// held before a camera that sees no table is never taken for one.
+inline constexpr double kMinSupportPlaneExtentM = 0.25;
+
 struct SegmentationOptions {
   double roi_margin_m = 0.05;
   double hand_band_m = 0.02;          // a point this near the predicted hand surface may be hand
@@ -42,6 +47,7 @@ struct SegmentationOptions {
   // Without a near-horizontal table, the support plane may be any plane holding a third of the
   // points (the table seen from above by a head-mounted camera).
   bool support_plane_any_tilt = true;  // dev: 52.2 -> 44.7 mm (docs/tracker.md)
+  double support_min_extent_m = kMinSupportPlaneExtentM;  // a table is larger than a hand
   // The forearm is cut at the wrist: a point farther than this behind the wrist, along the
   // predicted forearm (HandModel::forearmJoint's -y), is arm, not hand. The sphere-mesh ends at the
   // wrist; arm points labelled hand pull the palm up the arm frame after frame. Negative: no cut.
@@ -72,6 +78,8 @@ struct SegmentationOptions {
     f.flag("grow_requires_skin", self.grow_requires_skin, "Stage I: with colour, the hand region grows only over skin-coloured pixels");
     f.flag("support_plane_any_tilt", self.support_plane_any_tilt,
            "Stage I: without a near-horizontal table the support plane is any plane holding a third of the points (a head-mounted camera)");
+    f.real("support_min_extent_m", self.support_min_extent_m, 0.0, 5.0,
+           "Stage I: the support plane spans at least this both ways (m), more than a hand: no table is fitted to a palm");
     f.flag("use_colour", self.use_colour, "Stage I: skin colour decides between hand and object");
     f.real("skin_cr_min", self.skin_cr_min, 0.0, 255.0, "Stage I: skin colour, least Cr (YCrCb)");
     f.real("skin_cr_max", self.skin_cr_max, 0.0, 255.0, "Stage I: skin colour, largest Cr (at least skin_cr_min)");
@@ -96,11 +104,13 @@ struct SupportPlane {
 };
 
 // RANSAC (PCL) for the largest plane within 40 degrees of perpendicular to the camera's y axis,
-// holding at least 10 % of the points; none otherwise.
-std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m);
+// holding at least 10 % of the points and spanning min_extent_m both ways; none otherwise.
+std::optional<SupportPlane> fitSupportPlane(const DepthPointCloud& cloud, double band_m,
+                                            double min_extent_m = kMinSupportPlaneExtentM);
 // The same for a plane of any orientation holding at least min_share of the points (a table seen
 // from above by a head-mounted camera fills the view).
-std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share);
+std::optional<SupportPlane> fitDominantPlane(const DepthPointCloud& cloud, double band_m, double min_share,
+                                             double min_extent_m = kMinSupportPlaneExtentM);
 
 // The table the tracker segments away and the physics takes gravity's direction from:
 // fitSupportPlane, else (support_plane_any_tilt) fitDominantPlane with a third of the points.

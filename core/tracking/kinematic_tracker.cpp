@@ -126,7 +126,8 @@ void KinematicTracker::updateCompletion(int frame_index) {
 
 HandDetection KinematicTracker::detect(const Frame& frame, double depth_scale_m) {
   const DepthPointCloud& cloud = preprocessor_.process(trackingDepth(frame, depth_scale_m), depth_scale_m, cameras_.depth);
-  const std::optional<SupportPlane> plane = fitSupportPlane(cloud, options_.segment.support_band_m);
+  const std::optional<SupportPlane> plane =
+      fitSupportPlane(cloud, options_.segment.support_band_m, options_.segment.support_min_extent_m);
   return detectHand(cloud, preprocessor_.filteredDepthMetres(), frame.color, cameras_, hand_, plane, options_.segment,
                     options_.hand_icp, options_.detect);
 }

@@ -92,6 +92,24 @@ TEST(HandObjectSegmentation, TheTableSeenFromAboveGivesGravitysDirection) {
   EXPECT_FALSE(fitTablePlane(cloud, options).has_value());
 }
 
+TEST(HandObjectSegmentation, APalmBeforeACameraThatSeesNoTableIsNoTable) {
+  // Nothing behind the hand (a recording with no background): a flat patch 12 cm wide, 0.4 m away,
+  // facing the camera, is most of the points, but smaller than a hand can be a table.
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  cv::Mat depth_m(camera.height, camera.width, CV_32FC1, cv::Scalar(0.0f));
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector3d p = camera.backProject(u, v, 0.4);
+      if (std::abs(p.x()) < 0.06 && std::abs(p.y()) < 0.05) depth_m.at<float>(v, u) = 0.4f;
+    }
+  const DepthPointCloud palm = cloudOf(depth_m, camera);
+  ASSERT_GT(palm.size(), 1000u);
+  SegmentationOptions options;
+  EXPECT_FALSE(fitTablePlane(palm, options).has_value());
+  options.support_min_extent_m = 0.05;  // a smaller bound lets it through: the extent is what refuses it
+  EXPECT_TRUE(fitTablePlane(palm, options).has_value());
+}
+
 // A cloud of the given camera-frame points, each at its own pixel.
 DepthPointCloud cloudAt(const std::vector<Eigen::Vector3d>& points, const PinholeIntrinsics& camera) {
   DepthPointCloud cloud;
