@@ -9,11 +9,7 @@
 #include <QObject>
 #include <QTimer>
 #include <QString>
-#include <atomic>
-#include <chrono>
-#include <map>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include <optional>

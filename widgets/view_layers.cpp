@@ -206,13 +206,21 @@ void CloudLayer::fill(const DepthPointCloud& source, int budget_points, const La
 
 // ---------------------------------------------------------------------------------------------- surfaces
 
+namespace {
+// A translucent surface of one colour, hidden until it has a mesh.
+void addSurface(vtkRenderer* renderer, vtkPolyData* surface, vtkPolyDataMapper* mapper, vtkActor* actor,
+                const std::array<double, 3>& rgb, double opacity) {
+  mapper->SetInputData(surface);
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+  actor->GetProperty()->SetOpacity(opacity);
+  actor->SetVisibility(false);
+  renderer->AddActor(actor);
+}
+}  // namespace
+
 HandSurfaceLayer::HandSurfaceLayer(vtkRenderer* renderer) {
-  mapper_->SetInputData(surface_);
-  actor_->SetMapper(mapper_);
-  actor_->GetProperty()->SetColor(0.93, 0.72, 0.60);
-  actor_->GetProperty()->SetOpacity(0.55);
-  actor_->SetVisibility(false);
-  renderer->AddActor(actor_);
+  addSurface(renderer, surface_, mapper_, actor_, {0.93, 0.72, 0.60}, 0.55);  // skin
 }
 
 void HandSurfaceLayer::setMesh(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals) {
@@ -221,12 +229,7 @@ void HandSurfaceLayer::setMesh(const TriangleMesh& mesh, const std::vector<Eigen
 }
 
 ObjectSurfaceLayer::ObjectSurfaceLayer(vtkRenderer* renderer) {
-  mapper_->SetInputData(surface_);
-  actor_->SetMapper(mapper_);
-  actor_->GetProperty()->SetColor(0.25, 0.50, 0.90);
-  actor_->GetProperty()->SetOpacity(0.45);
-  actor_->SetVisibility(false);
-  renderer->AddActor(actor_);
+  addSurface(renderer, surface_, mapper_, actor_, {0.25, 0.50, 0.90}, 0.45);  // blue
 }
 
 void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose) {

@@ -160,11 +160,8 @@ void writeGroundTruth(const GroundTruth& truth, const std::filesystem::path& pat
 }
 
 GroundTruth readGroundTruth(const std::filesystem::path& path) {
-  try {
-    return groundTruthFromJson(readJsonFile(path), path.string());
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string(), std::string("malformed ground truth: ") + e.what());
-  }
+  // readJsonFile names the file on a parse error, groundTruthFromJson on a field of the wrong shape.
+  return groundTruthFromJson(readJsonFile(path), path.string());
 }
 
 }  // namespace hoi
