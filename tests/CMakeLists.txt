@@ -78,6 +78,8 @@ if(HOI_BUILD_GUI)
     widgets/live_capture_test.cpp
     widgets/tuning_test.cpp
     widgets/sequence_truth_test.cpp
+    widgets/image_markers_test.cpp
+    widgets/sequence_labels_test.cpp
   )
   target_link_libraries(hoi_widgets_tests PRIVATE hoi_widgets GTest::gtest GTest::gtest_main)
   target_compile_options(hoi_widgets_tests PRIVATE ${HOI_WARNINGS})

@@ -10,10 +10,12 @@ set(CMAKE_AUTOMOC ON)
 add_library(hoi_widgets
   session.cpp
   sequence_truth.cpp
+  sequence_labels.cpp
   background_run.cpp
   contact_choice_text.cpp
   frame_prefetcher.cpp
   image_conversion.cpp
+  image_markers.cpp
   image_view.cpp
   inspector_text.cpp
   labeling_controller.cpp

@@ -12,6 +12,8 @@
 #include <optional>
 #include <vector>
 
+#include "widgets/image_markers.h"
+
 namespace hoi {
 
 class ImageView : public QWidget {
@@ -20,16 +22,7 @@ class ImageView : public QWidget {
   explicit ImageView(const QString& caption, QWidget* parent = nullptr);
   void setImage(const QImage& image);
   // Markers in image pixel coordinates (integer coordinates at pixel centres), drawn over the image.
-  struct Marker {
-    QPointF pixel;
-    QColor colour;
-    QString label;
-    bool hollow = false;       // occluded / not visible
-    int id = -1;               // >= 0: can be dragged in editable mode (reported with this id)
-    Qt::PenStyle outline = Qt::SolidLine;
-    bool selected = false;     // drawn with a ring
-    double radius = 4.0;       // widget pixels
-  };
+  using Marker = ImageMarker;  // widgets/image_markers.h
   void setMarkers(std::vector<Marker> markers);
   // Where to draw marker labels: each wanted text box moved up or down by whole box heights until it
   // overlaps none placed before it (kept where wanted when no nearby slot is free). Returns the boxes'

@@ -16,7 +16,7 @@ namespace {
 constexpr int kPrefetchedFrames = 8;  // prepared ahead of the current frame (the cache keeps 16)
 }  // namespace
 
-Session::Session(QObject* parent) : QObject(parent), labels_(std::make_unique<LabelEditor>(FingertipLabels{})) {}
+Session::Session(QObject* parent) : QObject(parent) {}
 Session::~Session() = default;
 
 bool Session::nextStreamFrame() {
@@ -258,63 +258,27 @@ void Session::loadGroundTruth() {
 }
 
 void Session::loadDefaultLabels() {
-  FingertipLabels empty;
-  empty.sequence = info().name;
-  empty.sequence_frame_count = std::max(0, info().frame_count);
-  if (info().hasColor()) {
-    empty.image_width = info().cameras.color->width;
-    empty.image_height = info().cameras.color->height;
-  }
-  labels_warning_.clear();
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
-  if (!folder) {
-    labels_ = std::make_unique<LabelEditor>(empty);
-    return;
-  }
-  const std::filesystem::path path = folder->folder() / "fingertip_labels.json";
-  if (!std::filesystem::exists(path)) {
-    labels_ = std::make_unique<LabelEditor>(empty, path);
-    return;
-  }
-  try {
-    FingertipLabels labels = readLabels(path);
-    requireLabelsMatchSequence(labels, info(), path.string());
-    labels_ = std::make_unique<LabelEditor>(std::move(labels), path);
-  } catch (const InputError& e) {
-    labels_ = std::make_unique<LabelEditor>(empty);  // no autosave: the bad file stays as it is
-    labels_warning_ = QString::fromStdString(e.what()) +
-                      QObject::tr("\nLabels start empty and are not saved until you choose Labels > Save as.");
-  }
+  labels_.openDefault(info(), folder ? std::optional<std::filesystem::path>(folder->folder()) : std::nullopt);
 }
 
 void Session::openLabels(const QString& path) {
   if (!canLabel()) throw InputError(path.toStdString(), "no sequence with colour images is open");
-  FingertipLabels labels = readLabels(path.toStdString());
-  requireLabelsMatchSequence(labels, info(), path.toStdString());
-  labels_ = std::make_unique<LabelEditor>(std::move(labels), path.toStdString());
-  labels_warning_.clear();
+  labels_.open(path.toStdString(), info());
   emit labelsChanged();
 }
 
 void Session::saveLabelsAs(const QString& path) {
-  const std::filesystem::path previous = labels_->autosavePath();
-  labels_->setAutosavePath(path.toStdString());
-  try {
-    labels_->save();
-  } catch (const InputError&) {
-    labels_->setAutosavePath(previous);
-    throw;
-  }
-  labels_warning_.clear();
+  labels_.saveAs(path.toStdString());
   emit labelsChanged();
 }
 
-QString Session::labelsPath() const { return QString::fromStdString(labels_->autosavePath().string()); }
+QString Session::labelsPath() const { return QString::fromStdString(labels_.editor().autosavePath().string()); }
 
 void Session::afterLabelEdit() {
   emit labelsChanged();
-  if (!labels_->autosaveError().empty())
-    emit errorOccurred(QObject::tr("Labels not saved: %1").arg(QString::fromStdString(labels_->autosaveError())));
+  if (!labels_.editor().autosaveError().empty())
+    emit errorOccurred(QObject::tr("Labels not saved: %1").arg(QString::fromStdString(labels_.editor().autosaveError())));
 }
 
 void Session::setInspectedMode(int mode_index) {

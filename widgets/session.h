@@ -4,7 +4,7 @@
 // on its own:
 //   SequenceTruth (ground_truth.json and its models)   LoadedRuns (one run per mode)
 //   Tuning (the parameter registry, the re-solve)        LiveCapture (stream, recording, live tracker)
-//   BackgroundRun (Apply to the sequence)                LabelEditor (the fingertip labels)
+//   BackgroundRun (Apply to the sequence)                SequenceLabels (the fingertip labels)
 // Session turns their changes into signals and reports their errors.
 #include <QObject>
 #include <QTimer>
@@ -30,6 +30,7 @@
 #include "widgets/frame_prefetcher.h"
 #include "widgets/live_capture.h"
 #include "widgets/loaded_runs.h"
+#include "widgets/sequence_labels.h"
 #include "widgets/sequence_truth.h"
 #include "widgets/tuning.h"
 
@@ -174,18 +175,16 @@ class Session : public QObject {
   int stopRecording();
   bool isRecording() const { return capture_.recording(); }
 
-  // Fingertip labels (annotations/README.md) on the colour images. Opening a sequence folder loads
-  // <folder>/fingertip_labels.json when it exists, else starts empty and autosaves there after the first
-  // edit. A file that cannot be read or belongs to another sequence is never overwritten: the labels
-  // then start empty without autosave (labelsWarning() says why) until saved under another name.
+  // Fingertip labels (annotations/README.md) on the colour images, as SequenceLabels keeps them: a
+  // folder's fingertip_labels.json, autosaved; a bad file is never overwritten (labelsWarning()).
   bool canLabel() const { return hasSequence() && info().hasColor(); }
-  const LabelEditor& labels() const { return *labels_; }
+  const LabelEditor& labels() const { return labels_.editor(); }
   // Runs one edit on the labels, then emits labelsChanged; an InputError from the edit or a failed
   // autosave is reported through errorOccurred. Returns false when the edit was refused.
   template <class Edit>
   bool editLabels(Edit&& edit) {
     try {
-      edit(*labels_);
+      edit(labels_.editor());
     } catch (const InputError& e) {
       emit errorOccurred(QString::fromStdString(e.what()));
       return false;
@@ -198,7 +197,7 @@ class Session : public QObject {
   // Saves the labels to `path` (atomically) and autosaves there from now on.
   void saveLabelsAs(const QString& path);
   QString labelsPath() const;
-  const QString& labelsWarning() const { return labels_warning_; }
+  QString labelsWarning() const { return QString::fromStdString(labels_.warning()); }
 
  signals:
   void sequenceOpened();
@@ -226,9 +225,8 @@ class Session : public QObject {
   std::unique_ptr<FramePrefetcher> prefetcher_;
   SequenceTruth truth_;  // ground_truth.json and its models
   LoadedRuns runs_;
-  std::unique_ptr<LabelEditor> labels_;
+  SequenceLabels labels_;  // the fingertip labels and their autosave
   Tuning tuning_;
-  QString labels_warning_;
   // Apply to the sequence.
   BackgroundRun apply_;
   std::string apply_mode_, apply_kinematics_;

@@ -7,6 +7,8 @@ add_library(hoi_workbench_window
   capture_controller.cpp capture_controller.h
   export_controller.cpp export_controller.h
   file_controller.cpp file_controller.h
+  label_menu_controller.cpp label_menu_controller.h
+  view_menu_controller.cpp view_menu_controller.h
   error_reporter.cpp error_reporter.h)
 target_include_directories(hoi_workbench_window PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hoi_workbench_window PUBLIC hoi_widgets Qt5::Widgets)

@@ -1,12 +1,10 @@
 #include "workbench/main_window.h"
 
 #include <QAction>
-#include <QActionGroup>
 #include <QDockWidget>
 #include <QCloseEvent>
 #include <QSettings>
 #include <QTextBrowser>
-#include <QToolBar>
 #include <QApplication>
 #include <QFileDialog>
 #include <QMenuBar>
@@ -26,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include "widgets/evaluation_panel.h"
 #include "widgets/image_conversion.h"
+#include "widgets/image_markers.h"
 #include "widgets/image_view.h"
 #include "widgets/inspector_text.h"
 #include "widgets/labeling_controller.h"
@@ -39,6 +38,8 @@
 #include "workbench/error_reporter.h"
 #include "workbench/export_controller.h"
 #include "workbench/file_controller.h"
+#include "workbench/label_menu_controller.h"
+#include "workbench/view_menu_controller.h"
 
 namespace hoi {
 
@@ -94,14 +95,7 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
   connect(plots_, &PlotsPanel::frameRequested, this, [this](int frame) { session_->setCurrentFrame(frame); });
   connect(tuning_, &TuningPanel::errorOccurred, this, [this](const QString& m) { errors_.report(tr("Parameters"), m); });
   connect(session_, &Session::tunedResultChanged, this, [this] { showPhysics(session_->currentFrameIndex()); });
-  buildMenus();
-  buildLabelMenu();
-  QMenu* view_menu = menuBar()->findChild<QMenu*>("view_menu");
-  view_menu->addAction(evaluation_dock->toggleViewAction());
-  view_menu->addAction(inspector_dock->toggleViewAction());
-  view_menu->addAction(tuning_dock->toggleViewAction());
-  view_menu->addAction(plots_dock->toggleViewAction());
-  buildLayerMenu(view_menu);
+  buildMenus({evaluation_dock, inspector_dock, tuning_dock, plots_dock}, splitter);
   connect(cloud_view_, &PointCloudView::contactPicked, this, [this](int finger) {
     inspected_finger_ = finger;
     findChild<QDockWidget*>("inspector_dock")->show();
@@ -114,10 +108,6 @@ MainWindow::MainWindow(Session* session, bool interactive, QWidget* parent)
 
   connect(session_, &Session::labelsChanged, this, &MainWindow::showMarkers2d);
   connect(session_, &Session::resultsChanged, this, &MainWindow::showMarkers2d);
-  connect(labeling_, &LabelingController::selectedTipChanged, this, [this](int tip) {
-    for (int t = 0; t < static_cast<int>(tip_actions_.size()); ++t) tip_actions_[t]->setChecked(t == tip);
-    showMarkers2d();
-  });
   connect(labeling_, &LabelingController::frameRequested, this, [this](int index) { session_->setCurrentFrame(index); });
   connect(labeling_, &LabelingController::message, this, [this](const QString& text) { statusBar()->showMessage(text, 4000); });
   connect(evaluation_, &EvaluationPanel::errorOccurred, this, [this](const QString& m) { errors_.report(tr("Evaluation"), m); });
@@ -161,7 +151,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   }
 }
 
-void MainWindow::buildMenus() {
+void MainWindow::buildMenus(const std::vector<QDockWidget*>& docks, QSplitter* splitter) {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   files_->fillFileMenu(file);
   QMenu* capture = menuBar()->addMenu(tr("&Capture"));
@@ -169,98 +159,15 @@ void MainWindow::buildMenus() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName("view_menu");
   exporter_->fillMenu(view, [this] { return timeline_->currentFrame(); });
-  QAction* segment = view->addAction(tr("Colour the cloud by segmentation"), this, [this](bool on) {
-    segment_cloud_ = on;
+  view_menu_ = new ViewMenuController(session_, cloud_view_, this);
+  view_menu_->fillMenu(view, docks, [this] { focus3dOnHand(); });
+  connect(view_menu_, &ViewMenuController::cloudColouringChanged, this, [this] {
     if (session_->hasSequence()) showFrame(session_->currentFrameIndex());
   });
-  segment->setCheckable(true);
-  segment->setChecked(true);
-  view->addAction(tr("Focus 3D on the hand"), this, [this] {
-    focus3dOnHand();
-    cloud_view_->renderNow();
-  });
-  view->addAction(tr("Reset 3D camera"), this, [this] {
-    cloud_view_->resetCamera();
-    cloud_view_->renderNow();
-  });
-}
-
-void MainWindow::buildLabelMenu() {
-  QMenu* labels = menuBar()->addMenu(tr("&Labels"));
-  labeling_action_ = labels->addAction(tr("&Labelling mode"), this, [this](bool on) { setLabelingMode(on); });
-  labeling_action_->setCheckable(true);
-  labeling_action_->setShortcut(QKeySequence(Qt::CTRL + Qt::Key_L));
-  labels->addAction(tr("&Undo"), this, [this] { labeling_->undo(); }, QKeySequence::Undo);
-  labels->addAction(tr("&Redo"), this, [this] { labeling_->redo(); }, QKeySequence(Qt::CTRL + Qt::SHIFT + Qt::Key_Z));
-  labels->addSeparator();
-  // Single keys work in labelling mode (the text after a tab is only shown as the hint).
-  labels->addAction(tr("Copy previous frame\tC"), this, [this] { labeling_->copyPreviousFrame(); });
-  labels->addAction(tr("Interpolate between keyframes\tI"), this, [this] { labeling_->interpolateHere(); });
-  labels->addAction(tr("Toggle occluded\tO"), this, [this] { labeling_->toggleOccluded(); });
-  labels->addAction(tr("Delete fingertip\tDel"), this, [this] { labeling_->removeSelected(); });
-  labels->addAction(tr("Next unlabelled frame\tU"), this, [this] { labeling_->goToNextUnlabelledFrame(); });
-  labels->addAction(tr("Zoom on the hand\tF"), this, [this] { focusColourViewOnHand(); });
-  labels->addSeparator();
-  files_->fillLabelFileActions(labels);
-
-  auto* tips = addToolBar(tr("Fingertip"));
-  tips->setObjectName("fingertip_toolbar");
-  auto* group = new QActionGroup(this);
-  for (int t = 0; t < kFingerCount; ++t) {
-    QAction* action = tips->addAction(QString("%1 %2").arg(t + 1).arg(QString::fromStdString(fingerNames()[t])));
-    action->setCheckable(true);
-    action->setChecked(t == 0);
-    group->addAction(action);
-    connect(action, &QAction::triggered, this, [this, t] { labeling_->selectTip(t); });
-    tip_actions_.push_back(action);
-  }
-  tips->setEnabled(false);
-}
-
-void MainWindow::buildLayerMenu(QMenu* view) {
-  QMenu* layers = view->addMenu(tr("3D &layers"));
-  layers->setObjectName("layers_menu");
-  const auto toggle = [&](const QString& name, const QString& object_name, bool PhysicsLayers::*field) {
-    QAction* action = layers->addAction(name);
-    action->setObjectName(object_name);
-    action->setCheckable(true);
-    action->setChecked(cloud_view_->physicsLayers().*field);
-    connect(action, &QAction::toggled, this, [this, field](bool on) {
-      PhysicsLayers l = cloud_view_->physicsLayers();
-      l.*field = on;
-      cloud_view_->setPhysicsLayers(l);
-      cloud_view_->renderNow();
-    });
-  };
-  toggle(tr("Friction cones"), "layer_cones", &PhysicsLayers::cones);
-  toggle(tr("Contact forces"), "layer_forces", &PhysicsLayers::forces);
-  toggle(tr("Distances before / after"), "layer_distances", &PhysicsLayers::distances);
-  toggle(tr("Labels (F_N, d, confidence)"), "layer_labels", &PhysicsLayers::labels);
-  toggle(tr("Centre of mass, gravity, residuals"), "layer_dynamics", &PhysicsLayers::dynamics);
-  toggle(tr("Ghost of the previous frames' forces"), "layer_ghost", &PhysicsLayers::ghost);
-  layers->addSeparator();
-  for (int f = 0; f < kFingerCount; ++f) {
-    QAction* action = layers->addAction(QString::fromStdString(fingerNames()[f]));
-    action->setObjectName(QString("layer_finger_%1").arg(f));
-    action->setCheckable(true);
-    action->setChecked(true);
-    connect(action, &QAction::toggled, this, [this, f](bool on) {
-      PhysicsLayers l = cloud_view_->physicsLayers();
-      l.fingers[f] = on;
-      cloud_view_->setPhysicsLayers(l);
-      cloud_view_->renderNow();
-    });
-  }
-  QMenu* modes = view->addMenu(tr("&Inspect mode"));
-  connect(modes, &QMenu::aboutToShow, this, [this, modes] {
-    modes->clear();
-    for (size_t k = 0; k < session_->runs().size(); ++k) {
-      QAction* a = modes->addAction(QString::fromStdString(session_->runs()[k].summary.mode));
-      a->setCheckable(true);
-      a->setChecked(static_cast<int>(k) == session_->inspectedMode());
-      connect(a, &QAction::triggered, this, [this, k] { session_->setInspectedMode(static_cast<int>(k)); });
-    }
-  });
+  label_menu_ = new LabelMenuController(session_, labeling_, files_, &errors_, {this, depth_view_, color_view_, splitter});
+  connect(label_menu_, &LabelMenuController::message, this, [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
+  connect(label_menu_, &LabelMenuController::zoomOnHandRequested, this, &MainWindow::focusColourViewOnHand);
+  connect(label_menu_, &LabelMenuController::markersChanged, this, &MainWindow::showMarkers2d);
 }
 
 void MainWindow::showTimelineMarkers() {
@@ -343,26 +250,7 @@ void MainWindow::showInspector() {
   inspector_->setHtml(html);
 }
 
-void MainWindow::setLabelingMode(bool on) {
-  if (on && !session_->canLabel()) {
-    errors_.report(tr("Labelling"), tr("Labels are placed on colour images: open a sequence with a colour stream first."));
-    on = false;
-  }
-  labeling_->setActive(on);
-  labeling_action_->setChecked(on);
-  depth_view_->setVisible(!on);  // the colour image gets the room while labelling
-  if (auto* splitter = findChild<QSplitter*>("view_splitter"))
-    splitter->setSizes(on ? QList<int>{0, 760, 520} : QList<int>{400, 400, 480});
-  findChild<QToolBar*>("fingertip_toolbar")->setEnabled(on);
-  if (on) {
-    color_view_->setFocus();
-    statusBar()->showMessage(tr("Labelling: click places %1; drag moves, arrows nudge, 1-5 select, O occluded, "
-                                "Del delete, C copy, I interpolate, A/D frames, U next unlabelled, F zoom on the hand, "
-                                "wheel zoom, right-drag pan")
-                                 .arg(QString::fromStdString(fingerNames()[labeling_->selectedTip()])));
-  }
-  showMarkers2d();
-}
+void MainWindow::setLabelingMode(bool on) { label_menu_->setLabelingMode(on); }
 
 bool MainWindow::showPanel(const QString& name) {
   auto* dock = findChild<QDockWidget*>(name + "_dock");
@@ -415,7 +303,7 @@ void MainWindow::showFrame(int index) {
   // The view asks for the labels of the points it draws; the models it refers to live as long as this
   // frame's display (results and sequences that replace them show the frame again).
   PointCloudView::PointLabeller labeller;
-  if (segment_cloud_) {
+  if (view_menu_->segmentsCloud()) {
     const FrameResult* r = shownResult(index);
     const GroundTruthFrame* gt = session_->groundTruthFrame(index);
     const auto& hand = session_->handModel();
@@ -471,44 +359,17 @@ void MainWindow::showGroundTruth(int index) {
 
 void MainWindow::showMarkers2d() {
   const int index = session_->currentFrameIndex();
-  std::vector<ImageView::Marker> color_markers, depth_markers;
-  const bool labelling = labeling_->isActive();
-  // Fingertips of each loaded mode: small, in the mode's plot colour.
-  for (size_t k = 0; k < session_->runs().size(); ++k) {
-    const ResultFrameSummary* r = session_->resultFrame(k, index);
-    if (!r) continue;
-    const auto c = seriesColour(k);
-    for (int f = 0; f < kFingerCount; ++f) {
-      ImageView::Marker m;
-      m.pixel = QPointF(r->tips_px[f].x(), r->tips_px[f].y());
-      m.colour = QColor(c[0], c[1], c[2]);
-      m.radius = 3.0;
-      if (f == 0) m.label = QString::fromStdString(session_->runs()[k].summary.mode);
-      color_markers.push_back(m);
-      const Eigen::Vector2d d = session_->info().cameras.depth.project(r->tips_m[f]);
-      depth_markers.push_back({QPointF(d.x(), d.y()), m.colour, QString(), false, -1, Qt::SolidLine, false, 2.5});
-    }
-  }
-  if (const GroundTruthFrame* gt = session_->groundTruthFrame(index)) {
-    const SequenceInfo& info = session_->info();
-    for (int f = 0; f < kFingerCount; ++f) {
-      ImageView::Marker m;
-      m.pixel = QPointF(gt->tips_px[f].x(), gt->tips_px[f].y());
-      m.colour = fingerColour(f);
-      m.hollow = !gt->tips_visible[f];
-      m.label = labelling ? QString() : QString::fromStdString(fingerNames()[f]);
-      m.radius = labelling ? 2.5 : 4.0;  // dimmed behind the labels while labelling
-      color_markers.push_back(m);
-      const Eigen::Vector2d d = info.cameras.depth.project(gt->tips_m[f]);
-      depth_markers.push_back({QPointF(d.x(), d.y()), fingerColour(f), QString(), !gt->tips_visible[f]});
-    }
-  }
-  for (const auto& m : labeling_->markers(index)) color_markers.push_back(m);
-  color_view_->setMarkers(color_markers);
-  depth_view_->setMarkers(depth_markers);
+  ImageMarkerInputs inputs;
+  for (size_t k = 0; k < session_->runs().size(); ++k)
+    inputs.runs.push_back({session_->runs()[k].summary.mode, session_->resultFrame(k, index)});
+  inputs.truth = session_->groundTruthFrame(index);
+  inputs.depth_camera = session_->info().cameras.depth;
+  inputs.labelling = labeling_->isActive();
+  ImageMarkers markers = imageMarkersOf(inputs);
+  for (const auto& m : labeling_->markers(index)) markers.colour.push_back(m);
+  color_view_->setMarkers(std::move(markers.colour));
+  depth_view_->setMarkers(std::move(markers.depth));
 }
-
-
 
 void MainWindow::saveLayout() const {
   QSettings settings("hoi", "workbench");

@@ -2,8 +2,9 @@
 // The workbench window: depth, colour and 3D views of the current frame over a timeline, the panels
 // in docks, the menus. It lays out and wires: files in and out live in FileController, capture
 // and the tracker's placement in CaptureController, images out and the scrub profile in
-// ExportController, error reporting in ErrorReporter; what the views draw comes from the pure functions of widgets/ (physics_overlay.h,
-// inspector_text.h, frameEventMarkers).
+// ExportController, the View menu in ViewMenuController, labelling's menu and toolbar in
+// LabelMenuController, error reporting in ErrorReporter; what the views draw comes from the pure
+// functions of widgets/ (physics_overlay.h, inspector_text.h, image_markers.h, frameEventMarkers).
 #include <QMainWindow>
 #include <vector>
 
@@ -15,8 +16,8 @@
 namespace hoi {
 struct FrameResult;
 }
-class QAction;
-class QMenu;
+class QDockWidget;
+class QSplitter;
 class QTextBrowser;
 
 namespace hoi {
@@ -29,6 +30,8 @@ class LabelingController;
 class EvaluationPanel;
 class TuningPanel;
 class PlotsPanel;
+class ViewMenuController;
+class LabelMenuController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -78,7 +81,7 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
-  void buildMenus();
+  void buildMenus(const std::vector<QDockWidget*>& docks, QSplitter* splitter);
   void showSequence();
   void showFrame(int index);
   void showGroundTruth(int index);
@@ -89,8 +92,6 @@ class MainWindow : public QMainWindow {
   const FrameResult* shownResult(int index) const;
   void showInspector();
   void showTimelineMarkers();
-  void buildLayerMenu(QMenu* view);
-  void buildLabelMenu();
 
   Session* session_;
   bool interactive_;
@@ -102,16 +103,15 @@ class MainWindow : public QMainWindow {
   EvaluationPanel* evaluation_ = nullptr;
   TuningPanel* tuning_ = nullptr;
   PlotsPanel* plots_ = nullptr;
-  QAction* labeling_action_ = nullptr;
-  std::vector<QAction*> tip_actions_;
   QTextBrowser* inspector_ = nullptr;
   int inspected_finger_ = -1;  // picked in 3D; -1: all five
   bool camera_restored_ = false;
-  bool segment_cloud_ = true;
   ErrorReporter errors_;
   CaptureController* capture_ = nullptr;
   FileController* files_ = nullptr;
   ExportController* exporter_ = nullptr;
+  ViewMenuController* view_menu_ = nullptr;
+  LabelMenuController* label_menu_ = nullptr;
 };
 
 }  // namespace hoi
