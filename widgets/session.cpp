@@ -294,16 +294,16 @@ void Session::saveResults(size_t mode_index, const std::filesystem::path& path) 
   const LoadedResults& run = runs_[mode_index].full;
   std::string model_file =
       run.object_model_path.empty() ? std::string() : std::filesystem::absolute(run.object_model_path).string();
-  bool model_exact = run.object_model_exact;
+  DistanceQuery model_distance = run.object_model_distance;
   const ObjectShape* own = runs_[mode_index].object_model.get();
   if (model_file.empty() && own && !own->mesh().empty()) {
     const std::filesystem::path model = path.parent_path() / (path.stem().string() + ".object.ply");
     saveTriangleMeshPly(own->mesh(), model);
     model_file = model.filename().string();
-    model_exact = own->distanceIsExact();
+    model_distance = own->distanceQuery();
   }
   writeResults(path, run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json), run.frames,
-               model_file, model_exact, run.hand_model ? &*run.hand_model : nullptr);
+               model_file, model_distance, run.hand_model ? &*run.hand_model : nullptr);
 }
 
 const ObjectShape* Session::physicsObject() const {

@@ -338,7 +338,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         done_work += frames;
         report(done_work);
         writeResults(run_dir / (mode_names[k] + ".json"), spec.name, mode_names[k], args->kinematics, registry.toJson(),
-                     results, {}, false, args->kinematics == "tracker" ? hand.get() : nullptr);
+                     results, {}, {}, args->kinematics == "tracker" ? hand.get() : nullptr);
         metrics.push_back(evaluateBenchmarkRun(results, truth, sim, world_from_camera, *hand, info.cameras));
         mode_blocks[mode_names[k]] = benchmarkMetricsJson(metrics.back());
       }

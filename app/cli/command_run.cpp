@@ -106,7 +106,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     auto previous = std::signal(SIGINT, onInterrupt);
     std::vector<FrameResult> results;
     std::string name, object_model, object_report;
-    bool object_model_exact = false;
+    DistanceQuery object_model_distance{DistanceQuery::kNearestVertex};
     std::optional<HandModel> tracked_hand;  // the tracker's hand, written into the results
     try {
       if (args->kinematics == "tracker") {
@@ -161,7 +161,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                                                   ? out.parent_path() / (out.stem().string() + ".object.ply")
                                                   : std::filesystem::path(args->save_model);
           saveTriangleMeshPly(fused->mesh(), model);
-          object_model_exact = fused->distanceIsExact();
+          object_model_distance = fused->distanceQuery();
           object_model = model.parent_path() == out.parent_path() ? model.filename().string()
                                                                     : std::filesystem::absolute(model).string();
         }
@@ -179,7 +179,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
     writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model,
-                 object_model_exact, tracked_hand ? &*tracked_hand : nullptr);
+                 object_model_distance, tracked_hand ? &*tracked_hand : nullptr);
     auto median = [&](auto field) {
       std::vector<double> values;
       for (const auto& r : results) values.push_back(field(r));

@@ -21,7 +21,7 @@ class FusedObjectShape : public ObjectShape {
     tree_.setInputCloud(cloud);
   }
   std::string name() const override { return name_; }
-  bool distanceIsExact() const override { return false; }
+  DistanceQuery distanceQuery() const override { return {DistanceQuery::kNearestVertex}; }
   double signedDistance(const Eigen::Vector3d& p) const override {
     std::vector<int> nearest(1);
     std::vector<float> squared(1);

@@ -265,6 +265,14 @@ class MeshShape : public ObjectShape {
 
 }  // namespace
 
+const char* distanceQueryName(DistanceQuery::Kind kind) {
+  switch (kind) {
+    case DistanceQuery::kNearestVertex: return "nearest_vertex";
+    case DistanceQuery::kGrid: return "grid";
+    default: return "exact";
+  }
+}
+
 Vec3 ObjectShape::normal(const Vec3& p) const {
   const double h = 1e-6;
   Vec3 g;

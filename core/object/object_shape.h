@@ -10,6 +10,14 @@
 
 namespace hoi {
 
+struct DistanceQuery {
+  enum Kind { kExact, kNearestVertex, kGrid } kind = kExact;
+  double grid_spacing_m = 0.0;  // kGrid: the grid's node spacing and how far it reaches beyond the mesh
+  double grid_margin_m = 0.0;
+};
+// "exact", "nearest_vertex", "grid" (results files).
+const char* distanceQueryName(DistanceQuery::Kind kind);
+
 class ObjectShape {
  public:
   virtual ~ObjectShape() = default;
@@ -18,10 +26,11 @@ class ObjectShape {
   virtual double signedDistance(const Eigen::Vector3d& p) const = 0;
   // A closed triangle mesh of the surface (for rendering, sampling and Eq. 4).
   virtual const TriangleMesh& mesh() const = 0;
-  // True when signedDistance is the exact distance to the shape; false for the fused model's
-  // nearest-vertex approximation (object/fused_object_shape.h). Results files record it, so that a
-  // run's frames are re-solved against the same distance.
-  virtual bool distanceIsExact() const { return true; }
+  // How signedDistance is answered: exactly, by the fused model's nearest vertex
+  // (object/fused_object_shape.h), or from a grid sampled from it (object/distance_grid.h). Results
+  // files record it, so that a run's frames are re-solved against the same distance.
+  virtual DistanceQuery distanceQuery() const { return {}; }
+  bool distanceIsExact() const { return distanceQuery().kind == DistanceQuery::kExact; }
 
   // Outward unit normal: the normalised gradient of the distance (central differences).
   Eigen::Vector3d normal(const Eigen::Vector3d& p) const;

@@ -83,7 +83,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
 
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
-                  const std::string& object_model, bool object_model_exact, const HandModel* hand) {
+                  const std::string& object_model, const DistanceQuery& object_model_distance, const HandModel* hand) {
   nlohmann::json j;
   j["format"] = kResultsFormatTag;
   j["sequence"] = sequence;
@@ -93,7 +93,11 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
   j["parameters"] = parameters;
   if (!object_model.empty()) {
     j["object_model"] = object_model;
-    j["object_model_distance"] = object_model_exact ? "exact" : "nearest_vertex";
+    j["object_model_distance"] = distanceQueryName(object_model_distance.kind);
+    if (object_model_distance.kind == DistanceQuery::kGrid) {
+      j["object_model_grid_spacing_m"] = object_model_distance.grid_spacing_m;
+      j["object_model_grid_margin_m"] = object_model_distance.grid_margin_m;
+    }
   }
   if (hand) j["hand_model"] = hand->toJson();
   j["frames"] = nlohmann::json::array();
@@ -235,9 +239,21 @@ LoadedResults readLoadedResults(const std::filesystem::path& path) {
       const std::filesystem::path model_path(model);
       loaded.object_model_path = model_path.is_absolute() ? model_path : path.parent_path() / model_path;
       const std::string distance = j.value("object_model_distance", std::string("nearest_vertex"));  // older files
-      if (distance != "exact" && distance != "nearest_vertex")
-        throw InputError(source + ": object_model_distance", "is \"" + distance + "\"", "use exact or nearest_vertex");
-      loaded.object_model_exact = distance == "exact";
+      if (distance == "exact") {
+        loaded.object_model_distance = {DistanceQuery::kExact};
+      } else if (distance == "nearest_vertex") {
+        loaded.object_model_distance = {DistanceQuery::kNearestVertex};
+      } else if (distance == "grid") {
+        loaded.object_model_distance.kind = DistanceQuery::kGrid;
+        for (auto [field, value] : {std::pair{"object_model_grid_spacing_m", &loaded.object_model_distance.grid_spacing_m},
+                                    std::pair{"object_model_grid_margin_m", &loaded.object_model_distance.grid_margin_m}}) {
+          *value = requireNumber(j, field, source);
+          if (!(*value > 0.0 && *value <= 1.0))
+            throw InputError(source + ": " + field, "is " + formatNumber(*value) + " m", "a grid's spacing and margin lie in (0, 1] m");
+        }
+      } else {
+        throw InputError(source + ": object_model_distance", "is \"" + distance + "\"", "use exact, nearest_vertex or grid");
+      }
     }
     if (j.contains("hand_model")) loaded.hand_model = HandModel::fromJson(j["hand_model"], source + ": hand_model");
     const auto& frames = requireField(j, "frames", source);

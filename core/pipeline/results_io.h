@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "object/object_shape.h"
 #include "physics/physics_options.h"
 #include "pipeline/frame_result.h"
 
@@ -24,13 +25,16 @@ struct RunResults {
 nlohmann::json frameResultToJson(const FrameResult& frame);
 // Writes atomically. `parameters` is the registry's JSON. object_model: the object surface the
 // physics used when it is not the sequence's own (the tracker's fused model, a PLY), as a path
-// relative to the results file's folder (or absolute); empty: none. object_model_exact: the physics
-// queried it exactly (a known, closed model) rather than through the fused model's nearest vertex.
+// relative to the results file's folder (or absolute); empty: none. object_model_distance: how the
+// physics queried it (exactly for a known, closed model; the fused model's nearest vertex; or the
+// distance grid sampled from it, with its spacing and margin).
 // hand (may be null): the hand model the run tracked with (a calibrated one, say), written whole as
 // "hand_model" so that the workbench draws and re-solves the run with it.
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
-                  const std::string& object_model = {}, bool object_model_exact = false, const HandModel* hand = nullptr);
+                  const std::string& object_model = {},
+                  const DistanceQuery& object_model_distance = {DistanceQuery::kNearestVertex},
+                  const HandModel* hand = nullptr);
 
 // What evaluation needs from a results file.
 struct ResultFrameSummary {
@@ -66,7 +70,7 @@ struct LoadedResults {
   bool object_carried_known = true;  // files of older versions lack object_carried
   std::filesystem::path object_model_path;  // the run's own object surface (resolved), empty: the sequence's
   double object_model_spacing_m = 0.3 / 128;  // its mesh spacing (the run's TSDF voxel)
-  bool object_model_exact = false;  // queried exactly (object_model_distance "exact"), else by nearest vertex
+  DistanceQuery object_model_distance{DistanceQuery::kNearestVertex};  // how the run queried it
   std::optional<HandModel> hand_model;  // the hand the run tracked with ("hand_model"; absent in older files)
   std::vector<FrameResult> frames;
 };

@@ -6,6 +6,7 @@
 #include "geometry/rigid_transform.h"
 #include "base/error.h"
 #include "base/json_io.h"
+#include "object/distance_grid.h"
 #include "object/fused_object_shape.h"
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/tracking_pipeline.h"
@@ -176,12 +177,15 @@ namespace {
 
 // An object model's mesh as the physics queries it: exactly when asked and its surface is closed,
 // else by nearest vertex at spacing_m (for an open scan a winding number over every face would cost
-// milliseconds a query).
+// milliseconds a query), from a distance grid sampled from that where asked.
 std::shared_ptr<const ObjectShape> objectModelShape(TriangleMesh mesh, double spacing_m, const std::string& name,
-                                                    bool exact_if_closed) {
-  if (exact_if_closed)
+                                                    const DistanceQuery& query) {
+  if (query.kind == DistanceQuery::kExact)
     if (std::shared_ptr<const ObjectShape> exact = makeClosedMeshShape(mesh, name)) return exact;
-  return makeFusedObjectShape(std::move(mesh), spacing_m, name);
+  std::shared_ptr<const ObjectShape> nearest_vertex = makeFusedObjectShape(std::move(mesh), spacing_m, name);
+  if (query.kind == DistanceQuery::kGrid)
+    return makeDistanceGridShape(std::move(nearest_vertex), query.grid_spacing_m, query.grid_margin_m);
+  return nearest_vertex;
 }
 
 }  // namespace
@@ -196,13 +200,13 @@ std::shared_ptr<const HandPosePrior> loadPosePrior(const std::filesystem::path& 
 std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::path& path, double spacing_m) {
   TriangleMesh mesh = subdivideToEdgeLength(loadTriangleMesh(path), spacing_m);
   mesh.validate(path.string());
-  return objectModelShape(std::move(mesh), spacing_m, path.stem().string(), true);
+  return objectModelShape(std::move(mesh), spacing_m, path.stem().string(), {DistanceQuery::kExact});
 }
 
 std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) {
   if (run.object_model_path.empty()) return nullptr;
   return objectModelShape(loadTriangleMesh(run.object_model_path), run.object_model_spacing_m,
-                          run.object_model_path.filename().string(), run.object_model_exact);
+                          run.object_model_path.filename().string(), run.object_model_distance);
 }
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,

@@ -5,6 +5,7 @@
 
 #include "geometry/rigid_transform.h"
 #include "base/error.h"
+#include "object/distance_grid.h"
 #include "object/fused_object_shape.h"
 #include "base/option_fields.h"
 
@@ -107,7 +108,11 @@ void KinematicTracker::rebuildModel() {
   TriangleMesh surface = volume_->extractSurface();
   if (surface.empty()) return;
   unseen_surface_fraction_ = volume_->unseenSurfaceFraction(surface);
-  model_ = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
+  std::shared_ptr<const ObjectShape> nearest_vertex = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
+  // The complete model is queried by the physics in every frame from now on: sample it once.
+  model_ = complete_ && options_.distance_grid_margin_m > 0.0
+               ? makeDistanceGridShape(std::move(nearest_vertex), volume_->voxelSizeM(), options_.distance_grid_margin_m)
+               : std::move(nearest_vertex);
   model_changed_ = true;
 }
 

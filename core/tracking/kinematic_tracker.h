@@ -85,6 +85,10 @@ struct TrackerOptions {
   int max_tracking_width_px = 320;
   bool recover = true;
   int recovery_interval = 3;
+  // Once the model is complete, the physics queries it through a distance grid at the TSDF voxel
+  // (object/distance_grid.h) that reaches this far beyond the surface: a query costs a trilinear
+  // lookup instead of a k-d tree search. 0: no grid.
+  double distance_grid_margin_m = 0.05;
   // Its own fields; the nested options describe theirs.
   static constexpr const char* kParameterStage = "tracker";  // its parameters are tracker.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
@@ -106,6 +110,8 @@ struct TrackerOptions {
               "depth wider than this is tracked at a reduced resolution (an integer factor); 0: full resolution");
     f.flag("recover", self.recover, "a lost frame runs the automatic start around the last healthy palm");
     f.integer("recovery_interval", self.recovery_interval, 1, 100000, "recovery runs at most every this many frames");
+    f.real("distance_grid_margin_m", self.distance_grid_margin_m, 0.0, 0.5,
+           "the complete object model's distance grid reaches this far beyond its surface (m); 0: no grid, k-d tree queries");
   }
   void validate() const;
 };

@@ -17,7 +17,10 @@
 #include "pipeline/sequence_run.h"
 #include "synth/scenario_writer.h"
 #include "io/sequence_folder.h"
+#include "object/distance_grid.h"
+#include "object/fused_object_shape.h"
 #include "object/object_shape.h"
+#include "object/tsdf_volume.h"
 #include "object/triangle_mesh_distance.h"
 
 #include <filesystem>
@@ -132,10 +135,35 @@ void BM_ModelSegmentation320x240(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelSegmentation320x240)->Unit(benchmark::kMillisecond);
 
+// The movebox box as the tracker fuses it (paper Eq. 1): twelve views of the box alone turning about
+// the camera's y axis, integrated into the default TSDF, its surface extracted and queried by
+// nearest vertex (makeFusedObjectShape), as KinematicTracker builds the physics' model.
+std::shared_ptr<const ObjectShape> fusedBoxModel(const ObjectShape& box) {
+  const RgbdCameraRig rig = sr300CameraRig();
+  TsdfVolume volume(TsdfOptions{}, Eigen::Vector3d::Zero());
+  const std::vector<Eigen::Vector3d> normals = box.mesh().vertexNormals();
+  for (int k = 0; k < 12; ++k) {
+    MeshInstance instance;
+    instance.mesh = &box.mesh();
+    instance.vertex_normals = &normals;
+    instance.pose = Eigen::Translation3d(0, 0, 0.45) * Eigen::AngleAxisd(2.0 * M_PI * k / 12, Eigen::Vector3d::UnitY());
+    MeshRenderOptions render;
+    render.with_color = false;
+    const cv::Mat depth = renderMeshes({instance}, rig.depth, Eigen::Isometry3d::Identity(), render).depth_m;
+    cv::Mat classes(depth.size(), CV_8UC1, cv::Scalar(static_cast<int>(PixelClass::kBackground)));
+    classes.setTo(static_cast<int>(PixelClass::kObject), depth > 0.0f);
+    volume.integrate(depth, classes, rig.depth, instance.pose);
+  }
+  return makeFusedObjectShape(volume.extractSurface(), volume.voxelSizeM(), "fused box");
+}
+
+enum class PhysicsObject { kAnalytic, kMesh, kFusedKdTree, kFusedGrid, kFusedGridCold };
+
 // Stages II+III with IK for one frame of five fingertips (the paper: 8 ms on a Ryzen 5700G):
 // perturbed-gt kinematics on movebox, frames of the carry phase, mode full, one thread, each frame
 // with its rendered depth (the confidences of Eq. 12 count real points).
-void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options, bool object_as_mesh = false) {
+void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options,
+                      PhysicsObject object_kind = PhysicsObject::kAnalytic) {
   static const Scenario scenario = buildScenario("movebox", 480);
   constexpr int kFirst = 130, kLast = 300;
   const RgbdCameraRig rig = sr300CameraRig();
@@ -167,17 +195,42 @@ void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options, b
     thetas.push_back(theta);
     poses.push_back(pose);
   }
-  static const std::unique_ptr<ObjectShape> mesh_object = makeMeshShape(scenario.object->mesh(), "box mesh");
-  PhysicsRefiner refiner(scenario.hand, object_as_mesh ? *mesh_object : *scenario.object, options,
-                         RefinementMode::kFull, 30.0, rig);
+  const ObjectShape* object = scenario.object.get();
+  static const std::shared_ptr<const ObjectShape> fused = fusedBoxModel(*scenario.object);
+  const auto fresh_grid = [] {
+    return makeDistanceGridShape(fused, TsdfOptions{}.voxelSizeM(), TrackerOptions{}.distance_grid_margin_m);
+  };
+  std::shared_ptr<const ObjectShape> grid;
+  if (object_kind == PhysicsObject::kMesh) {
+    static const std::unique_ptr<ObjectShape> mesh_object = makeMeshShape(scenario.object->mesh(), "box mesh");
+    object = mesh_object.get();
+  } else if (object_kind == PhysicsObject::kFusedKdTree) {
+    object = fused.get();
+  } else if (object_kind == PhysicsObject::kFusedGrid) {
+    static const std::shared_ptr<const ObjectShape> warm_grid = fresh_grid();
+    object = warm_grid.get();
+  }
+  // Each pass over the carry phase starts from the state after its first ten frames; with a cold
+  // grid also from a grid no query has filled (the ten frames are not timed).
+  std::unique_ptr<PhysicsRefiner> refiner;
+  const auto start_pass = [&] {
+    if (object_kind == PhysicsObject::kFusedGridCold) {
+      grid = fresh_grid();
+      object = grid.get();
+    }
+    refiner = std::make_unique<PhysicsRefiner>(scenario.hand, *object, options, RefinementMode::kFull, 30.0, rig);
+    for (int warm = kFirst; warm < kFirst + 10; ++warm) refiner->process(warm, thetas[warm], poses[warm], depths[warm]);
+  };
+  start_pass();
   int i = kFirst + 10;
-  for (int warm = kFirst; warm < i; ++warm) refiner.process(warm, thetas[warm], poses[warm], depths[warm]);
   for (auto _ : state) {
-    const FrameResult r = refiner.process(i, thetas[i], poses[i], depths[i]);
+    const FrameResult r = refiner->process(i, thetas[i], poses[i], depths[i]);
     benchmark::DoNotOptimize(r.theta.data());
     if (++i >= kLast) {  // the held part of the sequence, in order
       i = kFirst + 10;
-      refiner.reset();
+      state.PauseTiming();
+      start_pass();
+      state.ResumeTiming();
     }
   }
 }
@@ -201,8 +254,25 @@ void BM_PhysicsFrameContactSetSearch(benchmark::State& state) {
 BENCHMARK(BM_PhysicsFrameContactSetSearch)->Unit(benchmark::kMillisecond);
 // The same with the box given as its triangle mesh (as a recorded object is): every distance query
 // goes through the face hierarchy of object/triangle_mesh_distance.
-void BM_PhysicsFrameMeshObject(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions(), true); }
+void BM_PhysicsFrameMeshObject(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions(), PhysicsObject::kMesh); }
 BENCHMARK(BM_PhysicsFrameMeshObject)->Unit(benchmark::kMillisecond);
+// The same on the tracker's own model of the box (fusedBoxModel) as the physics queries it once the
+// model is complete: through the distance grid (tracker.distance_grid_margin_m, object/distance_grid.h).
+void BM_PhysicsFrameFusedModel(benchmark::State& state) {
+  runPhysicsFrames(state, PipelineOptions(), PhysicsObject::kFusedGrid);
+}
+BENCHMARK(BM_PhysicsFrameFusedModel)->Unit(benchmark::kMillisecond);
+// ... and with every query a k-d tree search of the fused surface (tracker.distance_grid_margin_m 0).
+void BM_PhysicsFrameFusedModelKdTree(benchmark::State& state) {
+  runPhysicsFrames(state, PipelineOptions(), PhysicsObject::kFusedKdTree);
+}
+BENCHMARK(BM_PhysicsFrameFusedModelKdTree)->Unit(benchmark::kMillisecond);
+// ... and through a grid that each pass over the carry phase finds empty: the cost of sampling
+// the nodes the hand reaches for the first time.
+void BM_PhysicsFrameFusedModelColdGrid(benchmark::State& state) {
+  runPhysicsFrames(state, PipelineOptions(), PhysicsObject::kFusedGridCold);
+}
+BENCHMARK(BM_PhysicsFrameFusedModelColdGrid)->Unit(benchmark::kMillisecond);
 
 // One signed distance to a triangle mesh (the generated box's, 2 mm from its surface), through the
 // face hierarchy (range(0) = 0), and the pass over every face that the winding number makes, which

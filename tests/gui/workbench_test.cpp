@@ -746,7 +746,9 @@ class WorkbenchTest : public QObject {
     saveTriangleMeshPly(fused->mesh(), f.dir.filePath("tracked.object.ply").toStdString());
     ParameterRegistry registry = makeParameterRegistry(options);
     const QString results = f.dir.filePath("tracked.json");
-    writeResults(results.toStdString(), "movebox", "full", "tracker", registry.toJson(), run, "tracked.object.ply");
+    writeResults(results.toStdString(), "movebox", "full", "tracker", registry.toJson(), run, "tracked.object.ply",
+                 fused->distanceQuery());
+    QCOMPARE(fused->distanceQuery().kind, DistanceQuery::kGrid);  // complete: queried through its grid
     Session session;
     MainWindow window(&session, false);
     window.show();
@@ -851,7 +853,7 @@ class WorkbenchTest : public QObject {
     session.saveResults(0, saved);
     QVERIFY(std::filesystem::exists(saved.parent_path() / "live.object.ply"));
     const LoadedResults reread = readLoadedResults(saved);
-    QVERIFY(reread.object_model_exact);
+    QVERIFY(reread.object_model_distance.kind == DistanceQuery::kExact);
     QCOMPARE(reread.frames.size(), session.loadedResults(0).frames.size());
     QVERIFY(loadRunObjectModel(reread)->distanceIsExact());
     session.setKnownObjectModel("");

@@ -523,21 +523,24 @@ TEST(SequenceRun, KnownObjectModelsAreExactWhenTheirSurfaceIsClosed) {
 
   // A run's results name the model and how it was queried; the re-solve queries it the same way.
   const Eigen::Vector3d beside_edge(0.0215, 0.0212, 0.0);
-  for (const bool exact : {true, false}) {
+  for (const DistanceQuery& query : {DistanceQuery{DistanceQuery::kExact}, DistanceQuery{DistanceQuery::kNearestVertex},
+                                      DistanceQuery{DistanceQuery::kGrid, 0.002, 0.01}}) {
     saveTriangleMeshPly(closed_model->mesh(), dir / "run.object.ply");
-    writeResults(dir / "run.json", "cube", "full", "tracker", nlohmann::json::object(), {}, "run.object.ply", exact);
+    writeResults(dir / "run.json", "cube", "full", "tracker", nlohmann::json::object(), {}, "run.object.ply", query);
     const LoadedResults run = readLoadedResults(dir / "run.json");
-    EXPECT_EQ(run.object_model_exact, exact);
+    EXPECT_EQ(run.object_model_distance.kind, query.kind);
+    EXPECT_EQ(run.object_model_distance.grid_spacing_m, query.grid_spacing_m);
+    EXPECT_EQ(run.object_model_distance.grid_margin_m, query.grid_margin_m);
     const auto model = loadRunObjectModel(run);
     ASSERT_NE(model, nullptr);
-    EXPECT_EQ(model->distanceIsExact(), exact);
-    if (exact) {
+    EXPECT_EQ(model->distanceQuery().kind, query.kind);
+    if (query.kind == DistanceQuery::kExact) {
       EXPECT_NEAR(model->signedDistance(beside_edge), box->signedDistance(beside_edge), 1e-6);
     }
   }
   // The hand a run tracked with goes into its results whole (a calibrated hand is in no file).
   const HandModel calibrated = HandModel::makeDefaultRightHand().scaled(1.1, 0.95);
-  writeResults(dir / "hand.json", "cube", "bl", "tracker", nlohmann::json::object(), {}, {}, false, &calibrated);
+  writeResults(dir / "hand.json", "cube", "bl", "tracker", nlohmann::json::object(), {}, {}, {}, &calibrated);
   const LoadedResults with_hand = readLoadedResults(dir / "hand.json");
   ASSERT_TRUE(with_hand.hand_model.has_value());
   EXPECT_NEAR(with_hand.hand_model->handLengthM(), calibrated.handLengthM(), 1e-12);

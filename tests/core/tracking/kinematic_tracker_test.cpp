@@ -62,6 +62,23 @@ TEST(KinematicTracker, TracksTheGeneratedSequenceAndCompletesTheModel) {
   EXPECT_TRUE(tracker.objectComplete());
   // The fused model is near the true box where the camera sees it.
   EXPECT_FALSE(tracker.objectModel()->mesh().empty());
+  // Complete, the physics queries it through a distance grid at the TSDF voxel.
+  const DistanceQuery query = tracker.objectModel()->distanceQuery();
+  EXPECT_EQ(query.kind, DistanceQuery::kGrid);
+  EXPECT_EQ(query.grid_spacing_m, options.tracker.tsdf.voxelSizeM());
+  EXPECT_EQ(query.grid_margin_m, options.tracker.distance_grid_margin_m);
+}
+
+TEST(KinematicTracker, WithoutAGridTheCompleteModelIsQueriedByNearestVertex) {
+  TrackerInputs inputs = loadTrackerInputs(trackerSequence());
+  PipelineOptions options;
+  options.tracker.completion.complete_at_frame = 2;
+  options.tracker.distance_grid_margin_m = 0.0;
+  KinematicTracker tracker(*inputs.hand, inputs.source->info().cameras, options.preprocess, options.tracker);
+  tracker.initialise(inputs.initial_theta, inputs.initial_object_pose);
+  for (int i = 0; i < 4; ++i) tracker.track(inputs.source->read(i), inputs.source->info().depth_scale_m);
+  ASSERT_TRUE(tracker.objectComplete());
+  EXPECT_EQ(tracker.objectModel()->distanceQuery().kind, DistanceQuery::kNearestVertex);
 }
 
 // With a known object model (here the sequence's own mesh, as a scan would give it) there is no
