@@ -14,6 +14,8 @@ option(HOI_BUILD_GUI "Build the Qt/VTK workbench and widgets" ON)
 option(HOI_BUILD_TESTS "Build the tests" ON)
 option(HOI_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench" ON)
 option(HOI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HOI_FUZZ "Build the readers' libFuzzer harnesses (clang; with AddressSanitizer and UBSan)" OFF)
+set(HOI_FUZZ_SECONDS 20 CACHE STRING "How long `ctest -L fuzz` runs each harness")
 
 # Executables land in build/bin unless the caller chose another place.
 if(NOT CMAKE_RUNTIME_OUTPUT_DIRECTORY)
@@ -30,10 +32,19 @@ if(HOI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(HOI_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HOI_FUZZ needs clang (libFuzzer): configure with CC=clang-14 CXX=clang++-14 (scripts/setup.sh fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own code only; third-party headers come in as SYSTEM.
-set(HOI_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-deprecated-copy
-    -Wno-maybe-uninitialized)  # GCC 12 false positives inside Eigen expressions
+set(HOI_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-deprecated-copy)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND HOI_WARNINGS -Wno-maybe-uninitialized)  # GCC 12 false positives inside Eigen expressions
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

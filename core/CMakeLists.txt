@@ -30,15 +30,13 @@ set(HOI_OPENCV opencv_core opencv_imgproc opencv_imgcodecs)
 # The error type InputError(where, problem, remedy), JSON helpers with atomic writes, the options'
 # field descriptions.
 hoi_core_module(base
-  SOURCES base/error.cpp base/json_io.cpp base/option_fields.cpp
+  SOURCES base/error.cpp base/json_io.cpp base/file_io.cpp base/option_fields.cpp
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # Cameras and the RGB-D rig, rigid transforms, triangle meshes and their mass properties (Eq. 4).
 hoi_core_module(geometry
-  SOURCES geometry/camera.cpp geometry/rigid_transform.cpp geometry/triangle_mesh.cpp
-  DEPENDS base
-  PRIVATE_LIBS ${PCL_LIBRARIES})
-target_include_directories(hoi_geometry SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  SOURCES geometry/camera.cpp geometry/rigid_transform.cpp geometry/triangle_mesh.cpp geometry/mesh_files.cpp
+  DEPENDS base)
 
 hoi_core_module(hand
   SOURCES hand/hand_model.cpp hand/hand_mesh.cpp

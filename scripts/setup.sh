@@ -5,6 +5,8 @@
 #          workbench on it; without a display, print the CLI report and Tables 1-2 instead
 #   test   run the whole test suite (GUI tests under Xvfb)
 #   sanitize  build the core and CLI tests with AddressSanitizer + UBSan and run them
+#   fuzz   build the readers' libFuzzer harnesses with clang-14 (ASan + UBSan) and run each for
+#          HOI_FUZZ_SECONDS (20) from its seeds (ctest -L fuzz)
 #   build  only install and build
 set -euo pipefail
 
@@ -88,8 +90,19 @@ case "$ACTION" in
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
     ctest --output-on-failure --timeout 600 -j "$JOBS" -L "core|cli"
     ;;
+  fuzz)
+    FUZZ_DIR="${HOI_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
+    CC=clang-14 CXX=clang++-14 cmake -S "$ROOT" -B "$FUZZ_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DHOI_FUZZ=ON -DHOI_BUILD_GUI=OFF -DHOI_BUILD_BENCHMARKS=OFF -DHOI_FUZZ_SECONDS="${HOI_FUZZ_SECONDS:-20}" >/dev/null
+    log "building the fuzz harnesses in $FUZZ_DIR with $JOBS jobs"
+    cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_all
+    cd "$FUZZ_DIR"
+    export LSAN_OPTIONS="suppressions=$ROOT/tests/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+    ctest --output-on-failure -j "$JOBS" -L fuzz
+    ;;
   *)
-    echo "usage: scripts/setup.sh [demo|test|sanitize|build]" >&2
+    echo "usage: scripts/setup.sh [demo|test|sanitize|fuzz|build]" >&2
     exit 2
     ;;
 esac

@@ -5,8 +5,11 @@ include(GoogleTest)
 add_executable(hoi_core_tests
   core/test_support.cpp
   core/module_graph_test.cpp
+  fuzz/fuzzed_readers.cpp
+  fuzz/fuzz_regressions_test.cpp
   core/geometry/camera_test.cpp
   core/geometry/rigid_transform_test.cpp
+  core/geometry/mesh_files_test.cpp
   core/io/sequence_folder_test.cpp
   core/io/sequence_info_test.cpp
   core/io/openni_source_test.cpp
@@ -94,4 +97,31 @@ if(HOI_BUILD_BENCHMARKS)
   find_package(OpenCV REQUIRED COMPONENTS rgbd)  # OpenCV's TSDF volume, the reference of BM_TsdfIntegrate128
   target_link_libraries(hoi-bench PRIVATE hoi_core benchmark::benchmark opencv_rgbd)
   target_compile_options(hoi-bench PRIVATE ${HOI_WARNINGS})
+endif()
+
+# The readers' libFuzzer harnesses (HOI_FUZZ, clang): one executable per reader of
+# tests/fuzz/fuzzed_readers.h, each run for HOI_FUZZ_SECONDS by `ctest -L fuzz` from its seeds and the
+# inputs that once crashed it; new interesting inputs go to build/fuzz-corpus/READER.
+if(HOI_FUZZ)
+  set(HOI_FUZZED_READERS sequence_json depth_png color_image ground_truth_json results_json labels_json coco_json
+      hand_json pose_json parameters_json pose_prior_json mesh_ply mesh_obj)
+  add_custom_target(fuzz_all)
+  foreach(reader IN LISTS HOI_FUZZED_READERS)
+    add_executable(fuzz_${reader} fuzz/fuzz_reader.cpp fuzz/fuzzed_readers.cpp)
+    target_include_directories(fuzz_${reader} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(fuzz_${reader} PRIVATE HOI_FUZZ_READER="${reader}")
+    target_link_libraries(fuzz_${reader} PRIVATE hoi_core)
+    target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_all fuzz_${reader})
+    set(corpus ${CMAKE_BINARY_DIR}/fuzz-corpus/${reader})
+    file(MAKE_DIRECTORY ${corpus})
+    set(inputs ${corpus} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/${reader})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${reader})
+      list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${reader})
+    endif()
+    add_test(NAME fuzz_${reader}
+             COMMAND fuzz_${reader} -max_total_time=${HOI_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+                     -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz-crash-${reader}- ${inputs})
+    set_tests_properties(fuzz_${reader} PROPERTIES LABELS fuzz TIMEOUT 600)
+  endforeach()
 endif()

@@ -9,43 +9,31 @@
 #include <unistd.h>
 
 #include "base/error.h"
+#include "base/file_io.h"
 
 namespace hoi {
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string readWholeFile(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec))
-    throw InputError(path.string(), "file not found", "check the path");
-  if (fs::is_directory(path, ec))
-    throw InputError(path.string(), "is a folder, expected a JSON file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot be opened for reading", "check its permissions");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path.string(), "read error");
-  return buffer.str();
-}
-
-[[noreturn]] void throwMalformed(const fs::path& path, const nlohmann::json::parse_error& e) {
+// Parse errors, and numbers too large for a double (out_of_range 406), which the parser throws too.
+[[noreturn]] void throwMalformed(const fs::path& path, const nlohmann::json::exception& e) {
   throw InputError(path.string(), std::string("malformed JSON: ") + e.what(), "fix or regenerate the file");
 }
 
 }  // namespace
 
 nlohmann::json readJsonFile(const fs::path& path) {
-  const std::string text = readWholeFile(path);
+  const std::string text = readFileContents(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throwMalformed(path, e);
   }
 }
 
 nlohmann::json readJsonFileRejectingDuplicateKeys(const fs::path& path) {
-  const std::string text = readWholeFile(path);
+  const std::string text = readFileContents(path);
   std::vector<std::set<std::string>> keys_per_open_object;
   std::string duplicate;
   const nlohmann::json::parser_callback_t track_keys = [&](int, nlohmann::json::parse_event_t event,
@@ -61,7 +49,7 @@ nlohmann::json readJsonFileRejectingDuplicateKeys(const fs::path& path) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text, track_keys);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throwMalformed(path, e);
   }
   if (!duplicate.empty())

@@ -1,11 +1,5 @@
 #include "geometry/triangle_mesh.h"
 
-#include <pcl/PolygonMesh.h>
-#include <pcl/conversions.h>
-#include <pcl/io/obj_io.h>
-#include <pcl/io/ply_io.h>
-#include <pcl/point_types.h>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -44,40 +38,6 @@ void TriangleMesh::validate(const std::string& source) const {
       if (faces[i][k] < 0 || faces[i][k] >= n)
         throw InputError(source, "face " + std::to_string(i) + " uses vertex " + std::to_string(faces[i][k]) +
                                      " of " + std::to_string(n));
-}
-
-TriangleMesh loadTriangleMesh(const std::filesystem::path& path, double scale_to_m) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "mesh file not found");
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  pcl::PolygonMesh polygon_mesh;
-  int status = -1;
-  try {
-    if (ext == ".ply")
-      status = pcl::io::loadPLYFile(path.string(), polygon_mesh);
-    else if (ext == ".obj")
-      status = pcl::io::loadOBJFile(path.string(), polygon_mesh);
-    else
-      throw InputError(path.string(), "unknown mesh extension \"" + ext + "\"", "use .ply or .obj");
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(path.string(), std::string("cannot be parsed: ") + e.what());
-  }
-  if (status < 0) throw InputError(path.string(), "cannot be parsed as " + ext.substr(1) + " mesh");
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  pcl::fromPCLPointCloud2(polygon_mesh.cloud, cloud);
-  TriangleMesh mesh;
-  mesh.vertices.reserve(cloud.size());
-  for (const auto& p : cloud.points) mesh.vertices.emplace_back(p.x * scale_to_m, p.y * scale_to_m, p.z * scale_to_m);
-  for (const auto& polygon : polygon_mesh.polygons) {
-    const auto& v = polygon.vertices;
-    for (size_t k = 1; k + 1 < v.size(); ++k)  // fan-triangulate polygons
-      mesh.faces.push_back({static_cast<int>(v[0]), static_cast<int>(v[k]), static_cast<int>(v[k + 1])});
-  }
-  mesh.validate(path.string());
-  return mesh;
 }
 
 namespace {
@@ -157,17 +117,4 @@ MassProperties hollowMassProperties(const std::vector<Eigen::Vector3d>& vertices
 }  // namespace hoi
 
 namespace hoi {
-void saveTriangleMeshPly(const TriangleMesh& mesh, const std::filesystem::path& path) {
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  for (const auto& v : mesh.vertices) cloud.push_back(pcl::PointXYZ(float(v.x()), float(v.y()), float(v.z())));
-  pcl::PolygonMesh polygon_mesh;
-  pcl::toPCLPointCloud2(cloud, polygon_mesh.cloud);
-  for (const auto& f : mesh.faces) {
-    pcl::Vertices face;
-    face.vertices = {f[0], f[1], f[2]};
-    polygon_mesh.polygons.push_back(face);
-  }
-  if (pcl::io::savePLYFileBinary(path.string(), polygon_mesh) < 0)
-    throw InputError(path.string(), "cannot be written", "check that the folder is writable");
-}
 }  // namespace hoi

@@ -32,8 +32,10 @@ TriangleMesh makeIcosphere(const Eigen::Vector3d& centre, double radius, int sub
 // become a surface whose vertices a nearest-vertex distance can use).
 TriangleMesh subdivideToEdgeLength(TriangleMesh mesh, double max_edge_m, size_t max_vertices = 400000);
 
-// Reads a PLY or OBJ file (by extension). Coordinates are scaled by `scale_to_m` (e.g. 0.001 for
-// millimetres). Throws InputError naming the file when it is missing, unreadable or has no faces.
+// Reads a PLY (ascii or binary, any scalar types; polygons fan-triangulated) or OBJ file (by
+// extension; geometry/mesh_files.cpp). Coordinates are scaled by `scale_to_m` (e.g. 0.001 for
+// millimetres). Throws InputError naming the file (and the line or element) when it is missing,
+// unreadable, truncated, announces more than it holds, or has no faces.
 TriangleMesh loadTriangleMesh(const std::filesystem::path& path, double scale_to_m = 1.0);
 
 // Mass properties of a hollow object (paper Eq. 4): the centre of mass is the mean of the
@@ -48,6 +50,7 @@ MassProperties hollowMassProperties(const std::vector<Eigen::Vector3d>& surface_
 }  // namespace hoi
 
 namespace hoi {
-// Writes a binary PLY (through PCL), coordinates in metres. Throws InputError naming the file.
+// Writes a binary PLY (atomically: a temporary renamed over it), coordinates in metres. Throws
+// InputError naming the file.
 void saveTriangleMeshPly(const TriangleMesh& mesh, const std::filesystem::path& path);
 }  // namespace hoi

@@ -1,11 +1,14 @@
 #include "io/sequence_folder.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <system_error>
 
 #include "base/error.h"
+#include "base/file_io.h"
 #include "base/json_io.h"
 
 namespace hoi {
@@ -19,12 +22,42 @@ std::string frameFileName(int index, const std::string& extension) {
 
 namespace {
 
-cv::Mat readImageFile(const fs::path& path) {
+// The size a PNG (IHDR) or JPEG (its frame header) declares, read before anything is decoded;
+// nullopt for another format or a header too short to say.
+std::optional<std::pair<long, long>> declaredImageSize(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  const auto be16 = [&](size_t at) { return (static_cast<long>(b[at]) << 8) | b[at + 1]; };
+  const auto be32 = [&](size_t at) { return (be16(at) << 16) | be16(at + 2); };
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (n >= 24 && std::equal(kPng, kPng + 8, b))
+    return std::equal(b + 12, b + 16, "IHDR") ? std::optional(std::make_pair(be32(16), be32(20)))
+                                                              : std::nullopt;
+  if (n < 4 || b[0] != 0xff || b[1] != 0xd8) return std::nullopt;
+  for (size_t at = 2; at + 9 < n;) {  // JPEG segments: FF marker, big-endian length
+    if (b[at] != 0xff) return std::nullopt;
+    const unsigned char marker = b[at + 1];
+    if (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc)
+      return std::make_pair(be16(at + 7), be16(at + 5));  // SOFn: precision, height, width
+    at += 2 + static_cast<size_t>(be16(at + 2));
+  }
+  return std::nullopt;
+}
+
+// Decodes a frame file whose size must be width x height: a header that declares another size is
+// refused before it is decoded (a corrupt or hostile header can declare gigapixels).
+cv::Mat readImageFile(const fs::path& path, int width, int height) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "frame file is missing");
+  const std::string bytes = readFileContents(path);
+  if (const auto size = declaredImageSize(bytes); size && (size->first != width || size->second != height))
+    throw InputError(path.string(),
+                     "size " + std::to_string(size->first) + "x" + std::to_string(size->second) +
+                         " differs from sequence.json's " + std::to_string(width) + "x" + std::to_string(height));
   cv::Mat image;
   try {
-    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
+                         cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw InputError(path.string(), std::string("cannot be decoded: ") + e.what());
   }
@@ -84,12 +117,12 @@ Frame SequenceFolderSource::read(int index) {
   frame.index = index;
   frame.timestamp_s = index / info_.fps;
   const fs::path depth_path = depthPath(index);
-  frame.depth = readImageFile(depth_path);
+  const auto& dk = info_.cameras.depth;
+  frame.depth = readImageFile(depth_path, dk.width, dk.height);
   if (frame.depth.type() != CV_16UC1)
     throw InputError(depth_path.string(),
                      "depth must be a 16-bit single-channel PNG, got " + describeType(frame.depth),
                      "re-export the depth as 16-bit");
-  const auto& dk = info_.cameras.depth;
   if (frame.depth.cols != dk.width || frame.depth.rows != dk.height)
     throw InputError(depth_path.string(),
                      "size " + std::to_string(frame.depth.cols) + "x" +
@@ -97,13 +130,13 @@ Frame SequenceFolderSource::read(int index) {
                          std::to_string(dk.width) + "x" + std::to_string(dk.height));
   if (info_.hasColor()) {
     const fs::path color_path = colorPath(index);
-    cv::Mat color = readImageFile(color_path);
+    const auto& ck = *info_.cameras.color;
+    cv::Mat color = readImageFile(color_path, ck.width, ck.height);
     if (color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 4 && color.channels() != 1))
       throw InputError(color_path.string(),
                        "colour must be an 8-bit image, got " + describeType(color));
     if (color.channels() == 4) cv::cvtColor(color, color, cv::COLOR_BGRA2BGR);
     if (color.channels() == 1) cv::cvtColor(color, color, cv::COLOR_GRAY2BGR);
-    const auto& ck = *info_.cameras.color;
     if (color.cols != ck.width || color.rows != ck.height)
       throw InputError(color_path.string(),
                        "size " + std::to_string(color.cols) + "x" + std::to_string(color.rows) +

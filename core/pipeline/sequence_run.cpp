@@ -72,6 +72,28 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
   return results;
 }
 
+TrackerPoseFile readTrackerPose(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  return parseJsonReporting(where, [&] {
+    const nlohmann::json json = readJsonFile(path);
+    if (!json.is_object() || optionalString(json, "format", "", where) != "hoi-pose/1")
+      throw InputError(where, "is not a hoi-pose/1 file", "write {\"format\": \"hoi-pose/1\", \"theta\": [...28], \"object_pose\": [[4x4]]}");
+    TrackerPoseFile pose;
+    if (!json.contains("theta") || !json["theta"].is_array() || json["theta"].size() != kHandDofCount)
+      throw InputError(where + ": theta", "must hold 28 numbers");
+    for (int i = 0; i < kHandDofCount; ++i) {
+      if (!json["theta"][i].is_number()) throw InputError(where + ": theta[" + std::to_string(i) + "]", "is not a number");
+      pose.theta[i] = json["theta"][i].get<double>();
+    }
+    if (!pose.theta.allFinite()) throw InputError(where + ": theta", "holds NaN or infinity");
+    const Eigen::Matrix4d m = matrixFromJson(requireField(json, "object_pose", where), where + ": object_pose");
+    validateRigid(m, where + ": object_pose");
+    pose.object_pose = Eigen::Isometry3d(m);
+    pose.frame = optionalInt(json, "frame", 0, where);
+    return pose;
+  });
+}
+
 TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::filesystem::path& hand_file,
                                 const std::filesystem::path& pose_file, TrackerStart start) {
   TrackerInputs inputs;
@@ -90,22 +112,11 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
     inputs.default_hand = true;
   }
   if (!pose_file.empty()) {
-    const nlohmann::json json = readJsonFile(pose_file);
-    const std::string where = pose_file.string();
-    if (!json.is_object() || optionalString(json, "format", "", where) != "hoi-pose/1")
-      throw InputError(where, "is not a hoi-pose/1 file", "write {\"format\": \"hoi-pose/1\", \"theta\": [...28], \"object_pose\": [[4x4]]}");
-    if (!json.contains("theta") || !json["theta"].is_array() || json["theta"].size() != kHandDofCount)
-      throw InputError(where + ": theta", "must hold 28 numbers");
-    for (int i = 0; i < kHandDofCount; ++i) {
-      if (!json["theta"][i].is_number()) throw InputError(where + ": theta[" + std::to_string(i) + "]", "is not a number");
-      inputs.initial_theta[i] = json["theta"][i].get<double>();
-    }
-    if (!inputs.initial_theta.allFinite()) throw InputError(where + ": theta", "holds NaN or infinity");
-    const Eigen::Matrix4d m = matrixFromJson(requireField(json, "object_pose", where), where + ": object_pose");
-    validateRigid(m, where + ": object_pose");
-    inputs.initial_object_pose = Eigen::Isometry3d(m);
-    inputs.first_frame = optionalInt(json, "frame", 0, where);
-    inputs.initialisation = "pose file " + where;
+    const TrackerPoseFile pose = readTrackerPose(pose_file);
+    inputs.initial_theta = pose.theta;
+    inputs.initial_object_pose = pose.object_pose;
+    inputs.first_frame = pose.frame;
+    inputs.initialisation = "pose file " + pose_file.string();
   } else if (start == TrackerStart::kAutomatic || (start == TrackerStart::kPoseTruthOrAutomatic && (!truth || truth->frames.empty()))) {
     inputs.initialisation.clear();  // startAutomatically's
   } else {

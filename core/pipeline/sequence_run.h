@@ -40,6 +40,16 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
                                                  const std::function<void(int, int)>& progress = {},
                                                  const std::atomic<bool>* cancel = nullptr);
 
+// A tracker start written by hand or by the workbench (`hoi run --init-pose FILE`, hoi-pose/1:
+// "theta" (28 numbers), "object_pose" (a 4x4 rigid transform), optional "frame"). Throws InputError
+// naming the file and the field.
+struct TrackerPoseFile {
+  HandPose theta = HandPose::Zero();
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
+  int frame = 0;
+};
+TrackerPoseFile readTrackerPose(const std::filesystem::path& path);
+
 // Everything a tracker run needs: frames, the hand model, the initial poses and where they came from.
 struct TrackerInputs {
   std::unique_ptr<SequenceFolderSource> source;

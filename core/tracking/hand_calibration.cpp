@@ -91,9 +91,8 @@ HandCalibration calibrateHandSize(const HandModel& hand, const std::vector<Frame
   if (result.unscaled_score <= -1.0 + 1e-9)
     throw InputError("hand calibration", "never sees the hand in its frames",
                      "give frames with the hand in view, or a start pose on the hand");
-  const auto [length_scale, length_score] = best([&](double s) { return scoreOf(s, 1.0); });
+  const double length_scale = best([&](double s) { return scoreOf(s, 1.0); }).first;
   const auto [width_scale, width_score] = best([&](double s) { return scoreOf(length_scale, s); });
-  (void)length_score;
   result.length_scale = length_scale;
   result.width_scale = width_scale;
   result.score = width_score;

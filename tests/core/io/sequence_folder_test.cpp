@@ -102,6 +102,26 @@ TEST(SequenceFolder, WrongSizeDepthIsRejected) {
   expectInputError([&] { source.read(0); }, {"000000.png", "10x10", "32x24"});
 }
 
+// A header may declare any size: it is compared with sequence.json's before anything is decoded, so
+// that a corrupt or hostile file cannot ask for gigapixels.
+TEST(SequenceFolder, AnImageHeaderDeclaringAnotherSizeIsRefusedBeforeDecoding) {
+  TempDir dir;
+  test::writeSmallSequence(dir.path(), 1, true);
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR", 8);
+  png += std::string("\x00\x01\x86\xa0\x00\x01\x86\xa0", 8);  // 100000 x 100000
+  png += std::string("\x10\0\0\0\0", 5) + "no pixels follow";
+  test::writeTextFile(dir.path() / "depth" / "000000.png", png);
+  SequenceFolderSource source(dir.path());
+  expectInputError([&] { source.read(0); }, {"depth/000000.png", "100000x100000", "32x24"});
+  // A JPEG's frame header says its size too.
+  cv::imwrite((dir.path() / "depth" / "000000.png").string(), cv::Mat(24, 32, CV_16UC1, cv::Scalar(7)));
+  std::vector<unsigned char> jpeg;
+  cv::imencode(".jpg", cv::Mat(30, 50, CV_8UC3, cv::Scalar(1, 2, 3)), jpeg);
+  test::writeTextFile(dir.path() / "color" / "000000.png", std::string(jpeg.begin(), jpeg.end()));
+  expectInputError([&] { source.read(0); }, {"color/000000.png", "50x30"});
+}
+
 TEST(SequenceFolder, CorruptPngIsReported) {
   TempDir dir;
   test::writeSmallSequence(dir.path(), 1, true);

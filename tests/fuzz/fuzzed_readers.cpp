@@ -1,0 +1,149 @@
+#include "fuzz/fuzzed_readers.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "base/error.h"
+#include "base/json_io.h"
+#include "eval/coco_keypoints.h"
+#include "eval/fingertip_labels.h"
+#include "geometry/triangle_mesh.h"
+#include "hand/hand_model.h"
+#include "io/ground_truth.h"
+#include "io/sequence_folder.h"
+#include "pipeline/parameter_registry.h"
+#include "pipeline/pipeline_options.h"
+#include "pipeline/results_io.h"
+#include "pipeline/sequence_run.h"
+#include "tracking/hand_pose_prior.h"
+
+namespace hoi::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A one-frame sequence: 4x3 depth, 8x6 colour, valid files the fuzzed one replaces.
+SequenceInfo smallSequence() {
+  SequenceInfo info;
+  info.name = "fuzz";
+  info.frame_count = 1;
+  info.cameras.depth = {4, 3, 3.0, 3.0, 1.5, 1.0};
+  info.cameras.color = PinholeIntrinsics{8, 6, 6.0, 6.0, 3.5, 2.5};
+  return info;
+}
+
+struct Scratch {
+  fs::path folder = fs::temp_directory_path() / ("hoi-fuzz-" + std::to_string(::getpid()));
+  Scratch() {
+    fs::create_directories(folder / "depth");
+    fs::create_directories(folder / "color");
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(folder, ec);
+  }
+  // The valid sequence: sequence.json and frame 0.
+  void writeSequence() const {
+    std::ofstream(folder / "sequence.json") << sequenceInfoToJson(smallSequence()).dump();
+    cv::imwrite((folder / "depth" / "000000.png").string(), cv::Mat(3, 4, CV_16UC1, cv::Scalar(4000)));
+    cv::imwrite((folder / "color" / "000000.png").string(), cv::Mat(6, 8, CV_8UC3, cv::Scalar(90, 120, 200)));
+  }
+};
+
+const Scratch& scratch() {
+  static const Scratch s;
+  return s;
+}
+
+fs::path write(const fs::path& path, const std::uint8_t* data, std::size_t size) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path;
+}
+
+void readSequenceFrame(const fs::path& folder) {
+  SequenceFolderSource source(folder);
+  source.read(0);
+}
+
+using Reader = std::function<void(const std::uint8_t*, std::size_t)>;
+
+const std::map<std::string, Reader>& readers() {
+  static const std::map<std::string, Reader> table = {
+      {"sequence_json",
+       [](const std::uint8_t* d, std::size_t n) {
+         scratch().writeSequence();
+         write(scratch().folder / "sequence.json", d, n);
+         readSequenceFrame(scratch().folder);
+       }},
+      {"depth_png",
+       [](const std::uint8_t* d, std::size_t n) {
+         scratch().writeSequence();
+         write(scratch().folder / "depth" / "000000.png", d, n);
+         readSequenceFrame(scratch().folder);
+       }},
+      {"color_image",
+       [](const std::uint8_t* d, std::size_t n) {
+         scratch().writeSequence();
+         write(scratch().folder / "color" / "000000.png", d, n);
+         readSequenceFrame(scratch().folder);
+       }},
+      {"ground_truth_json",
+       [](const std::uint8_t* d, std::size_t n) { readGroundTruth(write(scratch().folder / "ground_truth.json", d, n)); }},
+      {"results_json",
+       [](const std::uint8_t* d, std::size_t n) {
+         const fs::path path = write(scratch().folder / "results.json", d, n);
+         readResults(path);
+         readLoadedResults(path);
+       }},
+      {"labels_json",
+       [](const std::uint8_t* d, std::size_t n) {
+         const fs::path path = write(scratch().folder / "fingertip_labels.json", d, n);
+         requireLabelsMatchSequence(readLabels(path), smallSequence(), path.string());
+       }},
+      {"coco_json",
+       [](const std::uint8_t* d, std::size_t n) {
+         const fs::path path = write(scratch().folder / "coco.json", d, n);
+         labelsFromCoco(readJsonFile(path), path.string(), smallSequence());
+       }},
+      {"hand_json", [](const std::uint8_t* d, std::size_t n) { HandModel::load(write(scratch().folder / "hand.json", d, n)); }},
+      {"pose_json", [](const std::uint8_t* d, std::size_t n) { readTrackerPose(write(scratch().folder / "pose.json", d, n)); }},
+      {"parameters_json",
+       [](const std::uint8_t* d, std::size_t n) {
+         const fs::path path = write(scratch().folder / "parameters.json", d, n);
+         PipelineOptions options;
+         ParameterRegistry registry = makeParameterRegistry(options);
+         registry.applyJson(readJsonFile(path), path.string());
+       }},
+      {"pose_prior_json",
+       [](const std::uint8_t* d, std::size_t n) { HandPosePrior::load(write(scratch().folder / "prior.json", d, n)); }},
+      {"mesh_ply", [](const std::uint8_t* d, std::size_t n) { loadTriangleMesh(write(scratch().folder / "mesh.ply", d, n)); }},
+      {"mesh_obj", [](const std::uint8_t* d, std::size_t n) { loadTriangleMesh(write(scratch().folder / "mesh.obj", d, n)); }},
+  };
+  return table;
+}
+
+}  // namespace
+
+const std::vector<std::string>& fuzzedReaders() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& [name, reader] : readers()) out.push_back(name);
+    return out;
+  }();
+  return names;
+}
+
+void readAs(const std::string& reader, const std::uint8_t* data, std::size_t size) {
+  const auto it = readers().find(reader);
+  if (it == readers().end()) throw std::invalid_argument("unknown reader " + reader);
+  it->second(data, size);
+}
+
+}  // namespace hoi::fuzz
