@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "widgets/session.h"
@@ -27,29 +28,21 @@ bool asksOnlyForHelpOrVersion(int argc, char** argv) {
   return false;
 }
 
-}  // namespace
+// What the command line asks for, checked.
+struct WorkbenchArguments {
+  QStringList positional;
+  int frame = 0;
+  QStringList results;
+  QString labels, panels, view = "window", screenshot, export_folder;
+  std::optional<int> last;
+  bool labelling = false, focus_hand = false;
+  int profile_frames = 0;         // --profile-scrub K
+  double profile_pace_fps = 0.0;  // --profile-pace
+  bool batch() const { return !screenshot.isEmpty() || profile_frames > 0 || !export_folder.isEmpty(); }
+};
 
-int main(int argc, char** argv) {
-  // Without a display Qt aborts with a message about platform plugins. Say what is missing instead,
-  // and still answer --help and --version (they need no window).
-  if (!environmentSet("DISPLAY") && !environmentSet("WAYLAND_DISPLAY") && !environmentSet("QT_QPA_PLATFORM")) {
-    if (asksOnlyForHelpOrVersion(argc, argv)) {
-      qputenv("QT_QPA_PLATFORM", "offscreen");
-    } else {
-      std::fprintf(stderr,
-                   "error: hoi-workbench needs a display, and neither DISPLAY nor WAYLAND_DISPLAY is set.\n"
-                   "Run it in a desktop session, or under a virtual one: xvfb-run -a -s \"-screen 0 1280x1024x24\" "
-                   "hoi-workbench ...\n"
-                   "The command-line tool needs none: hoi run, hoi eval, hoi info.\n");
-      return 2;
-    }
-  }
-  // VTK 9.1 with Qt: the default surface format must be set before QApplication exists.
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  QApplication::setApplicationName("hoi-workbench");
-  QApplication::setApplicationVersion("0.1.0");
-
+// Parses argv (exits for --help and --version); nullopt after printing what is wrong.
+std::optional<WorkbenchArguments> parseArguments(const QApplication& app) {
   QCommandLineParser parser;
   parser.setApplicationDescription("Hand-object interaction workbench");
   parser.addHelpOption();
@@ -78,107 +71,132 @@ int main(int argc, char** argv) {
                                  "with --profile-scrub: start a step every 1/FPS s, as playback does (0: each step "
                                  "right after the last, the default)",
                                  "FPS", "0");
-  parser.addOption(frame_option);
-  parser.addOption(results_option);
-  parser.addOption(labels_option);
-  parser.addOption(labeling_option);
-  parser.addOption(focus_option);
-  parser.addOption(panels_option);
-  parser.addOption(view_option);
-  parser.addOption(export_option);
-  parser.addOption(last_option);
-  parser.addOption(profile_option);
-  parser.addOption(pace_option);
-  parser.addOption(screenshot_option);
+  for (const QCommandLineOption* option : {&frame_option, &results_option, &labels_option, &labeling_option, &focus_option,
+                                           &panels_option, &view_option, &export_option, &last_option, &profile_option,
+                                           &pace_option, &screenshot_option})
+    parser.addOption(*option);
   parser.process(app);
 
-  const bool batch = parser.isSet(screenshot_option) || parser.isSet(profile_option) || parser.isSet(export_option);
-  int profile_frames = 0;
+  const auto refuse = [&](const char* option, const char* must, const QCommandLineOption& value) {
+    std::fprintf(stderr, "error: --%s: must be %s, got '%s'\n", option, must, parser.value(value).toLocal8Bit().constData());
+    return std::nullopt;
+  };
+  WorkbenchArguments args;
+  args.positional = parser.positionalArguments();
+  args.results = parser.values(results_option);
+  args.labels = parser.value(labels_option);
+  args.panels = parser.value(panels_option);
+  args.view = parser.value(view_option);
+  args.screenshot = parser.value(screenshot_option);
+  args.export_folder = parser.value(export_option);
+  args.labelling = parser.isSet(labeling_option);
+  args.focus_hand = parser.isSet(focus_option);
+  bool ok = false;
   if (parser.isSet(profile_option)) {
-    bool ok = false;
-    profile_frames = parser.value(profile_option).toInt(&ok);
-    if (!ok || profile_frames < 1) {
-      std::fprintf(stderr, "error: --profile-scrub: must be a positive number of frames, got '%s'\n",
-                   parser.value(profile_option).toLocal8Bit().constData());
+    args.profile_frames = parser.value(profile_option).toInt(&ok);
+    if (!ok || args.profile_frames < 1) return refuse("profile-scrub", "a positive number of frames", profile_option);
+  }
+  args.profile_pace_fps = parser.value(pace_option).toDouble(&ok);
+  if (!ok || !(args.profile_pace_fps >= 0.0) || args.profile_pace_fps > 1000.0)
+    return refuse("profile-pace", "a rate in frames a second from 0 to 1000", pace_option);
+  args.frame = parser.value(frame_option).toInt(&ok);
+  if (!ok || args.frame < 0) return refuse("frame", "a non-negative integer", frame_option);
+  if (parser.isSet(last_option)) args.last = parser.value(last_option).toInt();
+  return args;
+}
+
+// Opens what the arguments name; false when a batch run must stop (the reason is printed).
+bool openArguments(const WorkbenchArguments& args, hoi::Session& session, hoi::MainWindow& window) {
+  const bool batch = args.batch();
+  if (args.positional.isEmpty()) {
+    if (!batch) return true;
+    std::fprintf(stderr, "error: --screenshot and --profile-scrub need a sequence to open\n");
+    return false;
+  }
+  const bool opened = window.openSequence(args.positional.first());
+  if (!opened && batch) return false;
+  for (const QString& results : args.results)
+    if (!window.loadResults(results) && batch) return false;
+  if (!args.labels.isEmpty() && !window.openLabels(args.labels) && batch) return false;
+  if (!opened) return true;
+  if (args.frame > 0) {
+    if (args.frame >= session.frameCount()) {
+      std::fprintf(stderr, "error: --frame: %d is past the last frame %d\n", args.frame, session.frameCount() - 1);
+      if (batch) return false;
+    } else if (!session.setCurrentFrame(args.frame) && batch) {
+      return false;
+    }
+  }
+  if (args.labelling) window.setLabelingMode(true);
+  for (const QString& panel : args.panels.split(',', Qt::SkipEmptyParts))
+    if (!window.showPanel(panel.trimmed()) && batch) return false;
+  if (args.focus_hand) window.focusColourViewOnHand();
+  return true;
+}
+
+// --profile-scrub: scrubs, prints the timings, exits.
+void profileAndExit(const WorkbenchArguments& args, QApplication& app, hoi::MainWindow& window) {
+  hoi::ScrubProfile profile = window.profileScrub(args.profile_frames, args.profile_pace_fps);
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double>& times = profile.total_ms;
+  std::sort(times.begin(), times.end());
+  std::printf("scrubbed %d frames of %s with every overlay%s: min %.2f ms, p90 %.2f ms, max %.2f ms\n",
+              args.profile_frames, args.positional.first().toLocal8Bit().constData(),
+              args.profile_pace_fps > 0 ? qPrintable(QString(", a step every %1 ms").arg(1000.0 / args.profile_pace_fps, 0, 'f', 1)) : "",
+              times.front(), times[times.size() * 9 / 10], times.back());
+  std::printf("median per step: frame and overlays %.2f ms, 3D render %.2f ms, 2D views and events %.2f ms\n",
+              median(profile.frame_ms), median(profile.view3d_ms), median(profile.views2d_ms));
+  std::printf("median redraw ms: %.2f\n", times[times.size() / 2]);
+  std::fflush(stdout);
+  app.exit(0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Without a display Qt aborts with a message about platform plugins. Say what is missing instead,
+  // and still answer --help and --version (they need no window).
+  if (!environmentSet("DISPLAY") && !environmentSet("WAYLAND_DISPLAY") && !environmentSet("QT_QPA_PLATFORM")) {
+    if (asksOnlyForHelpOrVersion(argc, argv)) {
+      qputenv("QT_QPA_PLATFORM", "offscreen");
+    } else {
+      std::fprintf(stderr,
+                   "error: hoi-workbench needs a display, and neither DISPLAY nor WAYLAND_DISPLAY is set.\n"
+                   "Run it in a desktop session, or under a virtual one: xvfb-run -a -s \"-screen 0 1280x1024x24\" "
+                   "hoi-workbench ...\n"
+                   "The command-line tool needs none: hoi run, hoi eval, hoi info.\n");
       return 2;
     }
   }
-  bool pace_ok = false;
-  const double profile_pace_fps = parser.value(pace_option).toDouble(&pace_ok);
-  if (!pace_ok || !(profile_pace_fps >= 0.0) || profile_pace_fps > 1000.0) {
-    std::fprintf(stderr, "error: --profile-pace: must be a rate in frames a second from 0 to 1000, got '%s'\n",
-                 parser.value(pace_option).toLocal8Bit().constData());
-    return 2;
-  }
-  bool frame_ok = false;
-  const int frame = parser.value(frame_option).toInt(&frame_ok);
-  if (!frame_ok || frame < 0) {
-    std::fprintf(stderr, "error: --frame: must be a non-negative integer, got '%s'\n",
-                 parser.value(frame_option).toLocal8Bit().constData());
-    return 2;
-  }
+  // VTK 9.1 with Qt: the default surface format must be set before QApplication exists.
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("hoi-workbench");
+  QApplication::setApplicationVersion("0.1.0");
+  const std::optional<WorkbenchArguments> parsed = parseArguments(app);
+  if (!parsed) return 2;
+  const WorkbenchArguments& args = *parsed;
 
   hoi::Session session;
-  hoi::MainWindow window(&session, !batch);
-  if (!batch) window.restoreLayout();  // figures and profiles use the default layout
+  hoi::MainWindow window(&session, !args.batch());
+  if (!args.batch()) window.restoreLayout();  // figures and profiles use the default layout
   window.show();
-  const QStringList positional = parser.positionalArguments();
-  if (!positional.isEmpty()) {
-    const bool opened = window.openSequence(positional.first());
-    if (!opened && batch) return 2;
-    for (const QString& results : parser.values(results_option))
-      if (!window.loadResults(results) && batch) return 2;
-    if (parser.isSet(labels_option) && !window.openLabels(parser.value(labels_option)) && batch) return 2;
-    if (opened && frame > 0) {
-      if (frame >= session.frameCount()) {
-        std::fprintf(stderr, "error: --frame: %d is past the last frame %d\n", frame,
-                     session.frameCount() - 1);
-        if (batch) return 2;
-      } else if (!session.setCurrentFrame(frame) && batch) {
-        return 2;
-      }
-    }
-    if (opened && parser.isSet(labeling_option)) window.setLabelingMode(true);
-    if (opened && parser.isSet(panels_option))
-      for (const QString& panel : parser.value(panels_option).split(',', Qt::SkipEmptyParts))
-        if (!window.showPanel(panel.trimmed()) && batch) return 2;
-    if (opened && parser.isSet(focus_option)) window.focusColourViewOnHand();
-  } else if (batch) {
-    std::fprintf(stderr, "error: --screenshot and --profile-scrub need a sequence to open\n");
-    return 2;
-  }
-  if (profile_frames > 0) {
+  if (!openArguments(args, session, window)) return 2;
+  // A batch job runs once the window has laid out and painted.
+  if (args.profile_frames > 0) {
+    QTimer::singleShot(200, &app, [&] { profileAndExit(args, app, window); });
+  } else if (!args.export_folder.isEmpty()) {
     QTimer::singleShot(200, &app, [&] {
-      hoi::ScrubProfile profile = window.profileScrub(profile_frames, profile_pace_fps);
-      const auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v[v.size() / 2];
-      };
-      std::vector<double>& times = profile.total_ms;
-      std::sort(times.begin(), times.end());
-      std::printf("scrubbed %d frames of %s with every overlay%s: min %.2f ms, p90 %.2f ms, max %.2f ms\n",
-                  profile_frames, positional.first().toLocal8Bit().constData(),
-                  profile_pace_fps > 0 ? qPrintable(QString(", a step every %1 ms").arg(1000.0 / profile_pace_fps, 0, 'f', 1)) : "",
-                  times.front(),
-                  times[times.size() * 9 / 10], times.back());
-      std::printf("median per step: frame and overlays %.2f ms, 3D render %.2f ms, 2D views and events %.2f ms\n",
-                  median(profile.frame_ms), median(profile.view3d_ms), median(profile.views2d_ms));
-      std::printf("median redraw ms: %.2f\n", times[times.size() / 2]);
-      std::fflush(stdout);
-      app.exit(0);
-    });
-  } else if (parser.isSet(export_option)) {
-    QTimer::singleShot(200, &app, [&] {
-      const int last = parser.isSet(last_option) ? parser.value(last_option).toInt() : session.frameCount() - 1;
-      const int written = window.exportFrameRange(parser.value(view_option), frame, last, parser.value(export_option));
-      std::printf("wrote %d frames to %s\n", written, parser.value(export_option).toLocal8Bit().constData());
+      const int last = args.last.value_or(session.frameCount() - 1);
+      const int written = window.exportFrameRange(args.view, args.frame, last, args.export_folder);
+      std::printf("wrote %d frames to %s\n", written, args.export_folder.toLocal8Bit().constData());
       app.exit(written > 0 ? 0 : 2);
     });
-  } else if (batch) {
-    // Let the window lay out and paint once before grabbing it.
-    QTimer::singleShot(200, &app, [&] {
-      app.exit(window.saveViewImage(parser.value(view_option), parser.value(screenshot_option)) ? 0 : 2);
-    });
+  } else if (args.batch()) {
+    QTimer::singleShot(200, &app, [&] { app.exit(window.saveViewImage(args.view, args.screenshot) ? 0 : 2); });
   }
   return app.exec();
 }

@@ -200,6 +200,7 @@ TriangleMesh readPly(const std::string& text, const std::string& source, double 
 
   TriangleMesh mesh;
   for (const PlyElement& e : elements) {
+    if (e.properties.empty()) continue;  // takes no bytes, whatever its count
     const bool vertices = e.name == "vertex", faces = e.name == "face";
     int x = -1, y = -1, z = -1, indices = -1;
     for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
