@@ -21,11 +21,27 @@ namespace hoi {
 
 TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), session_(session) {
   auto* layout = new QVBoxLayout(this);
+  layout->addWidget(buildEditors(), 1);
+  status_ = new QLabel(this);
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  layout->addLayout(buildFileButtons());
+  layout->addLayout(buildApplyRow());
+  const auto update_status = [this] {
+    status_->setText(session_->canResolve() ? tr("Each change re-solves the current frame; the previous result is the ghost.")
+                                            : tr("Re-solving is off: %1.").arg(session_->resolveUnavailableReason()));
+  };
+  connect(session_, &Session::resultsChanged, this, update_status);
+  connect(session_, &Session::sequenceOpened, this, update_status);
+  update_status();
+}
+
+QWidget* TuningPanel::buildEditors() {
   auto* scroll = new QScrollArea(this);
   scroll->setWidgetResizable(true);
   auto* content = new QWidget(scroll);
   auto* groups = new QVBoxLayout(content);
-  std::map<std::string, QFormLayout*> forms;
+  std::map<std::string, QFormLayout*> forms;  // one group per stage
   for (const ParameterInfo& p : session_->parameters().parameters()) {
     const std::string stage = p.name.substr(0, p.name.find('.'));
     if (!forms.count(stage)) {
@@ -33,53 +49,51 @@ TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), s
       forms[stage] = new QFormLayout(box);
       groups->addWidget(box);
     }
-    const QString tip = QString("%1\n%2 .. %3, default %4")
-                            .arg(QString::fromStdString(p.description))
-                            .arg(p.min_value)
-                            .arg(p.max_value)
-                            .arg(p.default_value);
-    const std::string name = p.name;
-    QAbstractSpinBox* editor = nullptr;
-    if (p.is_integer || p.is_bool) {
-      auto* box = new QSpinBox(content);
-      box->setRange(static_cast<int>(p.min_value), static_cast<int>(std::min(p.max_value, 2e9)));
-      box->setValue(static_cast<int>(session_->parameters().get(name)));
-      connect(box, qOverload<int>(&QSpinBox::valueChanged), this, [this, name](int v) {
-        try {
-          session_->setParameter(name, v);
-        } catch (const InputError& e) {
-          emit errorOccurred(QString::fromStdString(e.what()));
-        }
-      });
-      editor = box;
-    } else {
-      auto* box = new QDoubleSpinBox(content);
-      box->setDecimals(6);
-      box->setRange(p.min_value, p.max_value);
-      box->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
-      box->setValue(session_->parameters().get(name));
-      box->setKeyboardTracking(false);  // re-solve when the value is entered, not at every keystroke
-      connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this, name](double v) {
-        try {
-          session_->setParameter(name, v);
-        } catch (const InputError& e) {
-          emit errorOccurred(QString::fromStdString(e.what()));
-        }
-      });
-      editor = box;
-    }
-    editor->setObjectName(QString::fromStdString("param_" + name));
-    editor->setToolTip(tip);
+    QAbstractSpinBox* editor = makeEditor(p, content);
     forms[stage]->addRow(QString::fromStdString(p.name.substr(p.name.find('.') + 1)), editor);
-    editors_[name] = editor;
+    editors_[p.name] = editor;
   }
   groups->addStretch(1);
   scroll->setWidget(content);
-  layout->addWidget(scroll, 1);
+  return scroll;
+}
 
-  status_ = new QLabel(this);
-  status_->setWordWrap(true);
-  layout->addWidget(status_);
+QAbstractSpinBox* TuningPanel::makeEditor(const ParameterInfo& p, QWidget* parent) {
+  const std::string name = p.name;
+  const auto set = [this, name](double v) {
+    try {
+      session_->setParameter(name, v);
+    } catch (const InputError& e) {
+      emit errorOccurred(QString::fromStdString(e.what()));
+    }
+  };
+  QAbstractSpinBox* editor = nullptr;
+  if (p.is_integer || p.is_bool) {
+    auto* box = new QSpinBox(parent);
+    box->setRange(static_cast<int>(p.min_value), static_cast<int>(std::min(p.max_value, 2e9)));
+    box->setValue(static_cast<int>(session_->parameters().get(name)));
+    connect(box, qOverload<int>(&QSpinBox::valueChanged), this, set);
+    editor = box;
+  } else {
+    auto* box = new QDoubleSpinBox(parent);
+    box->setDecimals(6);
+    box->setRange(p.min_value, p.max_value);
+    box->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
+    box->setValue(session_->parameters().get(name));
+    box->setKeyboardTracking(false);  // re-solve when the value is entered, not at every keystroke
+    connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, set);
+    editor = box;
+  }
+  editor->setObjectName(QString::fromStdString("param_" + name));
+  editor->setToolTip(QString("%1\n%2 .. %3, default %4")
+                         .arg(QString::fromStdString(p.description))
+                         .arg(p.min_value)
+                         .arg(p.max_value)
+                         .arg(p.default_value));
+  return editor;
+}
+
+QLayout* TuningPanel::buildFileButtons() {
   auto* buttons = new QHBoxLayout();
   auto* reset = new QPushButton(tr("Paper defaults"), this);
   auto* save = new QPushButton(tr("Save..."), this);
@@ -87,21 +101,6 @@ TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), s
   buttons->addWidget(reset);
   buttons->addWidget(save);
   buttons->addWidget(load);
-  layout->addLayout(buttons);
-  auto* run = new QHBoxLayout();
-  apply_button_ = new QPushButton(tr("Apply to the sequence"), this);
-  apply_button_->setObjectName("apply_to_sequence");
-  apply_button_->setToolTip(tr("Run the inspected mode over every frame with these parameters (in the background)"));
-  cancel_button_ = new QPushButton(tr("Cancel"), this);
-  cancel_button_->setEnabled(false);
-  progress_ = new QProgressBar(this);
-  progress_->setRange(0, 1);
-  progress_->setValue(0);
-  run->addWidget(apply_button_);
-  run->addWidget(progress_, 1);
-  run->addWidget(cancel_button_);
-  layout->addLayout(run);
-
   connect(reset, &QPushButton::clicked, this, [this] {
     session_->resetParameters();
     refreshValues();
@@ -125,6 +124,22 @@ TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), s
     }
     refreshValues();
   });
+  return buttons;
+}
+
+QLayout* TuningPanel::buildApplyRow() {
+  auto* run = new QHBoxLayout();
+  apply_button_ = new QPushButton(tr("Apply to the sequence"), this);
+  apply_button_->setObjectName("apply_to_sequence");
+  apply_button_->setToolTip(tr("Run the inspected mode over every frame with these parameters (in the background)"));
+  cancel_button_ = new QPushButton(tr("Cancel"), this);
+  cancel_button_->setEnabled(false);
+  progress_ = new QProgressBar(this);
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  run->addWidget(apply_button_);
+  run->addWidget(progress_, 1);
+  run->addWidget(cancel_button_);
   connect(apply_button_, &QPushButton::clicked, this, [this] {
     if (!session_->startApplyToSequence()) {
       emit errorOccurred(tr("Apply to the sequence needs a generated sequence with ground truth and loaded results."));
@@ -144,13 +159,7 @@ TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), s
     progress_->setValue(completed ? progress_->maximum() : 0);
     status_->setText(completed ? tr("The sequence was re-run with these parameters.") : tr("Run cancelled."));
   });
-  const auto update_status = [this] {
-    status_->setText(session_->canResolve() ? tr("Each change re-solves the current frame; the previous result is the ghost.")
-                                            : tr("Re-solving is off: %1.").arg(session_->resolveUnavailableReason()));
-  };
-  connect(session_, &Session::resultsChanged, this, update_status);
-  connect(session_, &Session::sequenceOpened, this, update_status);
-  update_status();
+  return run;
 }
 
 void TuningPanel::refreshValues() {

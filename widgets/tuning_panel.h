@@ -9,12 +9,14 @@
 
 class QAbstractSpinBox;
 class QLabel;
+class QLayout;
 class QProgressBar;
 class QPushButton;
 
 namespace hoi {
 
 class Session;
+struct ParameterInfo;
 
 class TuningPanel : public QWidget {
   Q_OBJECT
@@ -29,6 +31,10 @@ class TuningPanel : public QWidget {
   void errorOccurred(const QString& message);
 
  private:
+  QWidget* buildEditors();  // one group of spin boxes per stage, in a scroll area
+  QAbstractSpinBox* makeEditor(const ParameterInfo& parameter, QWidget* parent);
+  QLayout* buildFileButtons();  // paper defaults, save, load
+  QLayout* buildApplyRow();     // Apply to the sequence, its progress, cancel
   Session* session_;
   std::map<std::string, QAbstractSpinBox*> editors_;
   QLabel* status_ = nullptr;
