@@ -22,6 +22,16 @@ std::string frameFileName(int index, const std::string& extension) {
 
 namespace {
 
+enum class ImageFormat { kPng, kJpeg };
+
+bool startsAs(const std::string& text, ImageFormat format) {
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char kJpeg[3] = {0xff, 0xd8, 0xff};
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  return format == ImageFormat::kPng ? text.size() >= 8 && std::equal(kPng, kPng + 8, b)
+                                     : text.size() >= 3 && std::equal(kJpeg, kJpeg + 3, b);
+}
+
 // The size a PNG (IHDR) or JPEG (its frame header) declares, read before anything is decoded;
 // nullopt for another format or a header too short to say.
 std::optional<std::pair<long, long>> declaredImageSize(const std::string& text) {
@@ -29,11 +39,10 @@ std::optional<std::pair<long, long>> declaredImageSize(const std::string& text) 
   const size_t n = text.size();
   const auto be16 = [&](size_t at) { return (static_cast<long>(b[at]) << 8) | b[at + 1]; };
   const auto be32 = [&](size_t at) { return (be16(at) << 16) | be16(at + 2); };
-  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (n >= 24 && std::equal(kPng, kPng + 8, b))
+  if (n >= 24 && startsAs(text, ImageFormat::kPng))
     return std::equal(b + 12, b + 16, "IHDR") ? std::optional(std::make_pair(be32(16), be32(20)))
-                                                              : std::nullopt;
-  if (n < 4 || b[0] != 0xff || b[1] != 0xd8) return std::nullopt;
+                                              : std::nullopt;
+  if (!startsAs(text, ImageFormat::kJpeg)) return std::nullopt;
   for (size_t at = 2; at + 9 < n;) {  // JPEG segments: FF marker, big-endian length
     if (b[at] != 0xff) return std::nullopt;
     const unsigned char marker = b[at + 1];
@@ -44,12 +53,17 @@ std::optional<std::pair<long, long>> declaredImageSize(const std::string& text) 
   return std::nullopt;
 }
 
-// Decodes a frame file whose size must be width x height: a header that declares another size is
-// refused before it is decoded (a corrupt or hostile header can declare gigapixels).
-cv::Mat readImageFile(const fs::path& path, int width, int height) {
+// Decodes a frame file, a PNG (or, where jpeg_allowed, a JPEG), whose size must be width x height.
+// Only those decoders ever see the bytes (OpenCV would hand a file of another format to its
+// decoder, DICOM's among them), and a header that declares another size is refused before it is
+// decoded (a corrupt or hostile header can declare gigapixels).
+cv::Mat readImageFile(const fs::path& path, int width, int height, bool jpeg_allowed) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), "frame file is missing");
   const std::string bytes = readFileContents(path);
+  if (!startsAs(bytes, ImageFormat::kPng) && !(jpeg_allowed && startsAs(bytes, ImageFormat::kJpeg)))
+    throw InputError(path.string(), jpeg_allowed ? "is neither a PNG nor a JPEG image" : "is not a PNG image",
+                     "the file is corrupt or of another format; re-export the frame");
   if (const auto size = declaredImageSize(bytes); size && (size->first != width || size->second != height))
     throw InputError(path.string(),
                      "size " + std::to_string(size->first) + "x" + std::to_string(size->second) +
@@ -118,7 +132,7 @@ Frame SequenceFolderSource::read(int index) {
   frame.timestamp_s = index / info_.fps;
   const fs::path depth_path = depthPath(index);
   const auto& dk = info_.cameras.depth;
-  frame.depth = readImageFile(depth_path, dk.width, dk.height);
+  frame.depth = readImageFile(depth_path, dk.width, dk.height, false);
   if (frame.depth.type() != CV_16UC1)
     throw InputError(depth_path.string(),
                      "depth must be a 16-bit single-channel PNG, got " + describeType(frame.depth),
@@ -131,7 +145,7 @@ Frame SequenceFolderSource::read(int index) {
   if (info_.hasColor()) {
     const fs::path color_path = colorPath(index);
     const auto& ck = *info_.cameras.color;
-    cv::Mat color = readImageFile(color_path, ck.width, ck.height);
+    cv::Mat color = readImageFile(color_path, ck.width, ck.height, true);
     if (color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 4 && color.channels() != 1))
       throw InputError(color_path.string(),
                        "colour must be an 8-bit image, got " + describeType(color));

@@ -87,8 +87,8 @@ struct TrackerOptions {
   int recovery_interval = 3;
   // Once the model is complete, the physics queries it through a distance grid at the TSDF voxel
   // (object/distance_grid.h) that reaches this far beyond the surface: a query costs a trilinear
-  // lookup instead of a k-d tree search. 0: no grid.
-  double distance_grid_margin_m = 0.05;
+  // lookup instead of a k-d tree search. 0: no grid. Chosen on dev (docs/method.md).
+  double distance_grid_margin_m = 0.06;
   // Its own fields; the nested options describe theirs.
   static constexpr const char* kParameterStage = "tracker";  // its parameters are tracker.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {

@@ -120,6 +120,12 @@ TEST(SequenceFolder, AnImageHeaderDeclaringAnotherSizeIsRefusedBeforeDecoding) {
   cv::imencode(".jpg", cv::Mat(30, 50, CV_8UC3, cv::Scalar(1, 2, 3)), jpeg);
   test::writeTextFile(dir.path() / "color" / "000000.png", std::string(jpeg.begin(), jpeg.end()));
   expectInputError([&] { source.read(0); }, {"color/000000.png", "50x30"});
+  // Only the PNG decoder (and JPEG's, for colour) ever sees a frame's bytes: a valid image of
+  // another format under the frame's name is refused, not handed to its decoder.
+  std::vector<unsigned char> bmp;
+  cv::imencode(".bmp", cv::Mat(24, 32, CV_8UC1, cv::Scalar(7)), bmp);
+  test::writeTextFile(dir.path() / "depth" / "000000.png", std::string(bmp.begin(), bmp.end()));
+  expectInputError([&] { source.read(0); }, {"depth/000000.png", "is not a PNG image"});
 }
 
 TEST(SequenceFolder, CorruptPngIsReported) {
