@@ -25,10 +25,17 @@ class DistanceGridShape : public ObjectShape {
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-    origin_ = lo - Eigen::Vector3d::Constant(margin_m);
+    // Nodes on multiples of the spacing: the same model saved and read back (single-precision
+    // vertices, a box that moves by 1e-8 m) gets the same lattice, and so the same field, cell faces
+    // (where the normal turns) included.
     long long nodes = 1;
     for (int a = 0; a < 3; ++a) {
-      size_[a] = static_cast<int>(std::ceil((hi[a] - lo[a] + 2.0 * margin_m) * inverse_spacing_)) + 1;
+      const double first = std::floor((lo[a] - margin_m) * inverse_spacing_);
+      const double last = std::ceil((hi[a] + margin_m) * inverse_spacing_);
+      if (!(std::isfinite(first) && std::isfinite(last) && last - first < 1e7))
+        throw InputError("distance grid of " + model_->name(), "spans too far at " + formatNumber(spacing_m) + " m spacing");
+      origin_[a] = first * spacing_m;
+      size_[a] = static_cast<int>(last - first) + 1;
       nodes *= size_[a];
     }
     if (nodes > kMaxDistanceGridNodes)
