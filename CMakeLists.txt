@@ -15,7 +15,8 @@ option(HOI_BUILD_TESTS "Build the tests" ON)
 option(HOI_BUILD_BENCHMARKS "Build Google Benchmark targets in tests/bench" ON)
 option(HOI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HOI_FUZZ "Build the readers' libFuzzer harnesses (clang; with AddressSanitizer and UBSan)" OFF)
-set(HOI_FUZZ_SECONDS 20 CACHE STRING "How long `ctest -L fuzz` runs each harness")
+set(HOI_FUZZ_RUNS 30000 CACHE STRING "Inputs `ctest -L fuzz` tries on each harness, from a fixed seed (-1: no limit)")
+set(HOI_FUZZ_SECONDS 60 CACHE STRING "At most this long a harness under `ctest -L fuzz`")
 
 # Executables land in build/bin unless the caller chose another place.
 if(NOT CMAKE_RUNTIME_OUTPUT_DIRECTORY)

@@ -5,8 +5,9 @@
 #          workbench on it; without a display, print the CLI report and Tables 1-2 instead
 #   test   run the whole test suite (GUI tests under Xvfb)
 #   sanitize  build the core and CLI tests with AddressSanitizer + UBSan and run them
-#   fuzz   build the readers' libFuzzer harnesses with clang-14 (ASan + UBSan) and run each for
-#          HOI_FUZZ_SECONDS (20) from its seeds (ctest -L fuzz)
+#   fuzz   build the readers' libFuzzer harnesses with clang-14 (ASan + UBSan) and run each on
+#          HOI_FUZZ_RUNS (30000) inputs from a fixed seed, at most HOI_FUZZ_SECONDS (60) (ctest -L fuzz);
+#          a campaign: HOI_FUZZ_RUNS=-1 HOI_FUZZ_SECONDS=600
 #   build  only install and build
 set -euo pipefail
 
@@ -93,7 +94,7 @@ case "$ACTION" in
   fuzz)
     FUZZ_DIR="${HOI_FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
     CC=clang-14 CXX=clang++-14 cmake -S "$ROOT" -B "$FUZZ_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DHOI_FUZZ=ON -DHOI_BUILD_GUI=OFF -DHOI_BUILD_BENCHMARKS=OFF -DHOI_FUZZ_SECONDS="${HOI_FUZZ_SECONDS:-20}" >/dev/null
+      -DHOI_FUZZ=ON -DHOI_BUILD_GUI=OFF -DHOI_BUILD_BENCHMARKS=OFF -DHOI_FUZZ_RUNS="${HOI_FUZZ_RUNS:-30000}" -DHOI_FUZZ_SECONDS="${HOI_FUZZ_SECONDS:-60}" >/dev/null
     log "building the fuzz harnesses in $FUZZ_DIR with $JOBS jobs"
     cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_all
     cd "$FUZZ_DIR"

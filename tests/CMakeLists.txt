@@ -100,8 +100,9 @@ if(HOI_BUILD_BENCHMARKS)
 endif()
 
 # The readers' libFuzzer harnesses (HOI_FUZZ, clang): one executable per reader of
-# tests/fuzz/fuzzed_readers.h, each run for HOI_FUZZ_SECONDS by `ctest -L fuzz` from its seeds and the
-# inputs that once crashed it; new interesting inputs go to build/fuzz-corpus/READER.
+# tests/fuzz/fuzzed_readers.h, each run by `ctest -L fuzz` for HOI_FUZZ_RUNS inputs from a fixed seed
+# (so that a run is repeatable: CI finds the same inputs every time), at most HOI_FUZZ_SECONDS, from
+# its seeds and the inputs that once crashed it; new interesting inputs go to build/fuzz-corpus/READER.
 if(HOI_FUZZ)
   set(HOI_FUZZED_READERS sequence_json depth_png color_image ground_truth_json results_json labels_json coco_json
       hand_json pose_json parameters_json pose_prior_json mesh_ply mesh_obj)
@@ -120,7 +121,7 @@ if(HOI_FUZZ)
       list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${reader})
     endif()
     add_test(NAME fuzz_${reader}
-             COMMAND fuzz_${reader} -max_total_time=${HOI_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+             COMMAND fuzz_${reader} -seed=1 -runs=${HOI_FUZZ_RUNS} -max_total_time=${HOI_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                      -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz-crash-${reader}- ${inputs})
     set_tests_properties(fuzz_${reader} PROPERTIES LABELS fuzz TIMEOUT 600)
   endforeach()
