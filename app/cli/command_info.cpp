@@ -1,10 +1,14 @@
-// hoi info SEQ: verify every frame and print what the sequence holds.
+// hoi info SEQ: verify every frame, and the ground truth and labels beside them, and print what the
+// sequence holds.
 #include <fmt/core.h>
 #include <unistd.h>
 
 #include <memory>
 
+#include "base/error.h"
 #include "cli/commands.h"
+#include "eval/fingertip_labels.h"
+#include "io/ground_truth.h"
 #include "io/open_frame_source.h"
 #include "io/sequence_folder.h"
 
@@ -14,6 +18,34 @@ namespace {
 void printIntrinsics(const char* label, const PinholeIntrinsics& k) {
   fmt::print("{:<14} {}x{}  fx {:.2f}  fy {:.2f}  cx {:.2f}  cy {:.2f}\n", label, k.width, k.height,
              k.fx, k.fy, k.cx, k.cy);
+}
+
+// The optional files beside the frames, read as `hoi run`, `hoi eval` and the workbench read them:
+// a file that they would refuse makes `hoi info` fail too, naming it.
+void printFolderExtras(const std::filesystem::path& folder, const SequenceInfo& info) {
+  const std::filesystem::path gt_path = folder / "ground_truth.json";
+  if (std::filesystem::exists(gt_path)) {
+    const GroundTruth truth = readGroundTruth(gt_path);
+    int held = 0;
+    for (const GroundTruthFrame& f : truth.frames) {
+      if (f.index < 0 || f.index >= info.frame_count)
+        throw InputError(gt_path.string() + ": frames", "holds frame " + std::to_string(f.index) + ", outside the sequence's 0.." +
+                                                            std::to_string(info.frame_count - 1),
+                         "regenerate the ground truth or fix frame_count in sequence.json");
+      held += f.held_known && f.held;
+    }
+    fmt::print("ground truth   {} frames ({} held), object {} {:.3f} kg, mu {:.2f}\n", truth.frames.size(), held,
+               truth.object_name.empty() ? "(unnamed)" : truth.object_name, truth.object_mass_kg, truth.friction_mu);
+    for (const auto& [what, file] : {std::pair{"object mesh", truth.object_mesh_file}, std::pair{"hand model", truth.hand_model_file}})
+      if (!file.empty())
+        fmt::print("{:<14} {}{}\n", what, file, std::filesystem::exists(folder / file) ? "" : " (missing: shown without it)");
+  }
+  const std::filesystem::path labels_path = folder / "fingertip_labels.json";
+  if (std::filesystem::exists(labels_path)) {
+    const FingertipLabels labels = readLabels(labels_path);
+    requireLabelsMatchSequence(labels, info, labels_path.string());
+    fmt::print("labels         {} frames labelled\n", labels.frames.size());
+  }
 }
 
 }  // namespace
@@ -55,6 +87,7 @@ CommandRunner registerInfoCommand(CLI::App& app) {
       if (std::filesystem::exists(folder->folder() / "ground_truth.json")) streams += ", ground truth";
     }
     fmt::print("streams        {}\n", streams);
+    if (auto* folder = dynamic_cast<SequenceFolderSource*>(source.get())) printFolderExtras(folder->folder(), info);
     return kExitOk;
   };
 }

@@ -81,6 +81,26 @@ TEST_F(CliTest, SynthThenInfo) {
   EXPECT_NE(r.out.find("depth, color"), std::string::npos);
 }
 
+TEST_F(CliTest, InfoReadsTheGroundTruthAndRefusesOneThatRunWouldRefuse) {
+  const fs::path seq = dir_ / "mb";
+  ASSERT_EQ(run("synth --scenario movebox --frames 3 --out " + seq.string()).exit_code, 0);
+  CliResult r = run("info " + seq.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("ground truth   3 frames"), std::string::npos) << r.out;
+  // A friction coefficient of -3 (as a mutated file had it) is named, exit 2.
+  std::ifstream in(seq / "ground_truth.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t mu = text.find("\"friction_mu\"");
+  ASSERT_NE(mu, std::string::npos);
+  const size_t colon = text.find(':', mu), end = text.find_first_of(",}", colon);
+  text.replace(colon + 1, end - colon - 1, " -3");
+  std::ofstream(seq / "ground_truth.json") << text;
+  r = run("info " + seq.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ground_truth.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("friction_mu"), std::string::npos) << r.err;
+}
+
 TEST_F(CliTest, MissingFolderExitsTwoNamingIt) {
   const CliResult r = run("info " + (dir_ / "nowhere").string());
   EXPECT_EQ(r.exit_code, 2);
