@@ -58,7 +58,8 @@ CommandRunner registerInfoCommand(CLI::App& app) {
     const SequenceInfo& info = source->info();
     const bool tty = ::isatty(fileno(stderr));
     int checked = 0;
-    if (auto* folder = dynamic_cast<SequenceFolderSource*>(source.get())) {
+    auto* folder = dynamic_cast<SequenceFolderSource*>(source.get());
+    if (folder) {
       folder->verifyAllFrames([&](int done, int total) {
         checked = done;
         if (tty && (done % 10 == 0 || done == total))
@@ -83,11 +84,9 @@ CommandRunner registerInfoCommand(CLI::App& app) {
     }
     std::string streams = "depth";
     if (info.hasColor()) streams += ", color (" + info.color_extension + ")";
-    if (auto* folder = dynamic_cast<SequenceFolderSource*>(source.get())) {
-      if (std::filesystem::exists(folder->folder() / "ground_truth.json")) streams += ", ground truth";
-    }
+    if (folder && std::filesystem::exists(folder->folder() / "ground_truth.json")) streams += ", ground truth";
     fmt::print("streams        {}\n", streams);
-    if (auto* folder = dynamic_cast<SequenceFolderSource*>(source.get())) printFolderExtras(folder->folder(), info);
+    if (folder) printFolderExtras(folder->folder(), info);
     return kExitOk;
   };
 }

@@ -6,7 +6,6 @@
 #include <QSettings>
 #include <QTextBrowser>
 #include <QApplication>
-#include <QFileDialog>
 #include <QMenuBar>
 #include <QAbstractSpinBox>
 #include <QKeyEvent>
@@ -14,16 +13,10 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QVBoxLayout>
-#include <algorithm>
 
-#include "eval/coco_keypoints.h"
 #include "eval/frame_events.h"
-#include "eval/metric_plots.h"
 #include "hand/hand_mesh.h"
-#include "base/json_io.h"
-#include <nlohmann/json.hpp>
 #include "widgets/evaluation_panel.h"
-#include "widgets/image_conversion.h"
 #include "widgets/image_markers.h"
 #include "widgets/image_view.h"
 #include "widgets/inspector_text.h"
@@ -32,7 +25,6 @@
 #include "widgets/session.h"
 #include "widgets/timeline_widget.h"
 #include "widgets/plots_panel.h"
-#include "widgets/finger_palette.h"
 #include "widgets/tuning_panel.h"
 #include "workbench/capture_controller.h"
 #include "workbench/error_reporter.h"

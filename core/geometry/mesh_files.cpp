@@ -67,16 +67,25 @@ struct PlyElement {
 
 enum class PlyFormat { kAscii, kBinaryLittleEndian, kBinaryBigEndian };
 
+// Where a value lies (element name, its index, the property): put into words only for an error, so
+// that reading a large mesh builds no text.
+struct PlyPlace {
+  const std::string& element;
+  std::uint64_t index;
+  const std::string& property;
+  std::string text() const { return element.substr(0, 40) + " " + std::to_string(index) + " " + property.substr(0, 40); }
+};
+
 // Reads the body's values one after another, in the file's format; every read checks the end.
 class PlyBody {
  public:
   PlyBody(const std::string& text, size_t start, PlyFormat format, std::string source)
       : text_(text), pos_(start), format_(format), source_(std::move(source)) {}
 
-  double scalar(PlyScalar type, const std::string& what) {
-    if (format_ == PlyFormat::kAscii) return asciiNumber(what);
+  double scalar(PlyScalar type, const PlyPlace& at) {
+    if (format_ == PlyFormat::kAscii) return asciiNumber(at);
     const size_t size = plySize(type);
-    if (text_.size() - pos_ < size) throw InputError(source_, "ends inside " + what, "the file is truncated");
+    if (text_.size() - pos_ < size) throw InputError(source_, "ends inside " + at.text(), "the file is truncated");
     unsigned char bytes[8];
     std::memcpy(bytes, text_.data() + pos_, size);
     pos_ += size;
@@ -96,17 +105,18 @@ class PlyBody {
   size_t remaining() const { return text_.size() - pos_; }
 
  private:
-  double asciiNumber(const std::string& what) {
+  double asciiNumber(const PlyPlace& at) {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
     size_t end = pos_;
     while (end < text_.size() && !std::isspace(static_cast<unsigned char>(text_[end]))) ++end;
-    if (end == pos_) throw InputError(source_, "ends inside " + what, "the file is truncated");
+    if (end == pos_) throw InputError(source_, "ends inside " + at.text(), "the file is truncated");
     const std::string token = text_.substr(pos_, end - pos_);
     pos_ = end;
     char* stop = nullptr;
     errno = 0;
     const double value = std::strtod(token.c_str(), &stop);
-    if (stop != token.c_str() + token.size()) throw InputError(source_, what + " is \"" + token.substr(0, 40) + "\", not a number");
+    if (stop != token.c_str() + token.size())
+      throw InputError(source_, at.text() + " is \"" + token.substr(0, 40) + "\", not a number");
     return value;
   }
 
@@ -219,23 +229,23 @@ TriangleMesh readPly(const std::string& text, const std::string& source, double 
       Eigen::Vector3d v = Eigen::Vector3d::Zero();
       for (int k = 0; k < static_cast<int>(e.properties.size()); ++k) {
         const PlyProperty& p = e.properties[k];
-        const std::string what = e.name.substr(0, 40) + " " + std::to_string(i) + " " + p.name.substr(0, 40);
+        const PlyPlace at{e.name, i, p.name};
         if (!p.list_count) {
-          const double value = body.scalar(p.type, what);
+          const double value = body.scalar(p.type, at);
           if (k == x) v.x() = value;
           if (k == y) v.y() = value;
           if (k == z) v.z() = value;
           continue;
         }
-        const double count = body.scalar(*p.list_count, what);
+        const double count = body.scalar(*p.list_count, at);
         if (!(count >= 0.0 && count == std::floor(count) && count <= static_cast<double>(body.remaining())))
-          throw InputError(source, what + " has a length of " + formatNumber(count), "the file is corrupt");
+          throw InputError(source, at.text() + " has a length of " + formatNumber(count), "the file is corrupt");
         polygon.clear();
         for (int item = 0; item < static_cast<int>(count); ++item) {
-          const double index = body.scalar(p.type, what);
+          const double index = body.scalar(p.type, at);
           if (k != indices) continue;
           if (!(index >= 0.0 && index < static_cast<double>(std::numeric_limits<int>::max()) && index == std::floor(index)))
-            throw InputError(source, what + " holds vertex index " + formatNumber(index));
+            throw InputError(source, at.text() + " holds vertex index " + formatNumber(index));
           polygon.push_back(static_cast<int>(index));
         }
         for (size_t t = 1; t + 1 < polygon.size(); ++t)  // fan-triangulate polygons

@@ -64,10 +64,12 @@ cv::Mat readImageFile(const fs::path& path, int width, int height, bool jpeg_all
   if (!startsAs(bytes, ImageFormat::kPng) && !(jpeg_allowed && startsAs(bytes, ImageFormat::kJpeg)))
     throw InputError(path.string(), jpeg_allowed ? "is neither a PNG nor a JPEG image" : "is not a PNG image",
                      "the file is corrupt or of another format; re-export the frame");
+  const auto refuse_size = [&](long w, long h) {
+    throw InputError(path.string(), "size " + std::to_string(w) + "x" + std::to_string(h) + " differs from sequence.json's " +
+                                        std::to_string(width) + "x" + std::to_string(height));
+  };
   if (const auto size = declaredImageSize(bytes); size && (size->first != width || size->second != height))
-    throw InputError(path.string(),
-                     "size " + std::to_string(size->first) + "x" + std::to_string(size->second) +
-                         " differs from sequence.json's " + std::to_string(width) + "x" + std::to_string(height));
+    refuse_size(size->first, size->second);
   cv::Mat image;
   try {
     image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())),
@@ -78,6 +80,7 @@ cv::Mat readImageFile(const fs::path& path, int width, int height, bool jpeg_all
   if (image.empty())
     throw InputError(path.string(), "cannot be read or decoded as an image",
                      "the file is corrupt or unreadable; re-export the frame");
+  if (image.cols != width || image.rows != height) refuse_size(image.cols, image.rows);  // a header that did not say
   return image;
 }
 
@@ -137,11 +140,6 @@ Frame SequenceFolderSource::read(int index) {
     throw InputError(depth_path.string(),
                      "depth must be a 16-bit single-channel PNG, got " + describeType(frame.depth),
                      "re-export the depth as 16-bit");
-  if (frame.depth.cols != dk.width || frame.depth.rows != dk.height)
-    throw InputError(depth_path.string(),
-                     "size " + std::to_string(frame.depth.cols) + "x" +
-                         std::to_string(frame.depth.rows) + " differs from sequence.json depth " +
-                         std::to_string(dk.width) + "x" + std::to_string(dk.height));
   if (info_.hasColor()) {
     const fs::path color_path = colorPath(index);
     const auto& ck = *info_.cameras.color;
@@ -151,11 +149,6 @@ Frame SequenceFolderSource::read(int index) {
                        "colour must be an 8-bit image, got " + describeType(color));
     if (color.channels() == 4) cv::cvtColor(color, color, cv::COLOR_BGRA2BGR);
     if (color.channels() == 1) cv::cvtColor(color, color, cv::COLOR_GRAY2BGR);
-    if (color.cols != ck.width || color.rows != ck.height)
-      throw InputError(color_path.string(),
-                       "size " + std::to_string(color.cols) + "x" + std::to_string(color.rows) +
-                           " differs from sequence.json color " + std::to_string(ck.width) + "x" +
-                           std::to_string(ck.height));
     frame.color = color;
   }
   return frame;

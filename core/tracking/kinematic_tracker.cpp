@@ -109,7 +109,8 @@ void KinematicTracker::rebuildModel() {
   if (surface.empty()) return;
   unseen_surface_fraction_ = volume_->unseenSurfaceFraction(surface);
   std::shared_ptr<const ObjectShape> nearest_vertex = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
-  // The complete model is queried by the physics in every frame from now on: sample it once.
+  // The complete model is queried by the physics in every frame from now on: through a grid filled
+  // as the queries reach it.
   model_ = complete_ && options_.distance_grid_margin_m > 0.0
                ? makeDistanceGridShape(std::move(nearest_vertex), volume_->voxelSizeM(), options_.distance_grid_margin_m)
                : std::move(nearest_vertex);

@@ -5,11 +5,10 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "base/error.h"
+#include "core/test_support.h"
 #include "base/json_io.h"
 #include "eval/coco_keypoints.h"
 #include "eval/fingertip_labels.h"
@@ -28,32 +27,25 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A one-frame sequence: 4x3 depth, 8x6 colour, valid files the fuzzed one replaces.
-SequenceInfo smallSequence() {
-  SequenceInfo info;
-  info.name = "fuzz";
-  info.frame_count = 1;
-  info.cameras.depth = {4, 3, 3.0, 3.0, 1.5, 1.0};
-  info.cameras.color = PinholeIntrinsics{8, 6, 6.0, 6.0, 3.5, 2.5};
+// The tests' small sequence, one frame long (32x24 depth, 64x48 colour): the fuzzed file replaces
+// one of its files.
+const SequenceInfo& smallSequence() {
+  static const SequenceInfo info = [] {
+    SequenceInfo i = test::smallSequenceInfo(true);
+    i.frame_count = 1;
+    return i;
+  }();
   return info;
 }
 
 struct Scratch {
   fs::path folder = fs::temp_directory_path() / ("hoi-fuzz-" + std::to_string(::getpid()));
-  Scratch() {
-    fs::create_directories(folder / "depth");
-    fs::create_directories(folder / "color");
-  }
+  Scratch() { fs::create_directories(folder); }
   ~Scratch() {
     std::error_code ec;
     fs::remove_all(folder, ec);
   }
-  // The valid sequence: sequence.json and frame 0.
-  void writeSequence() const {
-    std::ofstream(folder / "sequence.json") << sequenceInfoToJson(smallSequence()).dump();
-    cv::imwrite((folder / "depth" / "000000.png").string(), cv::Mat(3, 4, CV_16UC1, cv::Scalar(4000)));
-    cv::imwrite((folder / "color" / "000000.png").string(), cv::Mat(6, 8, CV_8UC3, cv::Scalar(90, 120, 200)));
-  }
+  void writeSequence() const { test::writeSmallSequence(folder, 1, true); }
 };
 
 const Scratch& scratch() {
