@@ -30,7 +30,7 @@ set(HOI_OPENCV opencv_core opencv_imgproc opencv_imgcodecs)
 # The error type InputError(where, problem, remedy), JSON helpers with atomic writes, the options'
 # field descriptions.
 hoi_core_module(base
-  SOURCES base/error.cpp base/json_io.cpp base/file_io.cpp base/option_fields.cpp
+  SOURCES base/error.cpp base/json_io.cpp base/file_io.cpp base/option_fields.cpp base/state_stream.cpp
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # Cameras and the RGB-D rig, rigid transforms, triangle meshes and their mass properties (Eq. 4).
@@ -87,7 +87,7 @@ target_include_directories(hoi_tracking SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 hoi_core_module(pipeline
   SOURCES pipeline/parameter_registry.cpp pipeline/pipeline_options.cpp pipeline/physics_refiner.cpp
           pipeline/perturbed_ground_truth.cpp pipeline/results_io.cpp pipeline/sequence_run.cpp
-          pipeline/tracking_pipeline.cpp
+          pipeline/tracking_pipeline.cpp pipeline/run_checkpoint.cpp
   DEPENDS base geometry hand object physics io tracking)
 
 # The paper's metrics, fingertip labels, plots.

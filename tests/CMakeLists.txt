@@ -46,6 +46,7 @@ add_executable(hoi_core_tests
   core/physics/slide_prevention_test.cpp
   core/physics/tip_ik_test.cpp
   core/pipeline/pipeline_test.cpp
+  core/pipeline/run_checkpoint_test.cpp
   core/synth/mesh_renderer_test.cpp
   core/synth/ijcv16_import_test.cpp
   core/synth/sphere_mesh_fit_test.cpp

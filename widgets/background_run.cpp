@@ -30,10 +30,10 @@ bool BackgroundRun::start(const std::filesystem::path& folder, const PipelineOpt
         }
         calibrateDefaultHand(inputs, options);  // as hoi run: the default hand fitted to the first frames
         outcome_.hand = *inputs.hand;
-        outcome_.frames = runTracker(inputs, options, mode, 0, progress, &cancel_, &outcome_.object_model);
+        outcome_.frames = runTracker(inputs, options, mode, 0, {progress, &cancel_}, &outcome_.object_model);
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);
-        outcome_.frames = runPerturbedGroundTruth(inputs, options, mode, 0, progress, &cancel_);
+        outcome_.frames = runPerturbedGroundTruth(inputs, options, mode, 0, {progress, &cancel_});
       }
     } catch (const std::exception& e) {
       outcome_.error = e.what();

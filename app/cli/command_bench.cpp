@@ -327,12 +327,12 @@ CommandRunner registerBenchCommand(CLI::App& app) {
           }
           inputs.pose_prior = pose_prior;
           info = inputs.source->info();
-          results = runTracker(inputs, options, modes[k], args->frames, progress);
+          results = runTracker(inputs, options, modes[k], args->frames, {progress});
           hand = std::move(inputs.hand);
         } else {
           PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);
           info = inputs.source->info();
-          results = runPerturbedGroundTruth(inputs, options, modes[k], args->frames, progress);
+          results = runPerturbedGroundTruth(inputs, options, modes[k], args->frames, {progress});
           hand = std::move(inputs.hand);
         }
         done_work += frames;

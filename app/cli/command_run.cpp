@@ -20,6 +20,7 @@
 #include "pipeline/perturbed_ground_truth.h"
 #include "pipeline/physics_refiner.h"
 #include "pipeline/results_io.h"
+#include "pipeline/run_checkpoint.h"
 #include "pipeline/sequence_run.h"
 #include "pipeline/tracking_pipeline.h"
 #include "tracking/segmentation_image.h"
@@ -28,8 +29,24 @@
 namespace hoi::cli {
 namespace {
 
-std::atomic<bool> g_interrupted{false};  // set by SIGINT: stop after the current frame
+std::atomic<bool> g_interrupted{false};  // set by SIGINT or SIGTERM: checkpoint and stop after the current frame
 void onInterrupt(int) { g_interrupted = true; }
+
+// SIGINT and SIGTERM set g_interrupted while it lives; the previous handlers come back after.
+class InterruptHandlers {
+ public:
+  InterruptHandlers() : int_(std::signal(SIGINT, onInterrupt)), term_(std::signal(SIGTERM, onInterrupt)) { g_interrupted = false; }
+  ~InterruptHandlers() {
+    std::signal(SIGINT, int_);
+    std::signal(SIGTERM, term_);
+  }
+  InterruptHandlers(const InterruptHandlers&) = delete;
+  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
+
+ private:
+  void (*int_)(int);
+  void (*term_)(int);
+};
 
 // How much of the fused model no view saw, and what to do when that is much: the physics puts the
 // contacts of the fingers there (docs/tracker.md, failure modes).
@@ -48,7 +65,32 @@ struct RunArguments {
       save_segmentation, init = "default", pose_prior;
   std::vector<std::string> assignments;
   int frames = 0;
+  bool resume = false;
+  int checkpoint_every = 100;
 };
+
+// A file argument as the checkpoint compares it: absolute, or empty.
+std::string absoluteOrEmpty(const std::string& path) {
+  return path.empty() ? std::string() : std::filesystem::absolute(path).lexically_normal().string();
+}
+
+// What a resumed run must share with the interrupted one (RunCheckpointFiles' header).
+nlohmann::json checkpointHeader(const RunArguments& args, const nlohmann::json& parameters) {
+  return {{"sequence", absoluteOrEmpty(args.sequence)}, {"mode", args.mode},           {"kinematics", args.kinematics},
+          {"frames", args.frames},                      {"parameters", parameters},    {"hand", absoluteOrEmpty(args.hand)},
+          {"object_model", absoluteOrEmpty(args.object_model)},
+          {"pose_prior", absoluteOrEmpty(args.pose_prior)}};
+}
+
+// Throws InputError naming the first field in which the interrupted run's command differs.
+void requireSameRun(const nlohmann::json& interrupted, const nlohmann::json& now, const std::string& checkpoint) {
+  for (const auto& [key, value] : now.items())
+    if (!interrupted.contains(key) || interrupted[key] != value)
+      throw InputError(checkpoint, "was written by a run with another " + key + " (" +
+                                       (interrupted.contains(key) ? interrupted[key].dump() : "none") + ", now " +
+                                       value.dump() + ")",
+                       "resume with the command that was interrupted, or run again without --resume");
+}
 
 }  // namespace
 
@@ -85,6 +127,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--set", args->assignments, "stage.field=value (repeatable); see hoi params");
   app.add_option("--config", args->config, "JSON parameter file ({\"stage\": {\"field\": value}})");
   app.add_option("--frames", args->frames, "process only the first N frames")->check(CLI::Range(0, 1000000));
+  app.add_flag("--resume", args->resume,
+               "continue an interrupted run of the same command from OUT.checkpoint (written on Ctrl-C, on SIGTERM "
+               "and every --checkpoint-every frames); the results equal an uninterrupted run's");
+  app.add_option("--checkpoint-every", args->checkpoint_every,
+                 "frames between checkpoints (OUT.checkpoint and OUT.journal, removed once the run finishes); 0: only "
+                 "when interrupted")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   return [args]() {
     PipelineOptions options;
     ParameterRegistry registry = makeParameterRegistry(options);
@@ -95,15 +145,36 @@ CommandRunner registerRunCommand(CLI::App& app) {
 
     const bool tty = ::isatty(fileno(stderr));
     const auto started = std::chrono::steady_clock::now();
+    int first_done = -1;  // a resumed run counts its speed from the frames it computes
     auto progress = [&](int done, int total) {
+      if (first_done < 0) first_done = done - 1;
       if (!tty || (done % 5 != 1 && done != total)) return;
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       const int width = 30, filled = total > 0 ? width * done / total : width;
       fmt::print(stderr, "\r{} [{}{}] {}/{} {:.1f} fps", refinementModeName(mode), std::string(filled, '#'),
-                 std::string(width - filled, ' '), done, total, seconds > 0 ? done / seconds : 0.0);
+                 std::string(width - filled, ' '), done, total, seconds > 0 ? (done - first_done) / seconds : 0.0);
     };
-    g_interrupted = false;
-    auto previous = std::signal(SIGINT, onInterrupt);
+
+    // Checkpoints (pipeline/run_checkpoint.h): a resumed run continues the interrupted one's.
+    RunCheckpointFiles checkpoints(args->out);
+    nlohmann::json header = checkpointHeader(*args, registry.toJson());
+    std::optional<RunCheckpointFiles::Loaded> resumed;
+    if (args->resume) {
+      resumed = checkpoints.load(options.optimizer.friction_mu);
+      requireSameRun(resumed->header, header, checkpoints.checkpointPath().string());
+      fmt::print("resume: {} frames from {}\n", resumed->checkpoint.frames.size(), checkpoints.checkpointPath().string());
+    } else {
+      checkpoints.discard();
+    }
+    RunControl control(progress, &g_interrupted);
+    control.checkpoint_every_frames = args->checkpoint_every;
+    control.resume = resumed ? &resumed->checkpoint : nullptr;
+    size_t checkpointed_frames = 0;
+    control.checkpoint = [&](const std::vector<FrameResult>& frames, const std::string& state) {
+      checkpoints.save(header, frames, state);
+      checkpointed_frames = frames.size();
+    };
+    const InterruptHandlers interrupt_handlers;
     std::vector<FrameResult> results;
     std::string name, object_model, object_report;
     DistanceQuery object_model_distance{DistanceQuery::kNearestVertex};
@@ -112,10 +183,18 @@ CommandRunner registerRunCommand(CLI::App& app) {
       if (args->kinematics == "tracker") {
         if (args->init == "auto" && !args->init_pose.empty())
           throw InputError("--init auto", "and --init-pose both give the first pose", "pass one of them");
-        TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, args->init_pose,
-                                                 args->init == "auto" ? TrackerStart::kAutomatic
-                                                                      : TrackerStart::kPoseTruthOrAutomatic);
-        if (inputs.initialisation.empty()) startAutomatically(inputs, options);
+        TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, resumed ? "" : args->init_pose,
+                                                 args->init == "auto" || resumed ? TrackerStart::kAutomatic
+                                                                                 : TrackerStart::kPoseTruthOrAutomatic);
+        if (resumed) {  // the interrupted run's hand (calibrated, say), its poses from the checkpoint's state
+          if (!resumed->header.contains("hand_model"))
+            throw InputError(checkpoints.checkpointPath().string(), "holds no hand model", "run again without --resume");
+          *inputs.hand = HandModel::fromJson(resumed->header["hand_model"], checkpoints.checkpointPath().string() + ": hand_model");
+          inputs.default_hand = false;
+          inputs.initialisation = "checkpoint after frame " + std::to_string(resumed->checkpoint.frames.size());
+        } else if (inputs.initialisation.empty()) {
+          startAutomatically(inputs, options);
+        }
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
         if (!args->object_model.empty()) {
@@ -133,6 +212,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                      "calibrate.automatic=false keeps a hand as it is)\n",
                      options.calibrate.frames, calibration->summary());
         tracked_hand = *inputs.hand;
+        header["hand_model"] = tracked_hand->toJson();
         std::shared_ptr<const ObjectShape> fused;
         double unseen_surface = 0.0;
         TrackerFrameObserver save_segmentation;
@@ -150,8 +230,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
               throw InputError(file.string(), "cannot be written", "give a writable folder");
           };
         }
-        results = runTracker(inputs, options, mode, args->frames, progress, &g_interrupted, &fused, &unseen_surface,
-                             save_segmentation);
+        results = runTracker(inputs, options, mode, args->frames, control, &fused, &unseen_surface, save_segmentation);
         // The fused model goes beside the results (the workbench re-solves frames against it).
         if (fused && !fused->mesh().empty()) {
           if (!inputs.known_object)
@@ -170,13 +249,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
           throw InputError("--object-model", "is for the tracker", "perturbed-gt uses the sequence's own object model");
         PerturbedGtInputs inputs = loadPerturbedGtInputs(args->sequence);
         name = inputs.source->info().name;
-        results = runPerturbedGroundTruth(inputs, options, mode, args->frames, progress, &g_interrupted);
+        results = runPerturbedGroundTruth(inputs, options, mode, args->frames, control);
       }
-    } catch (...) {
-      std::signal(SIGINT, previous);
+    } catch (const InputError&) {
+      if (checkpoints.exists())
+        fmt::print(stderr, "hoi run: the frames up to the last checkpoint are kept in {}; --resume continues from there\n",
+                   checkpoints.checkpointPath().string());
       throw;
     }
-    std::signal(SIGINT, previous);
     if (tty) fmt::print(stderr, "\n");
     writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model,
                  object_model_distance, tracked_hand ? &*tracked_hand : nullptr);
@@ -199,9 +279,16 @@ CommandRunner registerRunCommand(CLI::App& app) {
                tracking_lost ? fmt::format("; {} frames were lost (tracking health, docs/tracker.md), {} recovered",
                                            tracking_lost, recovered)
                              : std::string(),
-               g_interrupted ? " [interrupted]" : "");
+               g_interrupted && checkpointed_frames == results.size() ? " [interrupted]" : "");
     if (!object_report.empty()) fmt::print("{}\n", object_report);
-    return g_interrupted ? 130 : kExitOk;
+    // Interrupted during the last frame, the run is whole: runFrames checkpoints only a run it stopped.
+    if (g_interrupted && checkpointed_frames == results.size()) {
+      fmt::print("interrupted: {} keeps the run; the same command with --resume continues from frame {}\n",
+                 checkpoints.checkpointPath().string(), results.size());
+      return 130;
+    }
+    checkpoints.discard();
+    return kExitOk;
   };
 }
 

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "base/error.h"
+#include "base/state_stream.h"
 #include "base/option_fields.h"
 
 namespace hoi {
@@ -257,6 +258,29 @@ int TsdfVolume::observedVoxelCount() const {
   int count = 0;
   for (float w : weight_) count += w > 0.0f;
   return count;
+}
+
+void TsdfVolume::saveState(StateWriter& out) const {
+  out.write(static_cast<std::uint64_t>(n_));
+  out.write(voxel_size_);
+  out.write(origin_);
+  out.write(tsdf_);
+  out.write(weight_);
+  out.write(hidden_);
+  out.write(integrated_frames_);
+}
+
+void TsdfVolume::restoreState(StateReader& in) {
+  in.expect(static_cast<std::uint64_t>(n_), "tsdf.resolution");
+  in.expect(voxel_size_, "the TSDF voxel size");
+  in.read(origin_);
+  in.read(tsdf_);
+  in.read(weight_);
+  in.read(hidden_);
+  in.read(integrated_frames_);
+  const size_t voxels = n_ * n_ * n_;
+  if (tsdf_.size() != voxels || weight_.size() != voxels || hidden_.size() != voxels || !origin_.allFinite())
+    in.corrupt("the TSDF voxels");
 }
 
 }  // namespace hoi

@@ -44,6 +44,9 @@ struct TsdfOptions {
 // be inside the table or the wall); the hand only carves the space in front of it (it may hide the
 // object); invalid pixels say nothing.
 // kArm: the forearm behind the wrist (and, fused, like the hand: free in front of it, unknown behind).
+class StateWriter;
+class StateReader;
+
 enum class PixelClass : std::uint8_t { kInvalid = 0, kBackground = 1, kHand = 2, kObject = 3, kArm = 4 };
 
 class TsdfVolume {
@@ -92,6 +95,11 @@ class TsdfVolume {
   int observedInsideVoxelCount() const;
   int observedVoxelCount() const;
   int integratedFrames() const { return integrated_frames_; }
+
+  // The fused voxels for a checkpoint (base/state_stream.h, `hoi run --resume`). restoreState
+  // throws InputError when the checkpoint's volume has another resolution or extent.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
   const TsdfOptions& options() const { return options_; }
   double voxelSizeM() const { return voxel_size_; }

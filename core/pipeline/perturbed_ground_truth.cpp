@@ -1,9 +1,11 @@
 #include "pipeline/perturbed_ground_truth.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "geometry/rigid_transform.h"
 #include "base/error.h"
+#include "base/state_stream.h"
 
 namespace hoi {
 
@@ -127,6 +129,33 @@ void PerturbedGroundTruth::step(const GroundTruthFrame& truth, const std::array<
   perturbed.linear() = rotation_noise.linear() * w.linear();
   perturbed.translation() = w.translation() + o.object_noise_m * dt;
   *object_pose = perturbed;
+}
+
+void PerturbedGroundTruth::saveState(StateWriter& out) const {
+  out.write(std::string("perturbed-gt"));
+  std::ostringstream rng;
+  rng << rng_;
+  out.write(rng.str());
+  out.write(previous_);
+  out.write(wrist_noise_);
+  out.write(object_noise_);
+  out.write(finger_noise_);
+  out.write(noise_started_);
+}
+
+void PerturbedGroundTruth::restoreState(StateReader& in) {
+  in.expect(std::string("perturbed-gt"), "the perturbation's section");
+  std::string rng_text;
+  in.read(rng_text);
+  std::istringstream rng(rng_text);
+  rng >> rng_;
+  if (rng.fail()) in.corrupt("the noise generator");
+  in.read(previous_);
+  in.read(wrist_noise_);
+  in.read(object_noise_);
+  in.read(finger_noise_);
+  in.read(noise_started_);
+  if (previous_ && !previous_->allFinite()) in.corrupt("the previous pose");
 }
 
 }  // namespace hoi

@@ -14,6 +14,9 @@
 
 namespace hoi {
 
+class StateWriter;
+class StateReader;
+
 // Which theta DOFs the frame's depth constrains (the wrist's are always seen). A finger DOF is
 // seen when a sphere it moves, posed at the truth, is seen: its centre's pixel in `depth_m`
 // (metres, the depth camera's) holds a depth no nearer than the sphere's front surface minus
@@ -34,6 +37,9 @@ class PerturbedGroundTruth {
   // The pose the next frame starts from: the refined pose (physics on) instead of this tracker's own
   // last output (bl). The paper's feedback.
   void feedback(const HandPose& refined_theta) { previous_ = refined_theta; }
+  // The noise generator and its correlated state, for a checkpoint (base/state_stream.h).
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
  private:
   // seen: seenHandDofs of `truth` (which also checks that it has a theta).

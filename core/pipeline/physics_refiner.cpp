@@ -7,6 +7,7 @@
 
 #include "geometry/rigid_transform.h"
 #include "base/error.h"
+#include "base/state_stream.h"
 #include "physics/tip_ik.h"
 
 namespace hoi {
@@ -144,6 +145,27 @@ void PhysicsRefiner::restoreHistory(const Eigen::Isometry3d& first_object_pose,
     activation_window_.pop_front();
   while (previous_poses_.size() > 2) previous_poses_.pop_front();
   previous_final_tips_ = previous_final_tips;
+}
+
+void PhysicsRefiner::saveState(StateWriter& out) const {
+  out.write(std::string("physics"));
+  out.write(gravity_direction_);
+  out.write(previous_poses_);
+  out.write(activation_window_);
+  out.write(support_level_);
+  out.write(first_pose_);
+  out.write(previous_final_tips_);
+}
+
+void PhysicsRefiner::restoreState(StateReader& in) {
+  in.expect(std::string("physics"), "the physics' section");
+  in.read(gravity_direction_);
+  in.read(previous_poses_);
+  in.read(activation_window_);
+  in.read(support_level_);
+  in.read(first_pose_);
+  in.read(previous_final_tips_);
+  if (!gravity_direction_.allFinite() || std::abs(gravity_direction_.norm() - 1.0) > 1e-6) in.corrupt("gravity's direction");
 }
 
 FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const Eigen::Isometry3d& W,

@@ -15,6 +15,9 @@
 
 namespace hoi {
 
+class StateWriter;
+class StateReader;
+
 class PhysicsRefiner {
  public:
   PhysicsRefiner(const HandModel& hand, const ObjectShape& object, PipelineOptions options, RefinementMode mode,
@@ -42,6 +45,11 @@ class PhysicsRefiner {
   // camera above the table): gravity against it, where ObjectDynamicsOptions::gravity_from_support_plane.
   void useSupportPlane(const Eigen::Vector3d& normal_towards_camera);
   const Eigen::Vector3d& gravityDirection() const { return gravity_direction_; }
+  // What the next frame depends on (gravity, the object poses before it, the support level, the
+  // last final tips), for a checkpoint (base/state_stream.h); the model and options are the
+  // caller's to give again. restoreState throws InputError for a corrupt checkpoint.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
   const PipelineOptions& options() const { return options_; }
   RefinementMode mode() const { return mode_; }
 

@@ -6,6 +6,7 @@
 #include "geometry/rigid_transform.h"
 #include "base/error.h"
 #include "base/json_io.h"
+#include "base/state_stream.h"
 #include "object/distance_grid.h"
 #include "object/fused_object_shape.h"
 #include "pipeline/perturbed_ground_truth.h"
@@ -39,20 +40,65 @@ PerturbedGtInputs loadPerturbedGtInputs(const std::filesystem::path& folder) {
   return inputs;
 }
 
+namespace {
+
+// Frames begin..total of a run, each by process(i): the checkpoints and the cancel of `control`.
+template <class Process, class SaveState>
+std::vector<FrameResult> runFrames(std::vector<FrameResult> results, int total, const RunControl& control,
+                                   Process process, SaveState save_state) {
+  results.reserve(total);
+  const int every = control.checkpoint_every_frames;
+  for (int i = static_cast<int>(results.size()); i < total; ++i) {
+    if (control.cancel && control.cancel->load()) {
+      if (control.checkpoint) control.checkpoint(results, save_state());
+      break;
+    }
+    results.push_back(process(i));
+    if (control.progress) control.progress(i + 1, total);
+    if (control.checkpoint && every > 0 && (i + 1) % every == 0 && i + 1 < total) control.checkpoint(results, save_state());
+  }
+  return results;
+}
+
+// The checkpoint's frames, after checking that it continues a run of `total` frames.
+std::vector<FrameResult> resumedFrames(const RunControl& control, int total) {
+  if (!control.resume) return {};
+  if (static_cast<int>(control.resume->frames.size()) > total)
+    throw InputError("the checkpoint", "holds " + std::to_string(control.resume->frames.size()) +
+                                           " frames, more than this run's " + std::to_string(total),
+                     "resume with the same --frames, or run again without --resume");
+  return control.resume->frames;
+}
+
+}  // namespace
+
 std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, const PipelineOptions& options,
-                                                 RefinementMode mode, int frames,
-                                                 const std::function<void(int, int)>& progress,
-                                                 const std::atomic<bool>* cancel) {
+                                                 RefinementMode mode, int frames, const RunControl& control) {
   options.validate();
   SequenceFolderSource& source = *inputs.source;
   PhysicsRefiner refiner(*inputs.hand, *inputs.object, options, mode, source.info().fps, source.info().cameras);
   PerturbedGroundTruth kinematics(*inputs.hand, options.perturb);
   const int available = static_cast<int>(inputs.truth.frames.size());
   const int total = frames > 0 ? std::min(frames, available) : available;
-  std::vector<FrameResult> results;
-  results.reserve(total);
-  for (int i = 0; i < total; ++i) {
-    if (cancel && cancel->load()) break;
+  constexpr const char* kFormat = "hoi-perturbed-gt-run/1";
+  auto save_state = [&] {
+    StateWriter out;
+    out.write(std::string(kFormat));
+    out.write(static_cast<std::int32_t>(mode));
+    kinematics.saveState(out);
+    refiner.saveState(out);
+    return out.bytes();
+  };
+  std::vector<FrameResult> done = resumedFrames(control, total);
+  if (control.resume) {
+    StateReader in(control.resume->state, "the checkpoint's state");
+    in.expect(std::string(kFormat), "the kind of run");
+    in.expect(static_cast<std::int32_t>(mode), "the mode");
+    kinematics.restoreState(in);
+    refiner.restoreState(in);
+    if (!in.atEnd()) in.corrupt("bytes after the state");
+  }
+  auto process = [&](int i) {
     const GroundTruthFrame& gt = inputs.truth.frames[i];
     HandPose theta_kin;
     Eigen::Isometry3d object_pose;
@@ -64,12 +110,12 @@ std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, cons
       const DepthPointCloud& cloud = preprocessor.process(frame.depth, source.info().depth_scale_m, source.info().cameras.depth);
       if (const auto plane = fitTablePlane(cloud, options.tracker.segment)) refiner.useSupportPlane(plane->normal.cast<double>());
     }
-    results.push_back(refiner.process(gt.index, theta_kin, object_pose, depth_m));
+    FrameResult result = refiner.process(gt.index, theta_kin, object_pose, depth_m);
     // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
-    if (mode != RefinementMode::kBaseline) kinematics.feedback(results.back().theta);
-    if (progress) progress(i + 1, total);
-  }
-  return results;
+    if (mode != RefinementMode::kBaseline) kinematics.feedback(result.theta);
+    return result;
+  };
+  return runFrames(std::move(done), total, control, process, save_state);
 }
 
 TrackerPoseFile readTrackerPose(const std::filesystem::path& path) {
@@ -221,8 +267,7 @@ std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) 
 }
 
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
-                                    int frames, const std::function<void(int, int)>& progress,
-                                    const std::atomic<bool>* cancel, std::shared_ptr<const ObjectShape>* fused_model,
+                                    int frames, const RunControl& control, std::shared_ptr<const ObjectShape>* fused_model,
                                     double* unseen_surface_fraction, const TrackerFrameObserver& after_frame) {
   SequenceFolderSource& source = *inputs.source;
   const SequenceInfo& info = source.info();
@@ -232,14 +277,15 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   if (inputs.pose_prior) pipeline.usePosePrior(inputs.pose_prior);
   const int available = info.frame_count - inputs.first_frame;
   const int total = frames > 0 ? std::min(frames, available) : available;
-  std::vector<FrameResult> results;
-  results.reserve(total);
-  for (int k = 0; k < total; ++k) {
-    if (cancel && cancel->load()) break;
-    results.push_back(pipeline.process(source.read(inputs.first_frame + k), info.depth_scale_m));
-    if (after_frame) after_frame(results.back(), pipeline);
-    if (progress) progress(k + 1, total);
-  }
+  std::vector<FrameResult> done = resumedFrames(control, total);
+  if (control.resume) pipeline.restoreState(control.resume->state, "the checkpoint's state");
+  auto process = [&](int k) {
+    FrameResult result = pipeline.process(source.read(inputs.first_frame + k), info.depth_scale_m);
+    if (after_frame) after_frame(result, pipeline);
+    return result;
+  };
+  std::vector<FrameResult> results =
+      runFrames(std::move(done), total, control, process, [&] { return pipeline.saveState(); });
   if (fused_model) *fused_model = pipeline.objectModel();
   if (unseen_surface_fraction) *unseen_surface_fraction = pipeline.tracker().objectUnseenSurfaceFraction();
   return results;

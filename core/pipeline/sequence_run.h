@@ -32,13 +32,33 @@ struct PerturbedGtInputs {
 // Throws InputError naming the missing or bad file.
 PerturbedGtInputs loadPerturbedGtInputs(const std::filesystem::path& folder);
 
+// What a run has done so far, to continue it (`hoi run --resume`): the frames finished and the
+// pipeline's state after the last of them (TrackingPipeline::saveState, or the perturbed-gt run's).
+struct RunCheckpoint {
+  std::vector<FrameResult> frames;
+  std::string state;
+};
+
+// How a run is driven. progress(done, total) after each frame; `cancel` set stops after the
+// current frame and returns what was done. checkpoint (may be empty) receives the frames so far
+// and the state after the last of them every checkpoint_every_frames frames (0: never) and when
+// the run is cancelled. resume (may be null) continues the run of that checkpoint: its frames come
+// first in the result and the next frame is computed as the uninterrupted run would have.
+struct RunControl {
+  RunControl() = default;
+  RunControl(std::function<void(int, int)> on_progress, const std::atomic<bool>* cancelled = nullptr)
+      : progress(std::move(on_progress)), cancel(cancelled) {}
+  std::function<void(int done, int total)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+  int checkpoint_every_frames = 0;
+  std::function<void(const std::vector<FrameResult>& frames, const std::string& state)> checkpoint;
+  const RunCheckpoint* resume = nullptr;
+};
+
 // The first `frames` frames (0: all) in order, the refined pose feeding the next frame (the paper's
-// feedback; bl keeps its own). progress(done, total) after each frame; `cancel` set stops after the
-// current frame and returns what was done.
+// feedback; bl keeps its own). Throws InputError for a checkpoint of another run.
 std::vector<FrameResult> runPerturbedGroundTruth(PerturbedGtInputs& inputs, const PipelineOptions& options,
-                                                 RefinementMode mode, int frames,
-                                                 const std::function<void(int, int)>& progress = {},
-                                                 const std::atomic<bool>* cancel = nullptr);
+                                                 RefinementMode mode, int frames, const RunControl& control = {});
 
 // A tracker start written by hand or by the workbench (`hoi run --init-pose FILE`, hoi-pose/1:
 // "theta" (28 numbers), "object_pose" (a 4x4 rigid transform), optional "frame"). Throws InputError
@@ -105,14 +125,13 @@ std::optional<HandCalibration> calibrateDefaultHand(TrackerInputs& inputs, const
 
 // The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
 // fused object is complete and its refined pose initialises the tracker's next frame (the paper's
-// feedback; bl runs without). Same progress and cancel as runPerturbedGroundTruth. fused_model and
+// feedback; bl runs without). control as for runPerturbedGroundTruth. fused_model and
 // unseen_surface_fraction (KinematicTracker::objectUnseenSurfaceFraction) receive the last model.
 // after_frame (may be empty) sees the pipeline after each frame (`hoi run --save-segmentation`).
 class TrackingPipeline;
 using TrackerFrameObserver = std::function<void(const FrameResult&, const TrackingPipeline&)>;
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
-                                    int frames, const std::function<void(int, int)>& progress = {},
-                                    const std::atomic<bool>* cancel = nullptr,
+                                    int frames, const RunControl& control = {},
                                     std::shared_ptr<const ObjectShape>* fused_model = nullptr,
                                     double* unseen_surface_fraction = nullptr,
                                     const TrackerFrameObserver& after_frame = {});

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "base/error.h"
+#include "base/state_stream.h"
 
 namespace hoi {
 
@@ -53,6 +54,36 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
   // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
   if (mode_ != RefinementMode::kBaseline && result.physics_active) tracker_.feedback(result.theta);
   return result;
+}
+
+std::string TrackingPipeline::saveState() const {
+  StateWriter out;
+  out.write(std::string("hoi-tracking-pipeline/1"));
+  out.write(static_cast<std::int32_t>(mode_));
+  tracker_.saveState(out);
+  out.write(frames_since_object_lost_);
+  out.write(refiner_ != nullptr);
+  if (refiner_) refiner_->saveState(out);
+  return out.bytes();
+}
+
+void TrackingPipeline::restoreState(const std::string& bytes, const std::string& where) {
+  StateReader in(bytes, where);
+  in.expect(std::string("hoi-tracking-pipeline/1"), "the format");
+  in.expect(static_cast<std::int32_t>(mode_), "the mode");
+  tracker_.restoreState(in);
+  in.read(frames_since_object_lost_);
+  bool has_refiner = false;
+  in.read(has_refiner);
+  refiner_object_.reset();
+  refiner_.reset();
+  if (has_refiner) {
+    refiner_object_ = tracker_.sharedObjectModel();
+    if (!refiner_object_) in.corrupt("physics without an object model");
+    refiner_ = makeRefiner(*refiner_object_);
+    refiner_->restoreState(in);
+  }
+  if (!in.atEnd()) in.corrupt("bytes after the state");
 }
 
 }  // namespace hoi

@@ -31,6 +31,13 @@ class TrackingPipeline {
   std::shared_ptr<const ObjectShape> objectModel() const { return tracker_.sharedObjectModel(); }
   const KinematicEstimate& lastEstimate() const { return estimate_; }
 
+  // The tracker's and the physics' state after the last frame, for a checkpoint (`hoi run
+  // --resume`): a pipeline built with the same hand, cameras, options, mode, known object and
+  // prior continues from restoreState as this one would have (the same frames, bit for bit).
+  // restoreState throws InputError for a corrupt checkpoint or one of another kind of run.
+  std::string saveState() const;
+  void restoreState(const std::string& bytes, const std::string& where);
+
  private:
   std::unique_ptr<PhysicsRefiner> makeRefiner(const ObjectShape& model) const;
   const HandModel& hand_;

@@ -1,6 +1,7 @@
 #include "tracking/kinematic_tracker.h"
 
 #include <chrono>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "geometry/rigid_transform.h"
@@ -8,6 +9,7 @@
 #include "object/distance_grid.h"
 #include "object/fused_object_shape.h"
 #include "base/option_fields.h"
+#include "base/state_stream.h"
 
 namespace hoi {
 namespace {
@@ -108,6 +110,10 @@ void KinematicTracker::rebuildModel() {
   TriangleMesh surface = volume_->extractSurface();
   if (surface.empty()) return;
   unseen_surface_fraction_ = volume_->unseenSurfaceFraction(surface);
+  useSurface(std::move(surface));
+}
+
+void KinematicTracker::useSurface(TriangleMesh surface) {
   std::shared_ptr<const ObjectShape> nearest_vertex = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
   // The complete model is queried by the physics in every frame from now on: through a grid filled
   // as the queries reach it.
@@ -115,6 +121,107 @@ void KinematicTracker::rebuildModel() {
                ? makeDistanceGridShape(std::move(nearest_vertex), volume_->voxelSizeM(), options_.distance_grid_margin_m)
                : std::move(nearest_vertex);
   model_changed_ = true;
+}
+
+namespace {
+
+enum class SavedModel : std::uint8_t { kNone = 0, kKnown = 1, kFused = 2 };
+
+void writePlane(StateWriter& out, const std::optional<SupportPlane>& plane) {
+  out.write(plane.has_value());
+  if (!plane) return;
+  out.write(plane->normal);
+  out.write(plane->offset);
+}
+
+std::optional<SupportPlane> readPlane(StateReader& in) {
+  bool present = false;
+  in.read(present);
+  if (!present) return std::nullopt;
+  SupportPlane plane;
+  in.read(plane.normal);
+  in.read(plane.offset);
+  if (!plane.normal.allFinite() || std::abs(plane.normal.norm() - 1.0f) > 1e-3f || !std::isfinite(plane.offset))
+    in.corrupt("the support plane");
+  return plane;
+}
+
+}  // namespace
+
+void KinematicTracker::saveState(StateWriter& out) const {
+  out.write(std::string("tracker"));
+  out.write(initialised_);
+  out.write(complete_);
+  out.write(theta_);
+  out.write(theta_previous_);
+  out.write(object_pose_);
+  out.write(object_pose_previous_);
+  out.write(volume_ != nullptr);
+  if (volume_) volume_->saveState(out);
+  const SavedModel saved = !model_ ? SavedModel::kNone : model_ == known_object_ ? SavedModel::kKnown : SavedModel::kFused;
+  out.write(static_cast<std::uint8_t>(saved));
+  if (saved == SavedModel::kFused) {
+    out.writeEach(model_->mesh().vertices);
+    out.writeEach(model_->mesh().faces);
+  }
+  out.write(unseen_surface_fraction_);
+  writePlane(out, plane_);
+  out.write(plane_fitted_);
+  out.write(inside_history_);
+  out.write(frames_tracked_);
+  out.write(reacquire_left_);
+  out.write(wrist_step_);
+  out.write(hand_lost_previous_);
+  out.write(last_healthy_theta_);
+  out.write(frames_since_recovery_);
+}
+
+void KinematicTracker::restoreState(StateReader& in) {
+  in.expect(std::string("tracker"), "the tracker's section");
+  in.read(initialised_);
+  in.read(complete_);
+  in.read(theta_);
+  in.read(theta_previous_);
+  in.read(object_pose_);
+  in.read(object_pose_previous_);
+  bool has_volume = false;
+  in.read(has_volume);
+  volume_.reset();
+  if (has_volume) {
+    volume_ = std::make_unique<TsdfVolume>(options_.tsdf, Eigen::Vector3d::Zero());
+    volume_->restoreState(in);
+  }
+  std::uint8_t saved = 0;
+  in.read(saved);
+  model_.reset();
+  if (saved == static_cast<std::uint8_t>(SavedModel::kKnown)) {
+    if (!known_object_) in.mismatch("a known object model (--object-model)");
+    model_ = known_object_;
+  } else if (saved == static_cast<std::uint8_t>(SavedModel::kFused)) {
+    if (known_object_) in.mismatch("a known object model (--object-model)");
+    if (!volume_) in.corrupt("a fused model without its volume");
+    TriangleMesh surface;
+    in.readEach(surface.vertices);
+    in.readEach(surface.faces);
+    surface.validate("the checkpoint's fused model");
+    useSurface(std::move(surface));
+  } else if (saved != static_cast<std::uint8_t>(SavedModel::kNone)) {
+    in.corrupt("the object model's kind");
+  }
+  in.read(unseen_surface_fraction_);
+  plane_ = readPlane(in);
+  in.read(plane_fitted_);
+  in.read(inside_history_);
+  in.read(frames_tracked_);
+  in.read(reacquire_left_);
+  in.read(wrist_step_);
+  in.read(hand_lost_previous_);
+  in.read(last_healthy_theta_);
+  in.read(frames_since_recovery_);
+  if (!theta_.allFinite() || !theta_previous_.allFinite() || !wrist_step_.allFinite() ||
+      (last_healthy_theta_ && !last_healthy_theta_->allFinite()))
+    in.corrupt("the hand poses");
+  model_changed_ = false;
 }
 
 void KinematicTracker::updateCompletion(int frame_index) {

@@ -23,6 +23,9 @@
 
 namespace hoi {
 
+class StateWriter;
+class StateReader;
+
 // When the fused object counts as complete and the physics may start (docs/tracker.md): the
 // number of voxels observed inside the object grew by less than growth_ratio over window_frames
 // (after at least min_frames fused frames), or frame complete_at_frame was reached (forced; -1 off,
@@ -186,7 +189,17 @@ class KinematicTracker {
   const cv::Mat& filteredDepthMetres() const { return preprocessor_.filteredDepthMetres(); }
   const cv::Mat& pixelClasses() const { return classes_; }
 
+  // Everything the next frame depends on, for a checkpoint (base/state_stream.h, `hoi run
+  // --resume`): the poses and their history, the fused volume and model, the support plane, the
+  // completion and health counters. The hand, cameras, options, known object and pose prior are
+  // the caller's to give again; restoreState throws InputError when the checkpoint was tracked
+  // with or without a known object where this tracker is not, or is corrupt.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
+
  private:
+  // The physics' model of an extracted surface (the distance grid around it once complete).
+  void useSurface(TriangleMesh surface);
   void rebuildModel();
   void updateCompletion(int frame_index);
 

@@ -362,6 +362,47 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   EXPECT_NE(not_for_gt.err.find("--object-model"), std::string::npos) << not_for_gt.err;
 }
 
+// A run stopped by a bad frame keeps its checkpoint; with the frame repaired, --resume finishes
+// it with the frames an uninterrupted run gives, and removes the checkpoint. A resume with other
+// parameters, or with nothing to resume, is refused by name.
+TEST_F(CliTest, RunResumesAfterAFailedFrameWithTheUninterruptedResults) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 40 --first 12 --out " + seq).exit_code, 0);
+  const std::string whole = (dir_ / "whole.json").string(), out = (dir_ / "r.json").string();
+  ASSERT_EQ(run("run " + seq + " --out " + whole).exit_code, 0);
+  EXPECT_FALSE(fs::exists(whole + ".checkpoint"));
+  const fs::path frame = fs::path(seq) / "depth" / "000009.png";
+  const std::string good = slurp(frame);
+  { std::ofstream(frame, std::ios::binary) << "not a PNG"; }
+  const CliResult failed = run("run " + seq + " --out " + out + " --checkpoint-every 4");
+  EXPECT_EQ(failed.exit_code, 2);
+  EXPECT_NE(failed.err.find("000009.png"), std::string::npos) << failed.err;
+  EXPECT_NE(failed.err.find("r.json.checkpoint; --resume continues"), std::string::npos) << failed.err;
+  ASSERT_TRUE(fs::exists(out + ".checkpoint"));
+  { std::ofstream(frame, std::ios::binary) << good; }
+
+  const CliResult other = run("run " + seq + " --out " + out + " --resume --set slide.alpha=0.5");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("was written by a run with another parameters"), std::string::npos) << other.err;
+  const CliResult resumed = run("run " + seq + " --out " + out + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("resume: 8 frames from"), std::string::npos) << resumed.out;
+  EXPECT_FALSE(fs::exists(out + ".checkpoint"));
+  EXPECT_FALSE(fs::exists(out + ".journal"));
+  auto frames = [](const std::string& path) {
+    nlohmann::json json = nlohmann::json::parse(slurp(path))["frames"];
+    for (auto& f : json)
+      for (auto it = f.begin(); it != f.end();)
+        it = it.key().size() > 3 && it.key().substr(it.key().size() - 3) == "_ms" ? f.erase(it) : std::next(it);
+    return json;
+  };
+  ASSERT_EQ(frames(out).size(), 12u);
+  EXPECT_EQ(frames(out), frames(whole));
+  const CliResult nothing = run("run " + seq + " --out " + out + " --resume");
+  EXPECT_EQ(nothing.exit_code, 2);
+  EXPECT_NE(nothing.err.find("there is no interrupted run to resume"), std::string::npos) << nothing.err;
+}
+
 TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {
   const std::string seq = (dir_ / "mb").string();
   ASSERT_EQ(run("synth --scenario movebox --frames 12 --out " + seq).exit_code, 0);

@@ -741,7 +741,7 @@ class WorkbenchTest : public QObject {
     TrackerInputs inputs = loadTrackerInputs(f.seq.toStdString());
     PipelineOptions options;
     std::shared_ptr<const ObjectShape> fused;
-    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, nullptr, &fused);
+    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, &fused);
     QVERIFY(fused && !fused->mesh().empty());
     saveTriangleMeshPly(fused->mesh(), f.dir.filePath("tracked.object.ply").toStdString());
     ParameterRegistry registry = makeParameterRegistry(options);

@@ -289,7 +289,7 @@ TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {
   }
   std::atomic<bool> cancel{true};
   TrackerInputs again = loadTrackerInputs(trackerSequence());
-  EXPECT_TRUE(runTracker(again, options, RefinementMode::kBaseline, 0, {}, &cancel).empty());
+  EXPECT_TRUE(runTracker(again, options, RefinementMode::kBaseline, 0, RunControl({}, &cancel)).empty());
 }
 
 TEST(KinematicTracker, PoseFilesAreCheckedField_by_field) {
