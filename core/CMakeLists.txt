@@ -28,7 +28,7 @@ endfunction()
 set(HOI_OPENCV opencv_core opencv_imgproc opencv_imgcodecs)
 
 # The error type InputError(where, problem, remedy), JSON helpers with atomic writes, the options'
-# field descriptions.
+# field descriptions, a checkpoint's state as bytes.
 hoi_core_module(base
   SOURCES base/error.cpp base/json_io.cpp base/file_io.cpp base/option_fields.cpp base/state_stream.cpp
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json)

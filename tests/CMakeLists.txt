@@ -106,7 +106,7 @@ endif()
 # its seeds and the inputs that once crashed it; new interesting inputs go to build/fuzz-corpus/READER.
 if(HOI_FUZZ)
   set(HOI_FUZZED_READERS sequence_json depth_png color_image ground_truth_json results_json labels_json coco_json
-      hand_json pose_json parameters_json pose_prior_json mesh_ply mesh_obj)
+      hand_json pose_json parameters_json pose_prior_json mesh_ply mesh_obj checkpoint)
   add_custom_target(fuzz_all)
   foreach(reader IN LISTS HOI_FUZZED_READERS)
     add_executable(fuzz_${reader} fuzz/fuzz_reader.cpp fuzz/fuzzed_readers.cpp core/test_support.cpp)

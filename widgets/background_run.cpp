@@ -12,28 +12,35 @@ BackgroundRun::~BackgroundRun() {
 }
 
 bool BackgroundRun::start(const std::filesystem::path& folder, const PipelineOptions& options, RefinementMode mode,
-                          bool tracker, int expected_frames, std::optional<HandModel> hand) {
+                          bool tracker, int expected_frames, std::optional<HandModel> hand,
+                          const RunCheckpoint* resume) {
   if (thread_) return false;
   cancel_ = false;
   done_ = 0;
   total_ = expected_frames;
   outcome_ = Outcome();
   outcome_.hand = std::move(hand);
+  resume_.reset();
+  if (resume) resume_ = *resume;
   thread_ = std::make_unique<std::thread>([this, folder, options, mode, tracker] {
     try {
-      const auto progress = [this](int done, int total) { done_ = done, total_ = total; };
+      RunControl control([this](int done, int total) { done_ = done, total_ = total; }, &cancel_);
+      control.resume = resume_ ? &*resume_ : nullptr;
+      control.checkpoint = [this](const std::vector<FrameResult>& frames, const std::string& state) {
+        outcome_.checkpoint = RunCheckpoint{frames, state};  // only when cancelled: checkpoint_every_frames is 0
+      };
       if (tracker) {
         TrackerInputs inputs = loadTrackerInputs(folder);  // its own reader: nothing shared
         if (outcome_.hand) {
           *inputs.hand = *outcome_.hand;
           inputs.default_hand = false;
         }
-        calibrateDefaultHand(inputs, options);  // as hoi run: the default hand fitted to the first frames
+        if (!resume_) calibrateDefaultHand(inputs, options);  // as hoi run: the default hand fitted to the first frames
         outcome_.hand = *inputs.hand;
-        outcome_.frames = runTracker(inputs, options, mode, 0, {progress, &cancel_}, &outcome_.object_model);
+        outcome_.frames = runTracker(inputs, options, mode, 0, control, &outcome_.object_model);
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);
-        outcome_.frames = runPerturbedGroundTruth(inputs, options, mode, 0, {progress, &cancel_});
+        outcome_.frames = runPerturbedGroundTruth(inputs, options, mode, 0, control);
       }
     } catch (const std::exception& e) {
       outcome_.error = e.what();

@@ -14,6 +14,7 @@
 #include "object/object_shape.h"
 #include "pipeline/frame_result.h"
 #include "pipeline/pipeline_options.h"
+#include "pipeline/sequence_run.h"
 #include "pipeline/tracking_pipeline.h"
 
 namespace hoi {
@@ -27,9 +28,10 @@ class BackgroundRun {
 
   // Starts the run of `mode` on the folder; `tracker` false: perturbed-gt. A tracker run uses `hand`
   // where given (the inspected run's own), else the default hand calibrated on the first frames.
-  // False while another run is going.
+  // False while another run is going. resume (may be null): the checkpoint of a cancelled run of
+  // the same folder, options, mode and hand (Outcome::checkpoint), continued as `hoi run --resume`.
   bool start(const std::filesystem::path& folder, const PipelineOptions& options, RefinementMode mode, bool tracker,
-             int expected_frames, std::optional<HandModel> hand);
+             int expected_frames, std::optional<HandModel> hand, const RunCheckpoint* resume = nullptr);
   void cancel() { cancel_ = true; }
   bool running() const { return thread_ != nullptr; }
   bool finished() const { return thread_ && done_.load() < 0; }
@@ -42,6 +44,7 @@ class BackgroundRun {
     std::vector<FrameResult> frames;
     std::shared_ptr<const ObjectShape> object_model;  // the tracker's fused model
     std::optional<HandModel> hand;                    // the hand it tracked with
+    std::optional<RunCheckpoint> checkpoint;          // a cancelled run: where it stopped, to resume
   };
   // Once finished(): joins the thread and hands over what it computed; running() is false after.
   Outcome take();
@@ -51,6 +54,7 @@ class BackgroundRun {
   std::atomic<bool> cancel_{false};
   std::atomic<int> done_{0}, total_{0};
   Outcome outcome_;
+  std::optional<RunCheckpoint> resume_;
 };
 
 }  // namespace hoi

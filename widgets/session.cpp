@@ -170,6 +170,27 @@ const FrameResult* Session::tunedFrame() const { return tuning_.resolved(current
 const FrameResult* Session::tunedGhost() const { return tuning_.ghost(current_index_); }
 
 bool Session::startApplyToSequence() {
+  const LoadedRun* inspected = runs_.inspectedRun();
+  if (apply_.running() || !inspected) return false;
+  // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
+  if (!startApply(nullptr, inspected->full.hand_model)) return false;
+  paused_apply_.reset();
+  return true;
+}
+
+bool Session::canResumeApply() const {
+  const LoadedRun* inspected = runs_.inspectedRun();
+  return paused_apply_ && !apply_.running() && inspected && inspected->full.mode == paused_apply_->mode &&
+         tuning_.parameters().toJson().dump() == paused_apply_->parameters_json;
+}
+
+bool Session::resumeApplyToSequence() {
+  if (!canResumeApply()) return false;
+  const PausedApply paused = *paused_apply_;
+  return startApply(&paused.checkpoint, paused.hand);
+}
+
+bool Session::startApply(const RunCheckpoint* resume, std::optional<HandModel> hand) {
   const auto* folder = dynamic_cast<const SequenceFolderSource*>(source_.get());
   const LoadedRun* inspected = runs_.inspectedRun();
   if (apply_.running() || !folder || !inspected) return false;
@@ -177,9 +198,8 @@ bool Session::startApplyToSequence() {
   apply_kinematics_ = inspected->full.kinematics == "tracker" ? "tracker" : "perturbed-gt";
   const bool tracker = apply_kinematics_ == "tracker";
   if (!tracker && !truth_.ground_truth) return false;
-  // The run tracks with the inspected run's own hand where it carries one, as `hoi run --hand`.
   apply_.start(folder->folder(), tuning_.options(), parseRefinementMode(apply_mode_), tracker,
-               tracker ? frameCount() : static_cast<int>(truth_.ground_truth->frames.size()), inspected->full.hand_model);
+               tracker ? frameCount() : static_cast<int>(truth_.ground_truth->frames.size()), std::move(hand), resume);
   if (!apply_timer_) {
     apply_timer_ = new QTimer(this);
     apply_timer_->setInterval(100);
@@ -201,6 +221,10 @@ void Session::finishApply() {
   apply_timer_->stop();
   BackgroundRun::Outcome outcome = apply_.take();
   if (!outcome.error.empty()) emit errorOccurred(QString::fromStdString(outcome.error));
+  paused_apply_.reset();
+  if (!outcome.completed && outcome.error.empty() && outcome.checkpoint)
+    paused_apply_ = PausedApply{std::move(*outcome.checkpoint), outcome.hand, tuning_.parameters().toJson().dump(),
+                                apply_mode_, apply_kinematics_};
   if (outcome.completed) {
     LoadedResults results;
     results.sequence = info().name;
@@ -225,6 +249,7 @@ void Session::openSequence(const QString& spec) {
     apply_timer_->stop();
     emit applyFinished(false);
   }
+  paused_apply_.reset();
   tuning_.forgetResolved();
   if (capture_.recording()) stopRecording();
   capture_.reset();

@@ -129,9 +129,15 @@ class Session : public QObject {
   const FrameResult* tunedGhost() const;
   // Runs the inspected mode over the whole sequence with the current parameters in the background,
   // with the kinematics of its results (the depth tracker or perturbed-gt); the result replaces that
-  // mode's results. Progress and cancel.
+  // mode's results. Progress and cancel. A cancelled run keeps where it stopped: while the
+  // parameters and the inspected mode stay as they were, resumeApplyToSequence continues it (the
+  // frames an uninterrupted run gives, as `hoi run --resume`); starting afresh or opening another
+  // sequence forgets it.
   bool startApplyToSequence();
   void cancelApplyToSequence();
+  bool canResumeApply() const;
+  int pausedApplyFrames() const { return paused_apply_ ? static_cast<int>(paused_apply_->checkpoint.frames.size()) : 0; }
+  bool resumeApplyToSequence();
   bool isApplying() const { return apply_.running(); }
   // Adds results computed in memory (replacing those of the same mode), with the object model the
   // run used when it is not the sequence's.
@@ -231,6 +237,13 @@ class Session : public QObject {
   BackgroundRun apply_;
   std::string apply_mode_, apply_kinematics_;
   QTimer* apply_timer_ = nullptr;
+  struct PausedApply {  // a cancelled Apply to the sequence
+    RunCheckpoint checkpoint;
+    std::optional<HandModel> hand;
+    std::string parameters_json, mode, kinematics;
+  };
+  std::optional<PausedApply> paused_apply_;
+  bool startApply(const RunCheckpoint* resume, std::optional<HandModel> hand);
   void finishApply();
   LiveCapture capture_;
   size_t live_results_index_ = 0;  // the run the live frames go to

@@ -134,19 +134,36 @@ QLayout* TuningPanel::buildApplyRow() {
   apply_button_->setToolTip(tr("Run the inspected mode over every frame with these parameters (in the background)"));
   cancel_button_ = new QPushButton(tr("Cancel"), this);
   cancel_button_->setEnabled(false);
+  resume_button_ = new QPushButton(tr("Resume"), this);
+  resume_button_->setObjectName("resume_apply");
+  resume_button_->setToolTip(tr("Continue the cancelled run from where it stopped (same parameters, same results)"));
+  resume_button_->setEnabled(false);
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 1);
   progress_->setValue(0);
   run->addWidget(apply_button_);
   run->addWidget(progress_, 1);
   run->addWidget(cancel_button_);
-  connect(apply_button_, &QPushButton::clicked, this, [this] {
+  run->addWidget(resume_button_);
+  auto running = [this] {
+    apply_button_->setEnabled(false);
+    resume_button_->setEnabled(false);
+    cancel_button_->setEnabled(true);
+  };
+  connect(apply_button_, &QPushButton::clicked, this, [this, running] {
     if (!session_->startApplyToSequence()) {
       emit errorOccurred(tr("Apply to the sequence needs a generated sequence with ground truth and loaded results."));
       return;
     }
-    apply_button_->setEnabled(false);
-    cancel_button_->setEnabled(true);
+    running();
+  });
+  connect(resume_button_, &QPushButton::clicked, this, [this, running] {
+    if (!session_->resumeApplyToSequence()) {
+      emit errorOccurred(tr("The cancelled run cannot be resumed: its parameters or the inspected mode changed since. "
+                            "Apply to the sequence starts it again."));
+      return;
+    }
+    running();
   });
   connect(cancel_button_, &QPushButton::clicked, session_, &Session::cancelApplyToSequence);
   connect(session_, &Session::applyProgress, this, [this](int done, int total) {
@@ -156,8 +173,12 @@ QLayout* TuningPanel::buildApplyRow() {
   connect(session_, &Session::applyFinished, this, [this](bool completed) {
     apply_button_->setEnabled(true);
     cancel_button_->setEnabled(false);
-    progress_->setValue(completed ? progress_->maximum() : 0);
-    status_->setText(completed ? tr("The sequence was re-run with these parameters.") : tr("Run cancelled."));
+    resume_button_->setEnabled(session_->canResumeApply());
+    progress_->setValue(completed ? progress_->maximum() : session_->pausedApplyFrames());
+    status_->setText(completed ? tr("The sequence was re-run with these parameters.")
+                     : session_->canResumeApply()
+                         ? tr("Run cancelled after %1 frames: Resume continues it.").arg(session_->pausedApplyFrames())
+                         : tr("Run cancelled."));
   });
   return run;
 }

@@ -41,6 +41,7 @@ class TuningPanel : public QWidget {
   QProgressBar* progress_ = nullptr;
   QPushButton* apply_button_ = nullptr;
   QPushButton* cancel_button_ = nullptr;
+  QPushButton* resume_button_ = nullptr;
 };
 
 }  // namespace hoi

@@ -29,6 +29,15 @@ std::string slurp(const fs::path& path) {
   return s.str();
 }
 
+// A results file's frames without their timings (which differ from run to run).
+nlohmann::json framesWithoutTimings(const fs::path& path) {
+  nlohmann::json frames = nlohmann::json::parse(slurp(path))["frames"];
+  for (auto& f : frames)
+    for (auto it = f.begin(); it != f.end();)
+      it = it.key().size() > 3 && it.key().substr(it.key().size() - 3) == "_ms" ? f.erase(it) : std::next(it);
+  return frames;
+}
+
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -389,18 +398,33 @@ TEST_F(CliTest, RunResumesAfterAFailedFrameWithTheUninterruptedResults) {
   EXPECT_NE(resumed.out.find("resume: 8 frames from"), std::string::npos) << resumed.out;
   EXPECT_FALSE(fs::exists(out + ".checkpoint"));
   EXPECT_FALSE(fs::exists(out + ".journal"));
-  auto frames = [](const std::string& path) {
-    nlohmann::json json = nlohmann::json::parse(slurp(path))["frames"];
-    for (auto& f : json)
-      for (auto it = f.begin(); it != f.end();)
-        it = it.key().size() > 3 && it.key().substr(it.key().size() - 3) == "_ms" ? f.erase(it) : std::next(it);
-    return json;
-  };
-  ASSERT_EQ(frames(out).size(), 12u);
-  EXPECT_EQ(frames(out), frames(whole));
+  ASSERT_EQ(framesWithoutTimings(out).size(), 12u);
+  EXPECT_EQ(framesWithoutTimings(out), framesWithoutTimings(whole));
   const CliResult nothing = run("run " + seq + " --out " + out + " --resume");
   EXPECT_EQ(nothing.exit_code, 2);
   EXPECT_NE(nothing.err.find("there is no interrupted run to resume"), std::string::npos) << nothing.err;
+}
+
+// SIGTERM (as Ctrl-C) stops the run after its current frame with exit 130 and a checkpoint there;
+// --resume finishes it with the frames of the uninterrupted run.
+TEST_F(CliTest, RunStoppedBySigtermResumesWithTheUninterruptedResults) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 40 --first 16 --noise none --out " + seq).exit_code, 0);
+  const std::string whole = (dir_ / "whole.json").string(), out = (dir_ / "r.json").string();
+  ASSERT_EQ(run("run " + seq + " --mode full --out " + whole).exit_code, 0);
+  const std::string script = "( " + std::string(HOI_CLI_PATH) + " run " + seq + " --mode full --out " + out +
+                             " --checkpoint-every 2 >" + (dir_ / "term.out").string() + " 2>&1 & pid=$!; for i in $(seq 1000); do [ -f " +
+                             out + ".checkpoint ] && break; sleep 0.02; done; kill -TERM $pid; wait $pid; echo $? >" +
+                             (dir_ / "term.rc").string() + " )";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  EXPECT_EQ(slurp(dir_ / "term.rc"), "130\n") << slurp(dir_ / "term.out");
+  EXPECT_NE(slurp(dir_ / "term.out").find("the same command with --resume continues from frame"), std::string::npos)
+      << slurp(dir_ / "term.out");
+  ASSERT_TRUE(fs::exists(out + ".checkpoint"));
+  const CliResult resumed = run("run " + seq + " --mode full --out " + out + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  ASSERT_EQ(framesWithoutTimings(out).size(), 16u);
+  EXPECT_EQ(framesWithoutTimings(out), framesWithoutTimings(whole));
 }
 
 TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {

@@ -19,6 +19,8 @@
 #include "pipeline/parameter_registry.h"
 #include "pipeline/pipeline_options.h"
 #include "pipeline/results_io.h"
+#include "pipeline/run_checkpoint.h"
+#include "pipeline/tracking_pipeline.h"
 #include "pipeline/sequence_run.h"
 #include "tracking/hand_pose_prior.h"
 
@@ -57,6 +59,20 @@ fs::path write(const fs::path& path, const std::uint8_t* data, std::size_t size)
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
+}
+
+// A checkpoint of `hoi run` as --resume reads it: the file, then its state restored into a
+// tracking pipeline (a TSDF of 16^3 voxels and a truncation of 3 cm, as the seed was written with
+// (hoi run --set tsdf.resolution=16 --set tsdf.truncation_m=0.03), to keep inputs fast).
+void readCheckpoint(const fs::path& path) {
+  const CheckpointFile file = readCheckpointFile(path);
+  static const HandModel hand = HandModel::makeDefaultRightHand();
+  PipelineOptions options;
+  options.tracker.tsdf.resolution = 16;
+  options.tracker.tsdf.truncation_m = 0.03;
+  TrackingPipeline pipeline(hand, smallSequence().cameras, smallSequence().fps, options, RefinementMode::kFull,
+                            HandPose::Zero(), Eigen::Isometry3d::Identity());
+  pipeline.restoreState(file.state, path.string());
 }
 
 void readSequenceFrame(const fs::path& folder) {
@@ -115,6 +131,8 @@ const std::map<std::string, Reader>& readers() {
        }},
       {"pose_prior_json",
        [](const std::uint8_t* d, std::size_t n) { HandPosePrior::load(write(scratch().folder / "prior.json", d, n)); }},
+      {"checkpoint",
+       [](const std::uint8_t* d, std::size_t n) { readCheckpoint(write(scratch().folder / "r.json.checkpoint", d, n)); }},
       {"mesh_ply", [](const std::uint8_t* d, std::size_t n) { loadTriangleMesh(write(scratch().folder / "mesh.ply", d, n)); }},
       {"mesh_obj", [](const std::uint8_t* d, std::size_t n) { loadTriangleMesh(write(scratch().folder / "mesh.obj", d, n)); }},
   };

@@ -13,7 +13,7 @@
 namespace hoi::fuzz {
 
 // sequence_json, depth_png, color_image, ground_truth_json, results_json, labels_json, coco_json,
-// hand_json, pose_json, parameters_json, pose_prior_json, mesh_ply, mesh_obj.
+// hand_json, pose_json, parameters_json, pose_prior_json, mesh_ply, mesh_obj, checkpoint.
 const std::vector<std::string>& fuzzedReaders();
 
 // Reads `data` as the file of `reader`. Throws InputError for bad input; std::invalid_argument for

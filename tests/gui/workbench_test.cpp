@@ -726,12 +726,35 @@ class WorkbenchTest : public QObject {
     QVERIFY(progress.count() >= 1);
     QCOMPARE(session.loadedResults(0).friction_mu, 0.4);
     QCOMPARE(static_cast<int>(session.loadedResults(0).frames.size()), 200);
-    // Cancel: stops early and keeps the previous results.
+    auto withoutTimings = [](const std::vector<FrameResult>& frames) {
+      nlohmann::json json = nlohmann::json::array();
+      for (const FrameResult& frame : frames) {
+        nlohmann::json json_frame = frameResultToJson(frame);
+        json_frame.erase("timings_ms");
+        json.push_back(json_frame);
+      }
+      return json;
+    };
+    const nlohmann::json whole = withoutTimings(session.loadedResults(0).frames);
+    // Cancel: stops early and keeps the previous results; Resume continues the cancelled run and
+    // gives the uninterrupted run's frames.
+    QVERIFY(!session.canResumeApply());
     QVERIFY(session.startApplyToSequence());
     session.cancelApplyToSequence();
     QVERIFY(finished.wait(120000));
     QCOMPARE(finished.back().front().toBool(), false);
     QCOMPARE(static_cast<int>(session.loadedResults(0).frames.size()), 200);
+    QVERIFY(session.canResumeApply());
+    QVERIFY(session.pausedApplyFrames() < 200);
+    session.setParameter("optimizer.friction_mu", 0.5);  // other parameters: no resume
+    QVERIFY(!session.canResumeApply());
+    QVERIFY(!session.resumeApplyToSequence());
+    session.setParameter("optimizer.friction_mu", 0.4);
+    QVERIFY(session.resumeApplyToSequence());
+    QVERIFY(finished.wait(120000));
+    QCOMPARE(finished.back().front().toBool(), true);
+    QVERIFY(!session.canResumeApply());
+    QVERIFY(withoutTimings(session.loadedResults(0).frames) == whole);
   }
 
   // Results of the depth tracker carry their fused object model: re-solving a frame uses it (same
