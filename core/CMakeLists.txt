@@ -80,7 +80,7 @@ hoi_core_module(tracking
           tracking/hand_icp.cpp tracking/kinematic_tracker.cpp
   DEPENDS base geometry hand object io
   PUBLIC_LIBS ${HOI_OPENCV}
-  PRIVATE_LIBS ${PCL_LIBRARIES})
+  PRIVATE_LIBS ${PCL_LIBRARIES} OpenMP::OpenMP_CXX)
 target_include_directories(hoi_tracking SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
 # One frame of the whole method, whole runs, results.json, the parameter registry.

@@ -96,7 +96,7 @@ if(HOI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(hoi-bench bench/hoi_bench.cpp)
   find_package(OpenCV REQUIRED COMPONENTS rgbd)  # OpenCV's TSDF volume, the reference of BM_TsdfIntegrate128
-  target_link_libraries(hoi-bench PRIVATE hoi_core benchmark::benchmark opencv_rgbd)
+  target_link_libraries(hoi-bench PRIVATE hoi_sim hoi_core benchmark::benchmark opencv_rgbd)
   target_compile_options(hoi-bench PRIVATE ${HOI_WARNINGS})
 endif()
 

@@ -70,6 +70,8 @@ void bilateralFilterDepthInto(const cv::Mat& depth_m, const DepthPreprocessOptio
   out.create(depth_m.size(), CV_32FC1);
   out.setTo(0.0f);
   const int rows = depth_m.rows, cols = depth_m.cols;
+  // Rows on both cores: each output pixel is its own sum, so the result is the serial one.
+#pragma omp parallel for schedule(static)
   for (int v = 0; v < rows; ++v) {
     float* dst = out.ptr<float>(v);
     const int y0 = std::max(0, v - r), y1 = std::min(rows - 1, v + r);

@@ -246,16 +246,21 @@ HandDetection detectHand(const DepthPointCloud& cloud, const cv::Mat& depth_m, c
   }
   // Every hypothesis fitted fully, or (coarse_iterations) coarse to fine: a few iterations for each,
   // the rest for the two best.
+  // Each fit has its own input (the points of its split), so that the hypotheses fit on both cores.
   const auto refine = [&](Hypothesis& h, int iterations) {
-    input.points = h.hand_points;
-    input.arm_points = h.arm_points;
-    fit.max_iterations = iterations;
-    h.theta = trackHand(hand, h.theta, h.theta, input, fit).theta;
+    HandIcpInput own = input;
+    own.points = h.hand_points;
+    own.arm_points = h.arm_points;
+    HandIcpOptions own_fit = fit;
+    own_fit.max_iterations = iterations;
+    h.theta = trackHand(hand, h.theta, h.theta, own, own_fit).theta;
     h.health = measureHandHealth(hand, hand.pose(h.theta), h.hand_points, depth_m, cameras.depth, 0.01);
   };
   const int coarse = options.coarse_iterations > 0 ? std::min(options.coarse_iterations, options.fit_iterations)
                                                   : options.fit_iterations;
-  for (Hypothesis& h : hypotheses) refine(h, coarse);
+  const int hypothesis_count = static_cast<int>(hypotheses.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < hypothesis_count; ++k) refine(hypotheses[static_cast<size_t>(k)], coarse);
   std::sort(hypotheses.begin(), hypotheses.end(),
             [](const Hypothesis& a, const Hypothesis& b) { return a.health.score() > b.health.score(); });
   for (size_t k = 0; k < std::min<size_t>(2, hypotheses.size()); ++k)

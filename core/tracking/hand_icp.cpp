@@ -124,8 +124,13 @@ class HandEnergy {
   void addData(const PosedHand& posed, NormalEquations& eq) const {
     if (points_.empty() || options_.data_weight <= 0.0) return;
     const double weight = options_.data_weight / points_.size();
-    for (const Eigen::Vector3d& p : points_) {
-      const HandSurfaceQuery q = hand_.querySurface(posed, p);
+    // The closest points on both cores (each point's own query); the sums below stay in order, so
+    // the result does not depend on the thread count.
+    const int count = static_cast<int>(points_.size());
+    std::vector<HandSurfaceQuery> queries(points_.size());
+#pragma omp parallel for schedule(static) if (count >= 64)
+    for (int i = 0; i < count; ++i) queries[static_cast<size_t>(i)] = hand_.querySurface(posed, points_[static_cast<size_t>(i)]);
+    for (const HandSurfaceQuery& q : queries) {
       if (q.block < 0) continue;
       // The closest point moves with the block's sphere nearest to it.
       const HandBlock& block = hand_.blocks()[q.block];
@@ -291,10 +296,13 @@ HandHealth measureHandHealth(const HandModel& hand, const PosedHand& posed, cons
                              const cv::Mat& depth_m, const PinholeIntrinsics& intrinsics, double band_m) {
   HandHealth health;
   if (!hand_points.empty()) {
-    const size_t stride = std::max<size_t>(1, hand_points.size() / 400);
-    int explained = 0, counted = 0;
-    for (size_t i = 0; i < hand_points.size(); i += stride, ++counted)
-      if (std::abs(hand.querySurface(posed, hand_points[i].cast<double>()).signed_distance) < band_m) ++explained;
+    const int stride = static_cast<int>(std::max<size_t>(1, hand_points.size() / 400));
+    const int counted = (static_cast<int>(hand_points.size()) + stride - 1) / stride;
+    int explained = 0;
+#pragma omp parallel for schedule(static) reduction(+ : explained)
+    for (int k = 0; k < counted; ++k)
+      if (std::abs(hand.querySurface(posed, hand_points[static_cast<size_t>(k * stride)].cast<double>()).signed_distance) < band_m)
+        ++explained;
     health.explained_ratio = static_cast<double>(explained) / counted;
   }
   int unsupported = 0;

@@ -152,8 +152,11 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
   // object nor arm, but farther than hand_band_m from the predicted surface.
   std::vector<std::uint8_t> growable(options.hand_grow_step_m > 0.0 ? cloud.size() : 0, 0);
   cv::Mat point_at(depth_intrinsics.height, depth_intrinsics.width, CV_32SC1, cv::Scalar(-1));
-  std::vector<int> seeds;
-  for (size_t i = 0; i < cloud.size(); ++i) {
+  // Pass 1 on both cores: each point decides its own pixel's class (pixels are distinct).
+  const int point_count = static_cast<int>(cloud.size());
+#pragma omp parallel for schedule(dynamic, 512)
+  for (int point = 0; point < point_count; ++point) {
+    const size_t i = static_cast<size_t>(point);
     const Eigen::Vector3f& p = cloud.points[i];
     const Eigen::Vector2i& pixel = cloud.pixels[i];
     point_at.at<int>(pixel.y(), pixel.x()) = static_cast<int>(i);
@@ -204,7 +207,6 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
       }
     }
     label = static_cast<std::uint8_t>(decided);
-    if (decided == PixelClass::kHand) seeds.push_back(static_cast<int>(i));
     if (!growable.empty() && in_hand_roi && decided == PixelClass::kBackground && !arm_side &&
         (!have_colour || !options.grow_requires_skin || skinAt(p) != 0))
       growable[i] = 1;
@@ -215,7 +217,10 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
   // of the wall) stop it.
   if (!growable.empty()) {
     const float step = static_cast<float>(options.hand_grow_step_m);
-    std::vector<int> queue = seeds;
+    std::vector<int> queue;  // the seeds: pass 1's hand points, in order
+    for (size_t i = 0; i < cloud.size(); ++i)
+      if (out.classes.at<std::uint8_t>(cloud.pixels[i].y(), cloud.pixels[i].x()) == static_cast<std::uint8_t>(PixelClass::kHand))
+        queue.push_back(static_cast<int>(i));
     for (size_t k = 0; k < queue.size(); ++k) {
       const int i = queue[k];
       const Eigen::Vector2i& pixel = cloud.pixels[static_cast<size_t>(i)];

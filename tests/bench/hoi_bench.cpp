@@ -15,6 +15,7 @@
 #include "tracking/model_segmentation.h"
 #include "tracking/kinematic_tracker.h"
 #include "pipeline/sequence_run.h"
+#include "sim/benchmark_split.h"
 #include "synth/scenario_writer.h"
 #include "io/sequence_folder.h"
 #include "object/distance_grid.h"
@@ -24,6 +25,7 @@
 #include "object/triangle_mesh_distance.h"
 
 #include <filesystem>
+#include <map>
 #include <opencv2/rgbd/volume.hpp>
 
 namespace hoi {
@@ -306,15 +308,16 @@ const std::filesystem::path& benchSequence() {
   return folder;
 }
 
-// Stage I for one 320x240 frame: preprocessing, segmentation, object ICP, articulated hand ICP,
-// and (range(0) = 1) TSDF fusion while the model is incomplete; range(0) = 0: the model is complete
-// (frozen), as for most of a sequence. Frames 0..59 in order, then the tracker starts again.
-void BM_TrackerFrame(benchmark::State& state) {
-  TrackerInputs inputs = loadTrackerInputs(benchSequence());
+// Stage I for one frame of `folder`: preprocessing, segmentation, object ICP, articulated hand
+// ICP, and (fusing) TSDF fusion while the model is incomplete; not fusing: the model is complete
+// (frozen), as for most of a sequence. Frames in order, then the tracker starts again.
+// recover false: a frame the health check finds lost is not searched again (recovery costs 0.1-0.3 s).
+void trackerFrames(benchmark::State& state, const std::filesystem::path& folder, bool fusing, bool recover = true) {
+  TrackerInputs inputs = loadTrackerInputs(folder);
   std::vector<Frame> frames;
   for (int i = 0; i < inputs.source->info().frame_count; ++i) frames.push_back(inputs.source->read(i));
   PipelineOptions options;
-  const bool fusing = state.range(0) == 1;
+  options.tracker.recover = recover;
   options.tracker.completion.complete_at_frame = fusing ? -1 : 0;
   options.tracker.completion.min_frames = 100000;  // keep fusing while measuring the fusing case
   KinematicTracker tracker(*inputs.hand, inputs.source->info().cameras, options.preprocess, options.tracker);
@@ -334,7 +337,40 @@ void BM_TrackerFrame(benchmark::State& state) {
     }
   }
 }
+
+// movebox at 320x240 (range(0) = 1: fusing).
+void BM_TrackerFrame(benchmark::State& state) { trackerFrames(state, benchSequence(), state.range(0) == 1); }
 BENCHMARK(BM_TrackerFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The benchmark's first dev sequence (a box picked and placed, clutter around it, the independent
+// generator of `hoi bench`), its first 60 frames rendered at 320x240 and again at 640x480: the same
+// scene at both sizes. The tracker works at 320x240 (tracker.max_tracking_width_px) and keeps the
+// full-resolution metres for the physics.
+const std::filesystem::path& devSequenceAt(int depth_width) {
+  static std::map<int, std::filesystem::path> folders;
+  auto it = folders.find(depth_width);
+  if (it != folders.end()) return it->second;
+  BenchmarkSequenceSpec spec = benchmarkSplit("dev").front();
+  spec.depth_width = depth_width;
+  spec.depth_height = depth_width * 3 / 4;
+  spec.interaction.frames = 60;
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("hoi-bench-" + spec.name + "-" + std::to_string(depth_width));
+  std::filesystem::remove_all(out);
+  writeBenchmarkSequence(spec, out);
+  return folders.emplace(depth_width, out).first->second;
+}
+
+// range(0) = 1: with recovery, as `hoi run` tracks (the health check finds most of these frames
+// lost, docs/benchmarks.md); 0: every frame tracked once, the cost of the tracking itself.
+void BM_TrackerFrameComplete320(benchmark::State& state) {
+  trackerFrames(state, devSequenceAt(320), false, state.range(0) == 1);
+}
+BENCHMARK(BM_TrackerFrameComplete320)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+void BM_TrackerFrameComplete640(benchmark::State& state) {
+  trackerFrames(state, devSequenceAt(640), false, state.range(0) == 1);
+}
+BENCHMARK(BM_TrackerFrameComplete640)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // TSDF integration of one 320x240 frame into a 128^3 volume of 0.3 m: ours (with the per-pixel
 // classes and the carving) against OpenCV's TSDF volume (rgbd module, kinfu), same frame, same run.
