@@ -7,6 +7,8 @@
 #include <QPainter>
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <unistd.h>
 
 #include "widgets/image_view.h"
 #include "widgets/point_cloud_view.h"
@@ -86,6 +88,18 @@ int ExportController::exportFrameRange(const QString& view, int first, int last,
   return written;
 }
 
+namespace {
+
+// The resident set of this process in MB (Linux: /proc/self/statm), or a negative number.
+double residentMegabytes() {
+  std::ifstream statm("/proc/self/statm");
+  long long size_pages = 0, resident_pages = 0;
+  if (!(statm >> size_pages >> resident_pages)) return -1.0;
+  return static_cast<double>(resident_pages) * static_cast<double>(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+}  // namespace
+
 ScrubProfile ExportController::profileScrub(int frames, double pace_fps) {
   PhysicsLayers all;
   all.ghost = true;
@@ -115,6 +129,7 @@ ScrubProfile ExportController::profileScrub(int frames, double pace_fps) {
     profile.view3d_ms.push_back(ms(shown, rendered));
     profile.views2d_ms.push_back(ms(rendered, end));
     profile.total_ms.push_back(ms(begin, end));
+    if (const double resident = residentMegabytes(); resident >= 0.0) profile.resident_mb.push_back(resident);
   }
   return profile;
 }

@@ -17,9 +17,11 @@ class PointCloudView;
 class Session;
 
 // Per scrub step, in ms: the whole step and its parts (the frame made current with its overlays'
-// geometry, the 3D render, the 2D views with the events the step queued).
+// geometry, the 3D render, the 2D views with the events the step queued); and the process's
+// resident memory after each step (MB, /proc/self/statm; empty where there is none).
 struct ScrubProfile {
   std::vector<double> total_ms, frame_ms, view3d_ms, views2d_ms;
+  std::vector<double> resident_mb;
 };
 
 struct WorkbenchViews {

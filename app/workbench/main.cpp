@@ -149,6 +149,12 @@ void profileAndExit(const WorkbenchArguments& args, QApplication& app, hoi::Main
               times.front(), times[times.size() * 9 / 10], times.back());
   std::printf("median per step: frame and overlays %.2f ms, 3D render %.2f ms, 2D views and events %.2f ms\n",
               median(profile.frame_ms), median(profile.view3d_ms), median(profile.views2d_ms));
+  if (const std::vector<double>& rss = profile.resident_mb; rss.size() >= 10) {
+    // Flat memory: the resident set once the first tenth is scrubbed (caches warm) against the end.
+    const double warm = rss[rss.size() / 10], last = rss.back();
+    std::printf("resident MB: %.0f after the first tenth, %.0f at the end (%+.1f %%), at most %.0f\n", warm, last,
+                100.0 * (last - warm) / warm, *std::max_element(rss.begin(), rss.end()));
+  }
   std::printf("median redraw ms: %.2f\n", times[times.size() / 2]);
   std::fflush(stdout);
   app.exit(0);
