@@ -59,6 +59,24 @@ find_package(mujoco REQUIRED)  # Debian libmujoco-dev: the benchmark's independe
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)
 
+# OpenNI2 loads its drivers from OpenNI2/Drivers beside libOpenNI2.so.0 (its ini names no other
+# place). So that the project's own driver (the virtual device of app/openni_driver) is found
+# without installing anything into the system, build/openni2 holds a link to the system's
+# libOpenNI2.so.0, links to the system's drivers in OpenNI2/Drivers, and the project's driver
+# there too; every program of the build loads libOpenNI2 from it (build RPATH).
+find_library(HOI_SYSTEM_OPENNI2 NAMES OpenNI2 PATHS ${OPENNI2_LIBRARY_DIRS} REQUIRED)
+get_filename_component(HOI_SYSTEM_OPENNI2_DIR "${HOI_SYSTEM_OPENNI2}" DIRECTORY)
+set(HOI_OPENNI2_DIR ${CMAKE_BINARY_DIR}/openni2)
+set(HOI_OPENNI2_DRIVERS_DIR ${HOI_OPENNI2_DIR}/OpenNI2/Drivers)
+file(MAKE_DIRECTORY ${HOI_OPENNI2_DRIVERS_DIR})
+file(CREATE_LINK ${HOI_SYSTEM_OPENNI2_DIR}/libOpenNI2.so.0 ${HOI_OPENNI2_DIR}/libOpenNI2.so.0 SYMBOLIC)
+file(GLOB HOI_SYSTEM_OPENNI2_DRIVERS ${HOI_SYSTEM_OPENNI2_DIR}/OpenNI2/Drivers/lib*.so.0)
+foreach(driver IN LISTS HOI_SYSTEM_OPENNI2_DRIVERS)
+  get_filename_component(driver_name ${driver} NAME)
+  file(CREATE_LINK ${driver} ${HOI_OPENNI2_DRIVERS_DIR}/${driver_name} SYMBOLIC)
+endforeach()
+set(CMAKE_BUILD_RPATH ${HOI_OPENNI2_DIR})
+
 add_subdirectory(core)
 if(HOI_BUILD_GUI)
   add_subdirectory(widgets)

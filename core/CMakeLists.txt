@@ -60,11 +60,14 @@ hoi_core_module(physics
 
 # Sequences and their ground truth on disk, frame sources (folders, OpenNI2).
 hoi_core_module(io
-  SOURCES io/sequence_info.cpp io/sequence_folder.cpp io/openni_source.cpp io/open_frame_source.cpp
+  SOURCES io/sequence_info.cpp io/sequence_folder.cpp io/openni_source.cpp io/open_frame_source.cpp io/openni_device_name.cpp
           io/ground_truth.cpp
   DEPENDS base geometry hand physics
   PUBLIC_LIBS ${HOI_OPENCV}
   PRIVATE_LIBS PkgConfig::OPENNI2)
+
+# The project's OpenNI2 driver (app/openni_driver, a shared module) reads sequence folders with these.
+set_target_properties(hoi_base hoi_geometry hoi_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Stage I: the kinematic tracker. The shipped finger-pose prior (resources/hand_pose_prior.json) is
 # compiled in, so that the programs need no resource path at run time.

@@ -64,6 +64,8 @@ target_compile_definitions(hoi_core_tests PRIVATE HOI_SHARED_DATA_DIR="${HOI_SHA
   HOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOI_MODULE_GRAPH_FILE="${HOI_CORE_MODULE_GRAPH_FILE}")
 target_link_libraries(hoi_core_tests PRIVATE hoi_sim hoi_core GTest::gtest GTest::gtest_main)
 target_compile_options(hoi_core_tests PRIVATE ${HOI_WARNINGS})
+# The virtual OpenNI2 device the OpenNI tests play from (app/openni_driver).
+add_dependencies(hoi_core_tests HoiSequence)
 gtest_discover_tests(hoi_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user runs it.

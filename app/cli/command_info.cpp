@@ -71,10 +71,14 @@ CommandRunner registerInfoCommand(CLI::App& app) {
     }
     fmt::print("source         {}\n", source->describe());
     fmt::print("name           {}\n", info.name.empty() ? "(unnamed)" : info.name);
-    fmt::print("frames         {}{}\n", info.frame_count,
-               checked == info.frame_count ? " (all checked)" : "");
-    fmt::print("fps            {:.2f}\n", info.fps);
-    fmt::print("duration       {:.2f} s\n", info.frame_count / info.fps);
+    if (info.frame_count < 0) {
+      fmt::print("frames         live stream\n");
+      fmt::print("fps            {:.2f}\n", info.fps);
+    } else {
+      fmt::print("frames         {}{}\n", info.frame_count, checked == info.frame_count ? " (all checked)" : "");
+      fmt::print("fps            {:.2f}\n", info.fps);
+      fmt::print("duration       {:.2f} s\n", info.frame_count / info.fps);
+    }
     printIntrinsics("depth", info.cameras.depth);
     fmt::print("depth scale    {} m per unit\n", info.depth_scale_m);
     if (info.cameras.color) {

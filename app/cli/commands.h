@@ -17,6 +17,7 @@ CommandRunner registerLabelsCommand(CLI::App& app);
 CommandRunner registerBenchCommand(CLI::App& app);
 CommandRunner registerCalibrateHandCommand(CLI::App& app);
 CommandRunner registerLearnPosePriorCommand(CLI::App& app);
+CommandRunner registerConvertCommand(CLI::App& app);
 
 // Exit codes of the CLI.
 inline constexpr int kExitOk = 0;

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
       hoi::cli::registerCalibrateHandCommand);
   add("learn-pose-prior", "Learn the hand ICP's finger-pose prior (PCA) from recorded hand motion or ground truth",
       hoi::cli::registerLearnPosePriorCommand);
+  add("convert", "A sequence folder to an OpenNI2 .oni recording, or an .oni recording to a sequence folder",
+      hoi::cli::registerConvertCommand);
   add("params", "List every parameter of the registry with its default and range", hoi::cli::registerParamsCommand);
 
   try {

@@ -3,11 +3,16 @@
 #include <OpenNI.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <sstream>
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.h"
+#include "base/json_io.h"
+#include "io/openni_device_name.h"
+#include "io/sequence_folder.h"
 
 namespace hoi {
 namespace {
@@ -40,6 +45,20 @@ PinholeIntrinsics intrinsicsFromStream(const openni::VideoStream& stream) {
   k.cx = 0.5 * k.width - 0.5;
   k.cy = 0.5 * k.height - 0.5;
   return k;
+}
+
+// The name of the device a stream came from: the recording's "oniOriginalDevice" (OpenNI2's
+// ONI_FILE_PROPERTY_ORIGINAL_DEVICE, not in its installed headers), else the device's own.
+constexpr int kOriginalDeviceProperty = 0x00010001;
+std::string deviceNameOf(openni::Device& device, openni::VideoStream& stream, bool is_file) {
+  if (is_file) {
+    char name[ONI_MAX_STR] = {};
+    int size = sizeof(name);
+    if (stream.getProperty(kOriginalDeviceProperty, name, &size) == openni::STATUS_OK)
+      return std::string(name, strnlen(name, sizeof(name)));
+    return {};
+  }
+  return device.getDeviceInfo().getName();
 }
 
 double depthScaleOf(openni::PixelFormat format, const std::string& where) {
@@ -114,12 +133,42 @@ struct OpenNISource::Impl {
     // viewpoint: identity extrinsics.
     info.cameras.depth_to_color = Eigen::Isometry3d::Identity();
     info.frame_count = -1;
+    // A hoi sequence served by the project's virtual device, or recorded from it: its own cameras,
+    // depth unit and name (io/openni_device_name.h).
+    if (const std::optional<SequenceInfo> named = sequenceInfoFromOpenNIDeviceName(
+            deviceNameOf(device, depth, is_file), info.cameras.depth.width, info.cameras.depth.height,
+            has_color ? info.cameras.color->width : 0, has_color ? info.cameras.color->height : 0)) {
+      info.name = named->name;
+      info.cameras = named->cameras;
+      info.depth_scale_m = named->depth_scale_m;
+      info.fps = named->fps;
+    }
     if (is_file) {
       openni::PlaybackControl* playback = device.getPlaybackControl();
       playback->setRepeatEnabled(false);
       playback->setSpeed(-1.0f);  // manual: a frame is delivered per readFrame, no real-time clock
       info.frame_count = playback->getNumberOfFrames(depth);
     }
+  }
+
+  // A recording made by recordSequenceToOni: the sequence.json beside it gives what the file
+  // cannot hold (the intrinsics, the raw depth unit, depth_to_color, the name).
+  void useSequenceSidecar(const std::string& oni_path) {
+    const std::filesystem::path sidecar = oniSequenceSidecar(oni_path);
+    if (!std::filesystem::exists(sidecar)) return;
+    const SequenceInfo described = sequenceInfoFromJson(readJsonFile(sidecar), sidecar.string());
+    const bool same_sizes =
+        described.cameras.depth.width == info.cameras.depth.width && described.cameras.depth.height == info.cameras.depth.height &&
+        described.hasColor() == has_color &&
+        (!has_color || (described.cameras.color->width == info.cameras.color->width &&
+                        described.cameras.color->height == info.cameras.color->height));
+    if (!same_sizes)
+      throw InputError(sidecar.string(), "describes other image sizes than the recording " + oni_path,
+                       "delete it (the recording is then read with the cameras OpenNI2 reports) or record again");
+    info.name = described.name;
+    info.cameras = described.cameras;
+    info.depth_scale_m = described.depth_scale_m;
+    info.fps = described.fps;
   }
 
   Frame readCurrent(int index) {
@@ -166,18 +215,22 @@ std::unique_ptr<OpenNISource> OpenNISource::openFile(const std::string& oni_path
                                    openni::OpenNI::getExtendedError(),
                      "is it an .oni recording?");
   impl->start(oni_path);
+  impl->useSequenceSidecar(oni_path);
   return std::unique_ptr<OpenNISource>(new OpenNISource(std::move(impl)));
 }
 
 std::unique_ptr<OpenNISource> OpenNISource::openDevice(const std::string& uri) {
   auto impl = std::make_unique<Impl>();
-  openni::Array<openni::DeviceInfo> devices;
-  openni::OpenNI::enumerateDevices(&devices);
-  if (devices.getSize() == 0)
-    throw InputError("OpenNI2 device", "no OpenNI2 device connected",
-                     "plug in a depth camera (check `lsusb` and udev permissions) or play a "
-                     "recording with an .oni file or a sequence folder");
-  const std::string target = uri.empty() ? std::string(devices[0].getUri()) : uri;
+  std::string target = uri;  // a URI given is opened as it is: drivers may know it without listing it
+  if (target.empty()) {
+    openni::Array<openni::DeviceInfo> devices;
+    openni::OpenNI::enumerateDevices(&devices);
+    if (devices.getSize() == 0)
+      throw InputError("OpenNI2 device", "no OpenNI2 device connected",
+                       "plug in a depth camera (check `lsusb` and udev permissions) or play a "
+                       "recording with an .oni file or a sequence folder");
+    target = devices[0].getUri();
+  }
   impl->origin = "OpenNI2 device " + target;
   if (impl->device.open(target.c_str()) != openni::STATUS_OK)
     throw InputError(impl->origin, std::string("cannot be opened: ") +
@@ -217,6 +270,68 @@ std::optional<Frame> OpenNISource::next() {
 
 std::string OpenNISource::describe() const {
   return impl_->is_file ? "OpenNI2 recording " + impl_->origin : impl_->origin;
+}
+
+std::string virtualDeviceUri(const std::filesystem::path& folder, double speed, int unplug_after) {
+  std::string uri = "hoi-sequence://" + std::filesystem::absolute(folder).lexically_normal().string();
+  char separator = '?';
+  if (speed != 1.0) {
+    std::ostringstream s;
+    s << speed;
+    uri += separator + ("speed=" + s.str());
+    separator = '&';
+  }
+  if (unplug_after >= 0) uri += separator + ("unplug_after=" + std::to_string(unplug_after));
+  return uri;
+}
+
+std::filesystem::path oniSequenceSidecar(const std::filesystem::path& oni) { return oni.string() + ".sequence.json"; }
+
+int recordSequenceToOni(const std::filesystem::path& folder, const std::filesystem::path& oni,
+                        const std::function<void(int, int)>& progress) {
+  const SequenceInfo sequence = SequenceFolderSource(folder).info();  // throws naming the folder
+  OpenNIUser user;
+  const std::string uri = virtualDeviceUri(folder, 0.0);
+  openni::Device device;
+  if (device.open(uri.c_str()) != openni::STATUS_OK)
+    throw InputError("OpenNI2 virtual device " + uri, std::string("cannot be opened: ") + openni::OpenNI::getExtendedError(),
+                     "run the hoi of a build (it loads build/openni2, where the driver libHoiSequence.so.0 is)");
+  openni::VideoStream depth, color;
+  const bool has_color = sequence.hasColor();
+  if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK ||
+      (has_color && color.create(device, openni::SENSOR_COLOR) != openni::STATUS_OK))
+    throw InputError(uri, std::string("cannot open its streams: ") + openni::OpenNI::getExtendedError());
+  openni::Recorder recorder;
+  if (recorder.create(oni.c_str()) != openni::STATUS_OK)
+    throw InputError(oni.string(), "cannot be created", "check that its folder exists and is writable");
+  recorder.attach(depth, false);
+  if (has_color) recorder.attach(color, false);
+  recorder.start();
+  depth.start();  // the device plays from frame 0 once both streams run
+  if (has_color) color.start();
+  // Until the last frame reached both streams (the recorder sees every frame as it arrives).
+  const int last = sequence.frame_count - 1;
+  int depth_seen = -1, color_seen = has_color ? -1 : last;
+  while (depth_seen < last || color_seen < last) {
+    openni::VideoStream* streams[] = {&depth, &color};
+    int ready = -1;
+    if (openni::OpenNI::waitForAnyStream(streams, has_color ? 2 : 1, &ready, 5000) != openni::STATUS_OK) {
+      recorder.stop();
+      throw InputError(uri, "stopped after frame " + std::to_string(std::min(depth_seen, color_seen)) + " of " +
+                                std::to_string(sequence.frame_count),
+                       "check the frames of the folder with hoi info");
+    }
+    openni::VideoFrameRef frame;
+    if (streams[ready]->readFrame(&frame) != openni::STATUS_OK) continue;
+    (ready == 0 ? depth_seen : color_seen) = frame.getFrameIndex();
+    if (progress && ready == 0) progress(depth_seen + 1, sequence.frame_count);
+  }
+  recorder.stop();
+  recorder.destroy();  // writes the seek tables and closes the file
+  depth.stop();
+  if (has_color) color.stop();
+  writeJsonFileAtomically(oniSequenceSidecar(oni), sequenceInfoToJson(sequence));
+  return sequence.frame_count;
 }
 
 }  // namespace hoi

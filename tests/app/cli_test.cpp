@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
@@ -425,6 +426,45 @@ TEST_F(CliTest, RunStoppedBySigtermResumesWithTheUninterruptedResults) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   ASSERT_EQ(framesWithoutTimings(out).size(), 16u);
   EXPECT_EQ(framesWithoutTimings(out), framesWithoutTimings(whole));
+}
+
+// hoi convert: a folder to .oni through the virtual OpenNI2 device and back keeps every depth byte,
+// the colour and the cameras; hoi info reads the recording and the device; bad arguments exit 2.
+TEST_F(CliTest, ConvertRoundTripsAFolderThroughOni) {
+  const fs::path seq = dir_ / "mb", oni = dir_ / "mb.oni", back = dir_ / "back";
+  ASSERT_EQ(run("synth --scenario movebox --frames 40 --first 5 --out " + seq.string()).exit_code, 0);
+  const CliResult recorded = run("convert " + seq.string() + " " + oni.string());
+  ASSERT_EQ(recorded.exit_code, 0) << recorded.err;
+  EXPECT_NE(recorded.out.find("recorded 5 frames"), std::string::npos) << recorded.out;
+  const CliResult info = run("info " + oni.string());
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("frames         5 (all checked)"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("cx 158.30"), std::string::npos) << info.out;  // the folder's, not a centred guess
+  EXPECT_NE(info.out.find("depth scale    0.000125"), std::string::npos) << info.out;
+  const CliResult device = run("info device:hoi-sequence://" + seq.string());
+  ASSERT_EQ(device.exit_code, 0) << device.err;
+  EXPECT_NE(device.out.find("frames         live stream"), std::string::npos) << device.out;
+  EXPECT_NE(device.out.find("name           movebox"), std::string::npos) << device.out;
+  ASSERT_EQ(run("convert " + oni.string() + " " + back.string()).exit_code, 0);
+  for (int i = 0; i < 5; ++i) {
+    char name[16];
+    std::snprintf(name, sizeof(name), "%06d.png", i);
+    const cv::Mat a = cv::imread((seq / "depth" / name).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat b = cv::imread((back / "depth" / name).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(a.empty());
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "depth " << name;
+    const cv::Mat ca = cv::imread((seq / "color" / name).string()), cb = cv::imread((back / "color" / name).string());
+    EXPECT_EQ(cv::norm(ca, cb, cv::NORM_INF), 0.0) << "colour " << name;
+  }
+  EXPECT_EQ(nlohmann::json::parse(slurp(seq / "sequence.json")), nlohmann::json::parse(slurp(back / "sequence.json")));
+  const CliResult again = run("convert " + seq.string() + " " + oni.string());
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+  const CliResult not_oni = run("convert " + seq.string() + " " + (dir_ / "x.txt").string());
+  EXPECT_EQ(not_oni.exit_code, 2);
+  EXPECT_NE(not_oni.err.find("x.txt"), std::string::npos) << not_oni.err;
+  EXPECT_EQ(run("convert " + (dir_ / "missing.oni").string() + " " + (dir_ / "out").string()).exit_code, 2);
 }
 
 TEST_F(CliTest, RunEvalAndLabelsEndToEnd) {

@@ -6,6 +6,7 @@ add_executable(hoi_workbench_tests workbench_test.cpp)
 target_link_libraries(hoi_workbench_tests PRIVATE hoi_workbench_window Qt5::Test ${VTK_LIBRARIES})
 target_compile_options(hoi_workbench_tests PRIVATE ${HOI_WARNINGS})
 vtk_module_autoinit(TARGETS hoi_workbench_tests MODULES ${VTK_LIBRARIES})
+add_dependencies(hoi_workbench_tests HoiSequence)  # the virtual OpenNI2 device of the capture test
 
 set(HOI_GUI_TEST_LAUNCHER ${CMAKE_CURRENT_SOURCE_DIR}/run_with_display.sh)
 add_test(NAME workbench_gui COMMAND ${HOI_GUI_TEST_LAUNCHER} $<TARGET_FILE:hoi_workbench_tests>)

@@ -23,6 +23,7 @@
 #include <QSettings>
 #include "base/json_io.h"
 #include "io/sequence_folder.h"
+#include "io/openni_source.h"
 #include "widgets/timeline_widget.h"
 #include "widgets/tuning_panel.h"
 #include <QAction>
@@ -918,6 +919,36 @@ class WorkbenchTest : public QObject {
     window.startCapture(recorded);
     QVERIFY(!window.isCapturing());
     QVERIFY(window.lastError().contains("recorded"));
+  }
+
+  // A live OpenNI2 device without hardware: the project's virtual device serves a folder. The
+  // workbench captures and records from it; its unplug after 8 frames ends the capture with a
+  // message, and the frames recorded so far are a readable sequence of the device's bytes.
+  void captureFromTheVirtualOpenNIDeviceSurvivesItsUnplug() {
+    QTemporaryDir dir;
+    const QString seq = freshSequence(dir, "demo", 30);
+    Session session;
+    MainWindow window(&session, false);
+    window.show();
+    const std::string uri = virtualDeviceUri(seq.toStdString(), 1.0, 8);
+    QVERIFY(window.openSequence(QString::fromStdString("device:" + uri)));
+    const QString recorded = dir.filePath("from_device");
+    window.startCapture(recorded);
+    QVERIFY(window.isCapturing());
+    QTRY_VERIFY_WITH_TIMEOUT(!window.isCapturing(), 15000);
+    QVERIFY2(window.lastError().contains("unplugged"), qPrintable(window.lastError()));
+    SequenceFolderSource kept(recorded.toStdString());
+    QVERIFY(kept.info().frame_count >= 1);
+    QVERIFY(kept.info().frame_count <= 8);
+    QCOMPARE(kept.info().cameras.depth.cx, SequenceFolderSource(seq.toStdString()).info().cameras.depth.cx);
+    // Each recorded frame is one of the eight the device served, byte for byte.
+    SequenceFolderSource served(seq.toStdString());
+    for (int k = 0; k < kept.info().frame_count; ++k) {
+      const cv::Mat depth = kept.read(k).depth;
+      bool found = false;
+      for (int i = 0; i < 8 && !found; ++i) found = cv::norm(depth, served.read(i).depth, cv::NORM_INF) == 0.0;
+      QVERIFY2(found, qPrintable(QString("recorded frame %1 is none of the device's").arg(k)));
+    }
   }
 
   // The prefetch worker hands out what reading the frame here gives (the same depth, cloud and
