@@ -64,8 +64,10 @@ target_compile_definitions(hoi_core_tests PRIVATE HOI_SHARED_DATA_DIR="${HOI_SHA
   HOI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HOI_MODULE_GRAPH_FILE="${HOI_CORE_MODULE_GRAPH_FILE}")
 target_link_libraries(hoi_core_tests PRIVATE hoi_sim hoi_core GTest::gtest GTest::gtest_main)
 target_compile_options(hoi_core_tests PRIVATE ${HOI_WARNINGS})
-# The virtual OpenNI2 device the OpenNI tests play from (app/openni_driver).
+# The virtual OpenNI2 device the OpenNI tests play from (app/openni_driver); OpenNI2 itself for the
+# recording made from its DummyDevice.
 add_dependencies(hoi_core_tests HoiSequence)
+target_link_libraries(hoi_core_tests PRIVATE PkgConfig::OPENNI2)
 gtest_discover_tests(hoi_core_tests PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user runs it.
@@ -108,7 +110,8 @@ endif()
 # its seeds and the inputs that once crashed it; new interesting inputs go to build/fuzz-corpus/READER.
 if(HOI_FUZZ)
   set(HOI_FUZZED_READERS sequence_json depth_png color_image ground_truth_json results_json labels_json coco_json
-      hand_json pose_json parameters_json pose_prior_json mesh_ply mesh_obj checkpoint)
+      hand_json pose_json parameters_json pose_prior_json mesh_ply mesh_obj checkpoint ijcv16_off ijcv16_motion
+      ijcv16_skin)
   add_custom_target(fuzz_all)
   foreach(reader IN LISTS HOI_FUZZED_READERS)
     add_executable(fuzz_${reader} fuzz/fuzz_reader.cpp fuzz/fuzzed_readers.cpp core/test_support.cpp)

@@ -171,7 +171,21 @@ struct OpenNISource::Impl {
     info.fps = described.fps;
   }
 
+  // Waits up to kFrameWaitMs for a frame of `stream`: readFrame alone blocks for ever when OpenNI2's
+  // player drops a recording's frames (a stream recorded without a cropping property) or the file
+  // is damaged.
+  static constexpr int kFrameWaitMs = 5000;
+  bool frameArrives(openni::VideoStream& stream) {
+    openni::VideoStream* streams[] = {&stream};
+    int ready = -1;
+    return openni::OpenNI::waitForAnyStream(streams, 1, &ready, kFrameWaitMs) == openni::STATUS_OK;
+  }
+
   Frame readCurrent(int index) {
+    if (is_file && !frameArrives(depth))
+      throw InputError(origin, "delivers no depth frame " + std::to_string(index) + " within 5 s",
+                       "the recording is damaged, or its driver wrote streams OpenNI2's player drops (one "
+                       "without a cropping property); record it again");
     openni::VideoFrameRef depth_frame;
     if (depth.readFrame(&depth_frame) != openni::STATUS_OK || !depth_frame.isValid())
       throw InputError(origin, "stopped delivering depth frames at frame " + std::to_string(index),
@@ -184,7 +198,7 @@ struct OpenNISource::Impl {
                     const_cast<void*>(depth_frame.getData()),
                     static_cast<size_t>(depth_frame.getStrideInBytes()));
     frame.depth = wrapped.clone();
-    if (has_color) {
+    if (has_color && (!is_file || frameArrives(color))) {
       openni::VideoFrameRef color_frame;
       if (color.readFrame(&color_frame) == openni::STATUS_OK && color_frame.isValid() &&
           color_frame.getVideoMode().getPixelFormat() == openni::PIXEL_FORMAT_RGB888) {

@@ -37,6 +37,13 @@ TriangleMesh readOff(const fs::path& path) {
   int nv = 0, nf = 0, ne = 0;
   if (!(in >> tag >> nv >> nf >> ne) || tag != "OFF" || nv <= 0 || nf <= 0)
     throw InputError(path.string(), "not an OFF mesh (expected 'OFF' and vertex/face counts)");
+  // A vertex takes at least 6 bytes ("0 0 0\n"), a face 8 ("3 0 1 2\n"): counts the file cannot
+  // hold are refused before anything is allocated.
+  std::error_code size_error;
+  const std::uintmax_t bytes = fs::file_size(path, size_error);
+  if (size_error || static_cast<std::uintmax_t>(nv) * 6 + static_cast<std::uintmax_t>(nf) * 8 > bytes)
+    throw InputError(path.string(), "announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                                        " faces, more than its " + std::to_string(bytes) + " bytes can hold");
   TriangleMesh mesh;
   mesh.vertices.resize(nv);
   for (auto& v : mesh.vertices) {

@@ -22,6 +22,7 @@
 #include "pipeline/run_checkpoint.h"
 #include "pipeline/tracking_pipeline.h"
 #include "pipeline/sequence_run.h"
+#include "synth/ijcv16_import.h"
 #include "tracking/hand_pose_prior.h"
 
 namespace hoi::fuzz {
@@ -73,6 +74,21 @@ void readCheckpoint(const fs::path& path) {
   TrackingPipeline pipeline(hand, smallSequence().cameras, smallSequence().fps, options, RefinementMode::kFull,
                             HandPose::Zero(), Eigen::Isometry3d::Identity());
   pipeline.restoreState(file.state, path.string());
+}
+
+// A tiny recorded model in the ijcv16 layout (a tetrahedron skinned to two bones over two frames):
+// the fuzzed file replaces one of its three.
+void writeTinySkinnedModel(const fs::path& folder) {
+  std::ofstream(folder / "m.OFF") << "OFF\n4 4 0\n0 0 0\n10 0 0\n0 10 0\n0 0 10\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  std::ofstream(folder / "m.MOTION") << "Bone0\n1 0 0 0 1 0 0 0 1 0 0 0\n1 0 0 0 1 0 0 0 1 0 0 0\n"
+                                        "Bone1\n1 0 0 0 1 0 0 0 1 0 0 0\n1 0 0 0 1 0 0 0 1 10 0 0\n";
+  std::ofstream(folder / "m.SKIN") << "2\nBone0 Bone1\n1 0\n0.5 0.5\n0 1\n0.25 0.75\n";
+}
+
+void readSkinnedModelWith(const std::string& extension, const std::uint8_t* data, std::size_t size) {
+  writeTinySkinnedModel(scratch().folder);
+  write(scratch().folder / ("m." + extension), data, size);
+  loadSkinnedModel(scratch().folder, "m");
 }
 
 void readSequenceFrame(const fs::path& folder) {
@@ -133,6 +149,9 @@ const std::map<std::string, Reader>& readers() {
        [](const std::uint8_t* d, std::size_t n) { HandPosePrior::load(write(scratch().folder / "prior.json", d, n)); }},
       {"checkpoint",
        [](const std::uint8_t* d, std::size_t n) { readCheckpoint(write(scratch().folder / "r.json.checkpoint", d, n)); }},
+      {"ijcv16_off", [](const std::uint8_t* d, std::size_t n) { readSkinnedModelWith("OFF", d, n); }},
+      {"ijcv16_motion", [](const std::uint8_t* d, std::size_t n) { readSkinnedModelWith("MOTION", d, n); }},
+      {"ijcv16_skin", [](const std::uint8_t* d, std::size_t n) { readSkinnedModelWith("SKIN", d, n); }},
       {"mesh_ply", [](const std::uint8_t* d, std::size_t n) { loadTriangleMesh(write(scratch().folder / "mesh.ply", d, n)); }},
       {"mesh_obj", [](const std::uint8_t* d, std::size_t n) { loadTriangleMesh(write(scratch().folder / "mesh.obj", d, n)); }},
   };

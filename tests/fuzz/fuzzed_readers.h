@@ -13,7 +13,9 @@
 namespace hoi::fuzz {
 
 // sequence_json, depth_png, color_image, ground_truth_json, results_json, labels_json, coco_json,
-// hand_json, pose_json, parameters_json, pose_prior_json, mesh_ply, mesh_obj, checkpoint.
+// hand_json, pose_json, parameters_json, pose_prior_json, mesh_ply, mesh_obj, checkpoint, and the
+// ijcv16 importer's ijcv16_off, ijcv16_motion, ijcv16_skin (an .oni is parsed by OpenNI2's own
+// player, not here).
 const std::vector<std::string>& fuzzedReaders();
 
 // Reads `data` as the file of `reader`. Throws InputError for bad input; std::invalid_argument for

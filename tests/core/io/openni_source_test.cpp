@@ -8,6 +8,7 @@
 #include "io/sequence_folder.h"
 
 #include <cmath>
+#include <OpenNI.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
@@ -124,6 +125,41 @@ TEST(OpenNISource, AFolderRecordedToOniReadsBackUnchanged) {
     FAIL() << "a sidecar of other sizes was used";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("seq.oni.sequence.json"), std::string::npos) << e.what();
+  }
+}
+
+// A recording whose frames OpenNI2's own player drops (OpenNI2's DummyDevice, whose streams have no
+// cropping property) ends with a message naming it instead of waiting for ever.
+TEST(OpenNISource, ARecordingWhoseFramesNeverComeIsAnErrorNotAHang) {
+  ASSERT_EQ(openni::OpenNI::initialize(), openni::STATUS_OK);
+  openni::Device dummy;
+  if (dummy.open("Dummy") != openni::STATUS_OK) GTEST_SKIP() << "OpenNI2's DummyDevice driver is not installed";
+  test::TempDir dir;
+  const std::string oni = (dir / "dummy.oni").string();
+  {
+    openni::VideoStream depth;
+    ASSERT_EQ(depth.create(dummy, openni::SENSOR_DEPTH), openni::STATUS_OK);
+    openni::Recorder recorder;
+    ASSERT_EQ(recorder.create(oni.c_str()), openni::STATUS_OK);
+    recorder.attach(depth, false);
+    recorder.start();
+    depth.start();
+    for (int i = 0; i < 3; ++i) {
+      openni::VideoFrameRef frame;
+      depth.readFrame(&frame);
+    }
+    recorder.stop();
+    recorder.destroy();
+    depth.stop();
+    depth.destroy();
+  }
+  dummy.close();
+  auto recording = OpenNISource::openFile(oni);
+  try {
+    recording->next();
+    FAIL() << "a frame came from a recording OpenNI2 cannot play";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("delivers no depth frame 0"), std::string::npos) << e.what();
   }
 }
 
