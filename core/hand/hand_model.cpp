@@ -1,5 +1,7 @@
 #include "hand/hand_model.h"
 
+#include <array>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -354,12 +356,41 @@ double HandModel::blockSignedDistance(const PosedHand& posed, int block, const V
 HandSurfaceQuery HandModel::querySurface(const PosedHand& posed, const Vec3& p) const {
   HandSurfaceQuery best;
   best.signed_distance = std::numeric_limits<double>::infinity();
-  for (size_t b = 0; b < blocks_.size(); ++b) {
+  // A block lies inside the ball around its spheres' mean that holds them all, so its signed
+  // distance is at least the distance to that ball. The block nearest by that bound is evaluated
+  // first; then, in order, every block whose bound is below the best distance so far. The result
+  // is the full minimum's: the first block of the smallest distance.
+  constexpr size_t kMaxBoundedBlocks = 64;
+  const size_t count = blocks_.size();
+  std::array<double, kMaxBoundedBlocks> lower;
+  size_t first = 0;
+  if (count <= kMaxBoundedBlocks) {
+    for (size_t b = 0; b < count; ++b) {
+      const HandBlock& block = blocks_[b];
+      const int n = block.isWedge() ? 3 : 2;
+      Vec3 mean = Vec3::Zero();
+      for (int k = 0; k < n; ++k) mean += posed.centres[block.spheres[k]];
+      mean /= n;
+      double reach = 0.0;
+      for (int k = 0; k < n; ++k)
+        reach = std::max(reach, (posed.centres[block.spheres[k]] - mean).norm() + spheres_[block.spheres[k]].radius);
+      lower[b] = (p - mean).norm() - reach;
+      if (lower[b] < lower[first]) first = b;
+    }
+  }
+  auto consider = [&](size_t b) {
     const double d = blockSignedDistance(posed, static_cast<int>(b), p);
-    if (d < best.signed_distance) {
+    if (d < best.signed_distance || (d == best.signed_distance && static_cast<int>(b) < best.block)) {
       best.signed_distance = d;
       best.block = static_cast<int>(b);
     }
+  };
+  if (count <= kMaxBoundedBlocks) {
+    if (count > 0) consider(first);
+    for (size_t b = 0; b < count; ++b)
+      if (b != first && !(lower[b] > best.signed_distance)) consider(b);
+  } else {
+    for (size_t b = 0; b < count; ++b) consider(b);
   }
   blockSignedDistance(posed, best.block, p, &best.closest_point);
   const Vec3 offset = p - best.closest_point;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "core/test_support.h"
@@ -84,6 +85,37 @@ TEST(HandModel, PointJacobianMatchesNumericDifferences) {
       }
     }
   }
+}
+
+// querySurface skips the blocks whose bounding ball lies farther than the best distance found; it
+// must still return the brute-force minimum over every block (the first block of the smallest
+// distance), inside the hand, near it and far from it.
+TEST(HandModel, SurfaceQueriesFindTheMinimumOverEveryBlock) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  HandPose theta = hand.restPose();
+  theta[fingerDofBase(1)] = 0.6;  // a bent index
+  const PosedHand posed = hand.pose(theta);
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& c : posed.centres) box.extend(c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int inside = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double margin = i < 2000 ? 0.01 : 0.2;
+    Eigen::Vector3d p;
+    for (int a = 0; a < 3; ++a) p[a] = box.min()[a] - margin + unit(rng) * (box.sizes()[a] + 2 * margin);
+    double best = std::numeric_limits<double>::infinity();
+    int best_block = -1;
+    for (size_t b = 0; b < hand.blocks().size(); ++b) {
+      const double d = hand.blockSignedDistance(posed, static_cast<int>(b), p);
+      if (d < best) best = d, best_block = static_cast<int>(b);
+    }
+    const HandSurfaceQuery q = hand.querySurface(posed, p);
+    ASSERT_EQ(q.signed_distance, best) << "point " << i;
+    ASSERT_EQ(q.block, best_block) << "point " << i;
+    inside += best < 0.0;
+  }
+  EXPECT_GT(inside, 20);  // the points reached inside the hand too
 }
 
 TEST(HandModel, ClampRespectsLimits) {
