@@ -90,11 +90,15 @@ std::string number(double v, int digits = 2) { return std::isfinite(v) ? fmt::fo
 std::string percent(double v) { return std::isfinite(v) ? fmt::format("{:.1f} %", 100.0 * v) : "-"; }
 
 // The table of the split's means, one row per mode, and full against bl where both ran.
-std::string reportMarkdown(const std::string& split, const std::string& kinematics,
+std::string reportMarkdown(const std::string& split, const std::string& kinematics, const std::string& init,
                            const std::vector<std::string>& mode_names, const std::vector<BenchmarkMetrics>& means,
                            const std::vector<BenchmarkSequenceSpec>& specs,
                            const std::vector<std::vector<BenchmarkMetrics>>& per_sequence) {
-  std::string md = fmt::format("# hoi bench: split {}, kinematics {}\n\n", split, kinematics);
+  std::string md = fmt::format("# hoi bench: split {}, kinematics {}{}\n\n", split, kinematics,
+                               kinematics == "tracker" ? ", init " + init : std::string());
+  if (init == "truth-each-frame")
+    md += "Every frame's hand started from the ground truth of the frame before: the error of one frame's fit, "
+          "without drift (a diagnostic, not the tracker's accuracy on a recording).\n\n";
   md += fmt::format("{} sequences; means over the sequences (each weighs the same).\n\n", specs.size());
   md += "| mode | tip px (seen / hidden) | tip mm (seen / hidden) | PCK AUC | implausible (paper / true) | "
         "penetration mm | intersection cm3 | sim. displacement mm | contact F1 | force error N | replay drift mm "
@@ -211,8 +215,9 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--init", args->init,
                  "the tracker's first pose: truth (the ground truth's frame 0) or auto (the automatic start, as on a "
-                 "recording without one)")
-      ->check(CLI::IsMember({"truth", "auto"}))
+                 "recording without one), truth-each-frame (every frame's hand from the truth of the frame before: "
+                 "one frame's fit without drift, a diagnostic)")
+      ->check(CLI::IsMember({"truth", "auto", "truth-each-frame"}))
       ->capture_default_str();
   app.add_option("--modes", args->modes, "comma-separated modes of bl, cso, cso+fri, full")->capture_default_str();
   app.add_option("--filter", args->filter, "only the sequences whose name contains TEXT (e.g. egocentric, mug)");
@@ -304,6 +309,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
           TrackerInputs inputs =
               loadTrackerInputs(folder, {}, {}, args->init == "auto" ? TrackerStart::kAutomatic : TrackerStart::kPoseOrTruth);
           if (inputs.initialisation.empty()) startAutomatically(inputs, options);
+          if (args->init == "truth-each-frame") restartFromTruthEachFrame(inputs, folder);
           // The default hand is calibrated as `hoi run` calibrates it (calibrate.automatic), or on request.
           if (args->calibrate_hand || (options.calibrate.automatic && inputs.default_hand)) {
             calibrated_any = true;
@@ -373,7 +379,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
                                         {"parameters", registry.toJson()}, {"sequences", sequences},
                                         {"modes", mode_means}};
     writeJsonFileAtomically(out / "report.json", report_json);
-    const std::string md = reportMarkdown(args->split, args->kinematics, mode_names, means, specs, per_sequence);
+    const std::string md = reportMarkdown(args->split, args->kinematics, args->init, mode_names, means, specs, per_sequence);
     {
       const fs::path temporary = out / "report.md.tmp";
       std::ofstream file(temporary);

@@ -107,8 +107,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
   app.add_option("--hand", args->hand, "sphere-mesh hand (JSON) for the tracker; default: the sequence's");
   app.add_option("--init", args->init,
                  "the tracker's first pose: default (--init-pose, else the ground truth, else automatic), auto (find the "
-                 "hand and the object in the first frame even where a ground truth exists)")
-      ->check(CLI::IsMember({"default", "auto"}))
+                 "hand and the object in the first frame even where a ground truth exists), truth-each-frame (the "
+                 "ground truth's frame 0, and every later frame's hand from the truth of the frame before: one frame's "
+                 "fit without drift, a diagnostic)")
+      ->check(CLI::IsMember({"default", "auto", "truth-each-frame"}))
       ->capture_default_str();
   app.add_option("--init-pose", args->init_pose, "hoi-pose/1 file with the first frame's theta and object pose (tracker); "
                                                  "default: the ground truth's first frame");
@@ -181,11 +183,17 @@ CommandRunner registerRunCommand(CLI::App& app) {
     std::optional<HandModel> tracked_hand;  // the tracker's hand, written into the results
     try {
       if (args->kinematics == "tracker") {
-        if (args->init == "auto" && !args->init_pose.empty())
-          throw InputError("--init auto", "and --init-pose both give the first pose", "pass one of them");
+        if (args->init != "default" && !args->init_pose.empty())
+          throw InputError("--init " + args->init, "and --init-pose both give the first pose", "pass one of them");
+        const bool each_frame = args->init == "truth-each-frame";
+        if (each_frame && !std::filesystem::exists(std::filesystem::path(args->sequence) / "ground_truth.json"))
+          throw InputError((std::filesystem::path(args->sequence) / "ground_truth.json").string(), "does not exist",
+                           "--init truth-each-frame needs the true hand pose of every frame");
         TrackerInputs inputs = loadTrackerInputs(args->sequence, args->hand, resumed ? "" : args->init_pose,
                                                  args->init == "auto" || resumed ? TrackerStart::kAutomatic
+                                                 : each_frame                    ? TrackerStart::kPoseOrTruth
                                                                                  : TrackerStart::kPoseTruthOrAutomatic);
+        if (each_frame) restartFromTruthEachFrame(inputs, args->sequence);
         if (resumed) {  // the interrupted run's hand (calibrated, say), its poses from the checkpoint's state
           if (!resumed->header.contains("hand_model"))
             throw InputError(checkpoints.checkpointPath().string(), "holds no hand model", "run again without --resume");
@@ -197,6 +205,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
         }
         name = inputs.source->info().name;
         fmt::print("tracker: initialised from the {}\n", inputs.initialisation);
+        if (each_frame)
+          fmt::print("tracker: every frame's hand starts from the ground truth of the frame before (--init truth-each-frame)\n");
         if (!args->object_model.empty()) {
           inputs.known_object = loadKnownObjectModel(args->object_model, options.tracker.tsdf.voxelSizeM());
           fmt::print("tracker: known object model {} ({} vertices), no fusion\n", args->object_model,

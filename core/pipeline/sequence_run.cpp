@@ -187,6 +187,21 @@ TrackerInputs loadTrackerInputs(const std::filesystem::path& folder, const std::
   return inputs;
 }
 
+void restartFromTruthEachFrame(TrackerInputs& inputs, const std::filesystem::path& folder) {
+  const std::filesystem::path gt_path = folder / "ground_truth.json";
+  if (!std::filesystem::exists(gt_path))
+    throw InputError(gt_path.string(), "does not exist", "--init truth-each-frame needs a ground truth with theta per frame");
+  const GroundTruth truth = readGroundTruth(gt_path);
+  const int frame_count = inputs.source->info().frame_count;
+  inputs.truth_theta.assign(static_cast<size_t>(frame_count), std::nullopt);
+  for (const GroundTruthFrame& frame : truth.frames) {
+    if (!frame.has_theta)
+      throw InputError(gt_path.string(), "has no theta in frame " + std::to_string(frame.index),
+                       "--init truth-each-frame needs the true hand pose of every frame (a recording's tips are not enough)");
+    if (frame.index >= 0 && frame.index < frame_count) inputs.truth_theta[static_cast<size_t>(frame.index)] = frame.theta;
+  }
+}
+
 void startAutomatically(TrackerInputs& inputs, const PipelineOptions& options) {
   const SequenceInfo& info = inputs.source->info();
   KinematicTracker tracker(*inputs.hand, info.cameras, options.preprocess, options.tracker);
@@ -279,8 +294,22 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   const int total = frames > 0 ? std::min(frames, available) : available;
   std::vector<FrameResult> done = resumedFrames(control, total);
   if (control.resume) pipeline.restoreState(control.resume->state, "the checkpoint's state");
+  // --init truth-each-frame: the hand starts from the truth of the frame before (and moves on by the
+  // truth's last step); a frame whose truth before is missing follows the tracker's own estimate.
+  const auto truthAt = [&](int index) -> const std::optional<HandPose>* {
+    if (index < 0 || index >= static_cast<int>(inputs.truth_theta.size())) return nullptr;
+    const std::optional<HandPose>& theta = inputs.truth_theta[static_cast<size_t>(index)];
+    return theta ? &theta : nullptr;
+  };
   auto process = [&](int k) {
-    FrameResult result = pipeline.process(source.read(inputs.first_frame + k), info.depth_scale_m);
+    const int index = inputs.first_frame + k;
+    if (k > 0) {
+      if (const auto* before = truthAt(index - 1)) {
+        const auto* two_before = truthAt(index - 2);
+        pipeline.restartHand(**before, two_before ? **two_before : **before);
+      }
+    }
+    FrameResult result = pipeline.process(source.read(index), info.depth_scale_m);
     if (after_frame) after_frame(result, pipeline);
     return result;
   };

@@ -81,7 +81,16 @@ struct TrackerInputs {
   std::shared_ptr<const ObjectShape> known_object;  // set: the tracker uses it instead of fusing (loadKnownObjectModel)
   std::shared_ptr<const HandPosePrior> pose_prior;  // set: the hand ICP's prior instead of the shipped one (loadPosePrior)
   bool default_hand = false;  // the hand is the default right hand: none was given or came with the sequence
+  // Set (restartFromTruthEachFrame): the ground truth's theta per frame index, and every frame's
+  // hand starts from the truth of the frame before. Empty: the tracker follows its own estimates.
+  std::vector<std::optional<HandPose>> truth_theta;
 };
+
+// `--init truth-each-frame`: the tracker starts from the ground truth's first frame and every later
+// frame's hand from the truth of the frame before (KinematicTracker::restartHand): the error of one
+// frame's fit, free of the drift of the frames before it (a diagnostic: a recording has no truth).
+// Throws InputError naming ground_truth.json when it is missing or a frame has no theta.
+void restartFromTruthEachFrame(TrackerInputs& inputs, const std::filesystem::path& folder);
 
 // A finger-pose prior for the tracker (`--pose-prior FILE`, written by `hoi learn-pose-prior`).
 // It acts only with hand_icp.pose_prior_weight > 0: with the weight at 0 this is an InputError

@@ -22,6 +22,8 @@ class TrackingPipeline {
   FrameResult process(const Frame& frame, double depth_scale_m);
 
   void forceObjectComplete() { tracker_.forceObjectComplete(); }
+  // The hand restarted before the next frame (KinematicTracker::restartHand); the physics keeps its history.
+  void restartHand(const HandPose& theta, const HandPose& theta_before) { tracker_.restartHand(theta, theta_before); }
   // A known object model instead of the fused one (KinematicTracker::useKnownObject); before the first frame.
   void useKnownObject(std::shared_ptr<const ObjectShape> object) { tracker_.useKnownObject(std::move(object)); }
   // The hand ICP's finger-pose prior (KinematicTracker::usePosePrior).

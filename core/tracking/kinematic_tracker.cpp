@@ -84,6 +84,16 @@ void KinematicTracker::feedback(const HandPose& refined_theta) {
     theta_ = refined;
 }
 
+void KinematicTracker::restartHand(const HandPose& theta, const HandPose& theta_before) {
+  if (!theta.allFinite() || !theta_before.allFinite())
+    throw InputError("restart theta", "holds NaN or infinity", "give finite hand poses");
+  theta_ = theta_previous_ = hand_.limits().clamp(theta);
+  wrist_step_ = theta_.head<6>() - hand_.limits().clamp(theta_before).head<6>();
+  hand_lost_previous_ = false;
+  reacquire_left_ = 0;
+  last_healthy_theta_ = theta_;
+}
+
 cv::Mat KinematicTracker::handDepthMetres() const {
   const cv::Mat& depth = depthMetres();
   cv::Mat hand(depth.size(), CV_32FC1, cv::Scalar(0.0f));

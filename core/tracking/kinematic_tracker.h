@@ -155,6 +155,11 @@ class KinematicTracker {
   KinematicEstimate track(const Frame& frame, double depth_scale_m);
   // The refined pose of the last frame (the paper's feedback); the next frame starts from it.
   void feedback(const HandPose& refined_theta);
+  // The hand's state as if the frame before had been tracked to `theta` and the one before that to
+  // `theta_before` (the wrist's prediction moves on by their difference); the object's state and
+  // the fused model stay. `hoi run --init truth-each-frame` restarts every frame from the truth so
+  // that one frame's fit is measured without the drift of the frames before.
+  void restartHand(const HandPose& theta, const HandPose& theta_before);
   // Declares the object model complete now (the GUI's and CLI's "force").
   void forceObjectComplete();
   // A known object model (a scan or CAD mesh in the object's canonical frame, the frame the initial

@@ -251,6 +251,22 @@ TEST_F(CliTest, RunStartsAutomaticallyAndSavesItsSegmentation) {
   EXPECT_FALSE(fs::exists(dir_ / "none.json"));
 }
 
+// --init truth-each-frame (a diagnostic): hoi run says so and tracks; without a ground truth, or
+// with a start pose as well, exit 2 naming what is missing.
+TEST_F(CliTest, RunFromTheTruthEachFrameNeedsAGroundTruth) {
+  const std::string seq = (dir_ / "mbt").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 3 --out " + seq).exit_code, 0);
+  const CliResult r = run("run " + seq + " --mode bl --init truth-each-frame --out " + (dir_ / "t.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("every frame's hand starts from the ground truth of the frame before"), std::string::npos) << r.out;
+  EXPECT_EQ(run("run " + seq + " --init truth-each-frame --init-pose x.json --out " + (dir_ / "u.json").string()).exit_code, 2);
+  fs::remove(fs::path(seq) / "ground_truth.json");
+  const CliResult none = run("run " + seq + " --mode bl --init truth-each-frame --out " + (dir_ / "v.json").string());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("ground_truth.json"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir_ / "v.json"));
+}
+
 TEST_F(CliTest, CalibrateHandWritesAHandTheRunTracksWith) {
   const std::string seq = (dir_ / "mbc").string();
   ASSERT_EQ(run("synth --scenario movebox --frames 3 --out " + seq).exit_code, 0);

@@ -278,6 +278,41 @@ TEST(KinematicTracker, AMovingHandIsFollowedAndReacquiredAfterADropout) {
   EXPECT_GT(held_back[16], 10.0);  // without re-acquiring, the stale prior holds it back
 }
 
+// `--init truth-each-frame`: every frame starts from the truth of the frame before, its wrist moved
+// on by the truth's last step. Without fitting (no ICP iterations, no recovery) each frame's pose is
+// exactly that prediction, whatever the frames before did; a sequence without a truth is refused.
+TEST(KinematicTracker, TruthEachFrameStartsEveryFrameFromTheTruthBefore) {
+  TrackerInputs inputs = loadTrackerInputs(trackerSequence());
+  restartFromTruthEachFrame(inputs, trackerSequence());
+  const GroundTruth truth = readGroundTruth(trackerSequence() / "ground_truth.json");
+  ASSERT_EQ(inputs.truth_theta.size(), truth.frames.size());
+  PipelineOptions options;
+  options.tracker.hand_icp.max_iterations = 0;
+  options.tracker.recover = false;
+  inputs.initial_theta.head<3>() += Eigen::Vector3d(0.02, 0.0, 0.0);  // a start 2 cm off: forgotten after frame 0
+  const std::vector<FrameResult> frames = runTracker(inputs, options, RefinementMode::kBaseline, 6);
+  ASSERT_EQ(frames.size(), 6u);
+  EXPECT_NEAR(frames[0].theta_kinematic[0], truth.frames[0].theta[0] + 0.02, 1e-9);
+  EXPECT_LT((frames[1].theta_kinematic - inputs.hand->limits().clamp(truth.frames[0].theta)).cwiseAbs().maxCoeff(), 1e-9);
+  for (int k = 2; k < 6; ++k) {
+    HandPose expected = truth.frames[k - 1].theta;
+    expected.head<6>() += truth.frames[k - 1].theta.head<6>() - truth.frames[k - 2].theta.head<6>();
+    expected = inputs.hand->limits().clamp(expected);
+    EXPECT_LT((frames[k].theta_kinematic - expected).cwiseAbs().maxCoeff(), 1e-9) << "frame " << k;
+  }
+
+  test::TempDir empty;
+  std::filesystem::copy(trackerSequence(), empty / "seq", std::filesystem::copy_options::recursive);
+  std::filesystem::remove(empty / "seq" / "ground_truth.json");
+  TrackerInputs without = loadTrackerInputs(empty / "seq", {}, {}, TrackerStart::kAutomatic);
+  try {
+    restartFromTruthEachFrame(without, empty / "seq");
+    FAIL() << "no ground truth was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ground_truth.json"), std::string::npos) << e.what();
+  }
+}
+
 TEST(KinematicTracker, RunsInThePipelineWithFeedbackAndStopsOnCancel) {
   TrackerInputs inputs = loadTrackerInputs(trackerSequence());
   PipelineOptions options;
