@@ -79,7 +79,9 @@ nlohmann::json checkpointHeader(const RunArguments& args, const nlohmann::json& 
   return {{"sequence", absoluteOrEmpty(args.sequence)}, {"mode", args.mode},           {"kinematics", args.kinematics},
           {"frames", args.frames},                      {"parameters", parameters},    {"hand", absoluteOrEmpty(args.hand)},
           {"object_model", absoluteOrEmpty(args.object_model)},
-          {"pose_prior", absoluteOrEmpty(args.pose_prior)}};
+          {"pose_prior", absoluteOrEmpty(args.pose_prior)},
+          // Only the restarts change the frames after the start (a resumed run's start is its checkpoint).
+          {"hand_restarts", args.init == "truth-each-frame" ? "from the truth each frame" : "never"}};
 }
 
 // Throws InputError naming the first field in which the interrupted run's command differs.

@@ -410,6 +410,9 @@ TEST_F(CliTest, RunResumesAfterAFailedFrameWithTheUninterruptedResults) {
   const CliResult other = run("run " + seq + " --out " + out + " --resume --set slide.alpha=0.5");
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_NE(other.err.find("was written by a run with another parameters"), std::string::npos) << other.err;
+  const CliResult restarted = run("run " + seq + " --out " + out + " --resume --init truth-each-frame");
+  EXPECT_EQ(restarted.exit_code, 2);
+  EXPECT_NE(restarted.err.find("was written by a run with another hand_restarts"), std::string::npos) << restarted.err;
   const CliResult resumed = run("run " + seq + " --out " + out + " --resume");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("resume: 8 frames from"), std::string::npos) << resumed.out;
