@@ -296,18 +296,17 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   if (control.resume) pipeline.restoreState(control.resume->state, "the checkpoint's state");
   // --init truth-each-frame: the hand starts from the truth of the frame before (and moves on by the
   // truth's last step); a frame whose truth before is missing follows the tracker's own estimate.
-  const auto truthAt = [&](int index) -> const std::optional<HandPose>* {
+  const auto truthAt = [&](int index) -> const HandPose* {
     if (index < 0 || index >= static_cast<int>(inputs.truth_theta.size())) return nullptr;
     const std::optional<HandPose>& theta = inputs.truth_theta[static_cast<size_t>(index)];
-    return theta ? &theta : nullptr;
+    return theta ? &*theta : nullptr;
   };
   auto process = [&](int k) {
     const int index = inputs.first_frame + k;
-    if (k > 0) {
-      if (const auto* before = truthAt(index - 1)) {
-        const auto* two_before = truthAt(index - 2);
-        pipeline.restartHand(**before, two_before ? **two_before : **before);
-      }
+    const HandPose* before = k > 0 ? truthAt(index - 1) : nullptr;
+    if (before) {
+      const HandPose* two_before = truthAt(index - 2);
+      pipeline.restartHand(*before, two_before ? *two_before : *before);
     }
     FrameResult result = pipeline.process(source.read(index), info.depth_scale_m);
     if (after_frame) after_frame(result, pipeline);
