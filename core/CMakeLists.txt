@@ -44,7 +44,7 @@ hoi_core_module(hand
 
 hoi_core_module(object
   SOURCES object/object_shape.cpp object/triangle_mesh_distance.cpp object/tsdf_volume.cpp
-          object/fused_object_shape.cpp object/distance_grid.cpp
+          object/fused_object_shape.cpp object/distance_grid.cpp object/deformation_graph.cpp
   DEPENDS base geometry
   PUBLIC_LIBS ${HOI_OPENCV}
   PRIVATE_LIBS ${PCL_LIBRARIES} OpenMP::OpenMP_CXX)

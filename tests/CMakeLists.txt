@@ -26,6 +26,7 @@ add_executable(hoi_core_tests
   core/object/object_shape_test.cpp
   core/object/triangle_mesh_distance_test.cpp
   core/object/distance_grid_test.cpp
+  core/object/deformation_graph_test.cpp
   core/tracking/depth_preprocessing_test.cpp
   core/tracking/model_segmentation_test.cpp
   core/tracking/tracking_scene.cpp

@@ -18,6 +18,7 @@
 #include "sim/benchmark_split.h"
 #include "synth/scenario_writer.h"
 #include "io/sequence_folder.h"
+#include "object/deformation_graph.h"
 #include "object/distance_grid.h"
 #include "object/fused_object_shape.h"
 #include "object/object_shape.h"
@@ -236,6 +237,38 @@ void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options,
     }
   }
 }
+// The deformation solve of a non-rigid object (object/deformation_graph.h) at 300 graph nodes: a
+// sphere whose surface carries 300 nodes at the default spacing, squeezed 9 mm at its equator, seen
+// from the front; the default iterations and samples, from the identity each time, on one core.
+void BM_NonRigidSolve300(benchmark::State& state) {
+  const NonRigidOptions options;
+  TriangleMesh sphere;
+  DeformationGraph graph;
+  for (double radius = 0.05; radius < 0.08; radius += 0.0005) {  // the radius whose graph has 300 nodes
+    sphere = makeIcosphere(Eigen::Vector3d::Zero(), radius, 5);
+    graph = DeformationGraph(sphere.vertices, options);
+    if (graph.nodeCount() >= 300) break;
+  }
+  NonRigidInput input;
+  sampleMeshVertices(sphere, options.max_points, &input.model_points, &input.model_normals);
+  input.camera_from_object.translation() = Eigen::Vector3d(0.0, 0.0, 0.4);
+  for (const Eigen::Vector3d& v : sphere.vertices) {
+    const Eigen::Vector3d squeezed(v.x() * (1.0 - 0.15 * std::exp(-std::pow(v.z() / 0.03, 2))), v.y(), v.z());
+    if (v.z() < 0.0) input.live_points.push_back((input.camera_from_object * squeezed).cast<float>());
+  }
+  NonRigidResult result;
+  for (auto _ : state) {
+    graph.resetDeformation();
+    result = solveDeformation(graph, input, options);
+    benchmark::DoNotOptimize(result.energy_after);
+  }
+  state.counters["nodes"] = graph.nodeCount();
+  state.counters["correspondences"] = result.correspondences;
+  state.counters["iterations"] = result.iterations;
+  state.counters["rms_mm"] = result.data_rms_mm;
+}
+BENCHMARK(BM_NonRigidSolve300)->Unit(benchmark::kMillisecond);
+
 void BM_PhysicsFrame(benchmark::State& state) { runPhysicsFrames(state, PipelineOptions()); }
 BENCHMARK(BM_PhysicsFrame)->Unit(benchmark::kMillisecond);
 // The same with the finger joints' confidences in the IK (ik.seen_joint_rad_weight 2e-3, off by

@@ -1,0 +1,224 @@
+// object/deformation_graph.h: the embedded deformation graph of the object's motion field and its
+// Gauss-Newton solve against a frame's object points.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "base/error.h"
+#include "base/state_stream.h"
+#include "object/deformation_graph.h"
+
+namespace hoi {
+namespace {
+
+// A plate 8 x 4 cm in the canonical x-y plane facing -z (the camera), points 2 mm apart.
+void plate(std::vector<Eigen::Vector3d>* points, std::vector<Eigen::Vector3d>* normals, double step_m = 0.002) {
+  for (double x = -0.04; x <= 0.04 + 1e-9; x += step_m)
+    for (double y = -0.02; y <= 0.02 + 1e-9; y += step_m) {
+      points->push_back({x, y, 0.0});
+      normals->push_back({0.0, 0.0, -1.0});
+    }
+}
+
+// The plate bent towards the camera: z = -k x^2 (k = 8 /m: 12.8 mm at the ends).
+Eigen::Vector3d bent(const Eigen::Vector3d& p, double k = 8.0) { return {p.x(), p.y(), -k * p.x() * p.x()}; }
+
+// The object 40 cm in front of the camera.
+Eigen::Isometry3d inFront() {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0.0, 0.0, 0.4);
+  return pose;
+}
+
+NonRigidInput inputFor(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+                       const std::vector<Eigen::Vector3d>& live_canonical) {
+  NonRigidInput input;
+  input.model_points = points;
+  input.model_normals = normals;
+  input.camera_from_object = inFront();
+  for (const Eigen::Vector3d& p : live_canonical) input.live_points.push_back((inFront() * p).cast<float>());
+  return input;
+}
+
+TEST(DeformationGraph, NodesCoverTheSurfaceAtTheirSpacingAndBlendToOneOnIt) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  NonRigidOptions options;
+  const DeformationGraph graph(points, options);
+  // 8 x 4 cm at 12 mm: some 7 x 4 nodes, none nearer each other than the spacing.
+  EXPECT_GE(graph.nodeCount(), 20);
+  EXPECT_LE(graph.nodeCount(), 60);
+  for (const DeformationNode& a : graph.nodes())
+    for (const DeformationNode& b : graph.nodes())
+      if (&a != &b) {
+        EXPECT_GE((a.position - b.position).norm(), options.node_spacing_m - 1e-12);
+      }
+  for (const Eigen::Vector3d& p : points) {
+    const NodeBlend b = graph.blend(p);
+    ASSERT_GT(b.count, 0);
+    EXPECT_LE(b.count, options.node_neighbours);
+    double sum = 0.0;
+    for (int i = 0; i < b.count; ++i) sum += b.weight[i];
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+  // Far from the graph no node blends, and the warp is the identity.
+  EXPECT_EQ(graph.blend(Eigen::Vector3d(0.0, 0.0, 0.2)).count, 0);
+}
+
+TEST(DeformationGraph, ATranslationOfEveryNodeMovesTheSurfaceByItAndFadesAwayFromIt) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  for (DeformationNode& g : graph.mutableNodes()) g.translation = Eigen::Vector3d(0.0, 0.0, 0.003);
+  for (const Eigen::Vector3d& p : points) EXPECT_NEAR((graph.warp(p) - p - Eigen::Vector3d(0, 0, 0.003)).norm(), 0.0, 1e-12);
+  // 2.5 spacings off the plate the deformation has faded out completely; 1.5 spacings off, partly.
+  const Eigen::Vector3d far(0.0, 0.0, 0.03), near(0.0, 0.0, 0.018);
+  EXPECT_EQ(graph.warp(far), far);
+  const double moved = (graph.warp(near) - near).z();
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 0.003);
+}
+
+TEST(DeformationGraph, TheSolveFollowsABentPlate) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  std::vector<Eigen::Vector3d> live;
+  std::vector<Eigen::Vector3d> dense, dense_normals;
+  plate(&dense, &dense_normals, 0.001);
+  for (const Eigen::Vector3d& p : dense) live.push_back(bent(p));
+  NonRigidOptions options;
+  options.max_iterations = 10;
+  options.max_correspondence_m = 0.02;
+  DeformationGraph graph(points, options);
+  const NonRigidInput input = inputFor(points, normals, live);
+  // Frame after frame the bend is taken up (each frame starts from the last one's deformation).
+  NonRigidResult result;
+  for (int frame = 0; frame < 3; ++frame) result = solveDeformation(graph, input, options);
+  EXPECT_LT(result.energy_after, result.energy_before + 1e-15);
+  double worst_before = 0.0, worst_after = 0.0, sum_after = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    // The distance along z to the bent surface at the warped point's x.
+    const Eigen::Vector3d w = graph.warp(p);
+    worst_before = std::max(worst_before, std::abs(bent(p).z() - p.z()));
+    const double e = std::abs(w.z() - bent(w).z());
+    worst_after = std::max(worst_after, e);
+    sum_after += e;
+  }
+  EXPECT_GT(worst_before, 0.012);
+  EXPECT_LT(sum_after / points.size(), 0.0005) << "mean distance to the bent plate, m";
+  EXPECT_LT(worst_after, 0.002);
+  EXPECT_GT(result.max_node_displacement_mm, 8.0);
+}
+
+TEST(DeformationGraph, RigidityCarriesWhatNoPointSeesAlongWithWhatTheySee) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  // The live plate is only its half x < 0, moved 4 mm towards the camera; the other half unseen.
+  std::vector<Eigen::Vector3d> live;
+  for (const Eigen::Vector3d& p : points)
+    if (p.x() < 0.0) live.push_back(p - Eigen::Vector3d(0, 0, 0.004));
+  NonRigidOptions options;
+  options.max_iterations = 10;
+  DeformationGraph graph(points, options);
+  const NonRigidInput input = inputFor(points, normals, live);
+  for (int frame = 0; frame < 3; ++frame) solveDeformation(graph, input, options);
+  for (const Eigen::Vector3d& p : points) {
+    const double dz = graph.warp(p).z() - p.z();
+    if (p.x() < -0.01) {
+      EXPECT_NEAR(dz, -0.004, 0.0005) << p.transpose();
+    } else if (p.x() > 0.01) {  // the unseen half goes with the seen one, as a rigid plate would
+      EXPECT_NEAR(dz, -0.004, 0.0015) << p.transpose();
+    }
+  }
+}
+
+TEST(DeformationGraph, DataThatMatchesTheModelLeavesItAlone) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  NonRigidOptions options;
+  DeformationGraph graph(points, options);
+  const NonRigidResult result = solveDeformation(graph, inputFor(points, normals, points), options);
+  EXPECT_GT(result.correspondences, 100);
+  EXPECT_LT(result.max_node_displacement_mm, 1e-3);
+  EXPECT_LT(result.data_rms_mm, 1e-6);
+}
+
+TEST(DeformationGraph, AHandSpherePushesTheSurfaceOutOfItself) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  NonRigidOptions options;
+  options.max_iterations = 10;
+  options.data_weight = 0.0;
+  DeformationGraph graph(points, options);
+  NonRigidInput input = inputFor(points, normals, {});
+  // A fingertip pressed 4 mm into the plate's centre from the camera's side.
+  input.hand_spheres.push_back({inFront() * Eigen::Vector3d(0.0, 0.0, -0.006), 0.01});
+  const NonRigidResult before = solveDeformation(graph, input, options);
+  EXPECT_GT(before.energy_before, 0.0);
+  EXPECT_LT(before.energy_after, 0.2 * before.energy_before);
+  double deepest = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const double inside = 0.01 - (inFront() * graph.warp(p) - input.hand_spheres[0].centre_camera).norm();
+    deepest = std::max(deepest, inside);
+  }
+  EXPECT_LT(deepest, 0.0015) << "the deepest sample inside the sphere, m (4 mm before)";
+  // It is dented away from the camera (+z), not thrown off.
+  EXPECT_GT(graph.warp(Eigen::Vector3d::Zero()).z(), 0.002);
+  EXPECT_LT(graph.maxNodeDisplacementM(), 0.01);
+}
+
+TEST(DeformationGraph, ExtendAddsNodesOnlyWhereTheModelGrew) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  const int before = graph.nodeCount();
+  EXPECT_EQ(graph.extend(points), 0);
+  std::vector<Eigen::Vector3d> grown = points;
+  for (const Eigen::Vector3d& p : points) grown.push_back(p + Eigen::Vector3d(0.1, 0.0, 0.0));
+  EXPECT_EQ(graph.extend(grown), before);
+}
+
+TEST(DeformationGraph, StateRoundTripsAndCorruptionIsNamed) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  graph.mutableNodes()[3].translation = Eigen::Vector3d(0.001, 0.002, 0.003);
+  StateWriter out;
+  graph.saveState(out);
+  DeformationGraph restored(points, NonRigidOptions{});
+  StateReader in(out.bytes(), "test.ckpt");
+  restored.restoreState(in);
+  EXPECT_TRUE(in.atEnd());
+  const Eigen::Vector3d p(0.011, 0.003, 0.0);
+  EXPECT_EQ(restored.warp(p), graph.warp(p));
+
+  std::string bytes = out.bytes();
+  bytes[bytes.size() / 2] ^= 0x7f;  // inside some node's numbers
+  StateReader corrupt(bytes, "test.ckpt");
+  DeformationGraph other(points, NonRigidOptions{});
+  try {
+    other.restoreState(corrupt);
+    // A flipped byte in a translation is still a number: that state restores; what it cannot be is
+    // a crash or a non-rotation.
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.ckpt"), std::string::npos);
+  }
+}
+
+TEST(DeformationGraph, OptionsOutOfRangeNameTheirParameter) {
+  NonRigidOptions options;
+  options.node_spacing_m = 0.0;
+  try {
+    options.validate();
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("object.node_spacing_m"), std::string::npos) << e.what();
+  }
+  NonRigidInput input;
+  input.model_points.push_back(Eigen::Vector3d::Zero());
+  DeformationGraph graph({Eigen::Vector3d::Zero()}, NonRigidOptions{});
+  EXPECT_THROW(solveDeformation(graph, input, NonRigidOptions{}), InputError);
+}
+
+}  // namespace
+}  // namespace hoi
