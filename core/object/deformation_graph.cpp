@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include "base/error.h"
 #include "base/option_fields.h"
@@ -36,60 +37,28 @@ Eigen::Matrix3d rotationFromVector(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
-// Points in a dense grid of cells of one size over their bounding box, for the nearest point
-// within that size.
+// The nearest of some points within one distance.
 class PointGrid {
  public:
-  PointGrid(const std::vector<Eigen::Vector3f>& points, double cell_m) : points_(points), cell_(cell_m) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (const Eigen::Vector3f& p : points)
-      if (p.allFinite()) lo = lo.cwiseMin(p.cast<double>()), hi = hi.cwiseMax(p.cast<double>());
-    if (!(lo.x() <= hi.x())) return;
-    origin_ = lo;
-    // At most some 2M cells: a wider cloud gets larger cells (the search still covers cell_m).
-    const Eigen::Vector3d extent = hi - lo;
-    while ((extent / cell_).prod() > 2e6) cell_ *= 2.0;
-    size_ = (extent / cell_).array().floor().cast<int>() + 1;
-    std::vector<int> cell_of(points.size(), -1);
-    start_.assign(static_cast<size_t>(size_.prod()) + 1, 0);
-    for (size_t i = 0; i < points.size(); ++i)
-      if (points[i].allFinite()) ++start_[(cell_of[i] = index(cellOf(points[i].cast<double>()))) + 1];
-    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    members_.resize(start_.back());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (size_t i = 0; i < points.size(); ++i)
-      if (cell_of[i] >= 0) members_[fill[cell_of[i]]++] = static_cast<int>(i);
-    reach_ = cell_m;
+  PointGrid(const std::vector<Eigen::Vector3f>& points, double reach_m) : reach_(reach_m) {
+    points_.reserve(points.size());
+    for (const Eigen::Vector3f& p : points) points_.push_back(p.allFinite() ? Eigen::Vector3d(p.cast<double>()) : Eigen::Vector3d::Constant(1e30));
+    index_.build(points_, reach_m);
   }
-  // The nearest point within the cell size asked for, or -1.
-  int nearest(const Eigen::Vector3d& x, double* distance_m) const {
+  int nearest(const Eigen::Vector3d& x) const {
     int best = -1;
     double best_d2 = reach_ * reach_;
-    if (members_.empty()) return -1;
-    const Eigen::Vector3i c = cellOf(x);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-          if ((n.array() < 0).any() || (n.array() >= size_.array()).any()) continue;
-          const int cell = index(n);
-          for (int m = start_[cell]; m < start_[cell + 1]; ++m) {
-            const double d2 = (points_[members_[m]].cast<double>() - x).squaredNorm();
-            if (d2 < best_d2) best_d2 = d2, best = members_[m];
-          }
-        }
-    *distance_m = std::sqrt(best_d2);
+    index_.visitNear(x, [&](int i) {
+      const double d2 = (points_[i] - x).squaredNorm();
+      if (d2 < best_d2) best_d2 = d2, best = i;
+    });
     return best;
   }
 
  private:
-  Eigen::Vector3i cellOf(const Eigen::Vector3d& x) const { return ((x - origin_) / cell_).array().floor().cast<int>(); }
-  int index(const Eigen::Vector3i& c) const { return c.x() + size_.x() * (c.y() + size_.y() * c.z()); }
-  const std::vector<Eigen::Vector3f>& points_;
-  double cell_, reach_ = 0.0;
-  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
-  std::vector<int> start_, members_;
+  std::vector<Eigen::Vector3d> points_;
+  double reach_;
+  CellIndex index_;
 };
 
 }  // namespace
@@ -100,30 +69,38 @@ DeformationGraph::DeformationGraph(const std::vector<Eigen::Vector3d>& surface_p
   extend(surface_points);
 }
 
-Eigen::Vector3i DeformationGraph::cellOf(const Eigen::Vector3d& x) const {
-  return (x / (2.0 * options_.node_spacing_m)).array().floor().cast<int>();
-}
-
-long long DeformationGraph::cellKey(const Eigen::Vector3i& cell) const { return packCell(cell); }
-
-template <class Visit>
-void DeformationGraph::visitNodesNear(const Eigen::Vector3d& x, Visit visit) const {
-  const Eigen::Vector3i c = cellOf(x);
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const long long key = cellKey(c + Eigen::Vector3i(dx, dy, dz));
-        for (auto it = std::lower_bound(cells_.begin(), cells_.end(), std::make_pair(key, -1));
-             it != cells_.end() && it->first == key; ++it)
-          visit(it->second);
-      }
+void CellIndex::build(const std::vector<Eigen::Vector3d>& points, double cell_m) {
+  start_.clear();
+  members_.clear();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const Eigen::Vector3d& p : points)
+    if (p.allFinite() && p.cwiseAbs().maxCoeff() < 1e6) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (!(lo.x() <= hi.x())) return;
+  origin_ = lo;
+  cell_ = cell_m;
+  const Eigen::Vector3d extent = hi - lo;
+  while (((extent / cell_).array() + 1.0).prod() > 2e6) cell_ *= 2.0;
+  size_ = (extent / cell_).array().floor().cast<int>() + 1;
+  std::vector<int> cell_of(points.size(), -1);
+  start_.assign(static_cast<size_t>(size_.prod()) + 1, 0);
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite() || points[i].cwiseAbs().maxCoeff() >= 1e6) continue;
+    const Eigen::Vector3i c = cellOf(points[i]).cwiseMax(0).cwiseMin(size_ - Eigen::Vector3i::Ones());
+    cell_of[i] = c.x() + size_.x() * (c.y() + size_.y() * c.z());
+    ++start_[cell_of[i] + 1];
+  }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  members_.resize(start_.back());
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < points.size(); ++i)
+    if (cell_of[i] >= 0) members_[fill[cell_of[i]]++] = static_cast<int>(i);
 }
 
 void DeformationGraph::rebuildIndex() {
-  cells_.clear();
-  cells_.reserve(nodes_.size());
-  for (size_t j = 0; j < nodes_.size(); ++j) cells_.push_back({cellKey(cellOf(nodes_[j].position)), static_cast<int>(j)});
-  std::sort(cells_.begin(), cells_.end());
+  std::vector<Eigen::Vector3d> positions;
+  positions.reserve(nodes_.size());
+  for (const DeformationNode& g : nodes_) positions.push_back(g.position);
+  index_.build(positions, 2.0 * options_.node_spacing_m);
 }
 
 void DeformationGraph::addNode(const Eigen::Vector3d& position) {
@@ -161,7 +138,7 @@ int DeformationGraph::extend(const std::vector<Eigen::Vector3d>& surface_points)
   };
   auto nearOld = [&](const Eigen::Vector3d& x) {
     bool near = false;
-    visitNodesNear(x, [&](int j) { near = near || (nodes_[j].position - x).squaredNorm() < spacing2; });
+    index_.visitNear(x, [&](int j) { near = near || (nodes_[j].position - x).squaredNorm() < spacing2; });
     return near;
   };
   for (const Eigen::Vector3d& p : surface_points) {
@@ -195,7 +172,7 @@ NodeBlend DeformationGraph::blend(const Eigen::Vector3d& x) const {
   const double s = options_.node_spacing_m, reach2 = 4.0 * s * s;
   std::array<std::pair<double, int>, NodeBlend::kMaxNodes> best;
   const int keep = std::min(options_.node_neighbours, NodeBlend::kMaxNodes);
-  visitNodesNear(x, [&](int j) {
+  index_.visitNear(x, [&](int j) {
     const double d2 = (nodes_[j].position - x).squaredNorm();
     if (d2 >= reach2) return;
     if (b.count < keep) {
@@ -234,9 +211,20 @@ Eigen::Vector3d DeformationGraph::warpNormal(const Eigen::Vector3d& n, const Nod
   return length > 1e-12 ? Eigen::Vector3d(m / length) : n;
 }
 
-TriangleMesh DeformationGraph::warpMesh(const TriangleMesh& mesh) const {
+std::vector<NodeBlend> DeformationGraph::blends(const std::vector<Eigen::Vector3d>& points) const {
+  std::vector<NodeBlend> out(points.size());
+  for (size_t i = 0; i < points.size(); ++i) out[i] = blend(points[i]);
+  return out;
+}
+
+TriangleMesh DeformationGraph::warpMesh(const TriangleMesh& mesh) const { return warpMesh(mesh, blends(mesh.vertices)); }
+
+TriangleMesh DeformationGraph::warpMesh(const TriangleMesh& mesh, const std::vector<NodeBlend>& vertex_blends) const {
+  if (vertex_blends.size() != mesh.vertices.size())
+    throw InputError("the deformed mesh", "has " + std::to_string(mesh.vertices.size()) + " vertices but " +
+                                              std::to_string(vertex_blends.size()) + " blends");
   TriangleMesh out = mesh;
-  for (Eigen::Vector3d& v : out.vertices) v = warp(v);
+  for (size_t i = 0; i < out.vertices.size(); ++i) out.vertices[i] = warp(mesh.vertices[i], vertex_blends[i]);
   return out;
 }
 
@@ -248,6 +236,24 @@ double DeformationGraph::maxNodeDisplacementM() const {
 
 void DeformationGraph::resetDeformation() {
   for (DeformationNode& g : nodes_) g.rotation.setIdentity(), g.translation.setZero();
+}
+
+Eigen::Isometry3d DeformationGraph::removeRigidPart() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (nodes_.size() < 3) return T;
+  Eigen::Matrix3Xd from(3, nodes_.size()), to(3, nodes_.size());
+  for (size_t j = 0; j < nodes_.size(); ++j) {
+    from.col(j) = nodes_[j].position;
+    to.col(j) = nodes_[j].position + nodes_[j].translation;
+  }
+  T.matrix() = Eigen::umeyama(from, to, false);
+  if (!T.matrix().allFinite()) return Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d inverse = T.inverse();
+  for (DeformationNode& g : nodes_) {
+    g.rotation = inverse.linear() * g.rotation;
+    g.translation = inverse * (g.position + g.translation) - g.position;
+  }
+  return T;
 }
 
 void DeformationGraph::saveState(StateWriter& out) const {
@@ -344,6 +350,14 @@ class BlockNormalEquations {
       }
     }
   }
+  // E_rest of node j: residuals s * log(R_j) (Jacobian s I, to first order) and t_j (I).
+  void addRest(int j, const Eigen::Vector3d& turn_m, const Eigen::Vector3d& translation, double spacing, double weight) {
+    gradient_.segment<3>(6 * j) += weight * spacing * turn_m;
+    gradient_.segment<3>(6 * j + 3) += weight * translation;
+    Eigen::Matrix<double, 6, 6>& b = block(j, j);
+    b.diagonal().head<3>().array() += weight * spacing * spacing;
+    b.diagonal().tail<3>().array() += weight;
+  }
   // An edge residual e (3) with Jacobian blocks A (on node j) and B (on node k).
   void addEdge(int j, int k, const Eigen::Matrix<double, 3, 6>& A, const Eigen::Matrix<double, 3, 6>& B,
                const Eigen::Vector3d& e, double weight) {
@@ -423,7 +437,8 @@ struct SolveTerms {
   const PointGrid& live;
 
   // Each sample's data: the nearest object point within max_correspondence_m of the warped sample,
-  // for the camera-facing ones (-1: none). Fixed for one linearisation and the steps tried from it,
+  // for those facing the camera by min_facing_cosine or more (-1: none; grazing samples at the
+  // silhouette would take the points behind them). Fixed for one linearisation and the steps tried from it,
   // so that a step cannot lower the energy by carrying samples away from the data.
   std::vector<int> correspondences() const {
     const Eigen::Matrix3d R = input.camera_from_object.linear();
@@ -434,8 +449,7 @@ struct SolveTerms {
       if (b.count == 0) continue;
       const Eigen::Vector3d p = input.camera_from_object * graph.warp(input.model_points[i], b);
       const Eigen::Vector3d n = R * graph.warpNormal(input.model_normals[i], b);
-      double d = 0.0;
-      if (n.dot(p) < 0.0) pairs[i] = live.nearest(p, &d);  // facing the camera (at the origin)
+      if (n.dot(p) < -options.min_facing_cosine * p.norm()) pairs[i] = live.nearest(p);  // facing the camera (at the origin)
     }
     return pairs;
   }
@@ -520,6 +534,17 @@ struct SolveTerms {
           }
         }
       }
+    // E_rest: each node's transform against none, its turn measured as the motion of a point one
+    // spacing away (m); W_rigid carries the object's rigid motion, D only what bends.
+    const double rest_scale = options.rest_weight / graph.nodeCount(), s = options.node_spacing_m;
+    if (rest_scale > 0.0)
+      for (int j = 0; j < graph.nodeCount(); ++j) {
+        const DeformationNode& g = graph.nodes()[j];
+        const Eigen::AngleAxisd turn(g.rotation);
+        const Eigen::Vector3d w = turn.angle() * turn.axis() * s;
+        energy += rest_scale * (g.translation.squaredNorm() + w.squaredNorm());
+        if (equations) equations->addRest(j, w, g.translation, s, rest_scale);
+      }
     if (stats) {
       stats->correspondences = data_count;
       stats->penetrating = pen_count;
@@ -538,10 +563,12 @@ NonRigidResult solveDeformation(DeformationGraph& graph, const NonRigidInput& in
                                                   std::to_string(input.model_normals.size()) + " normals");
   NonRigidResult result;
   if (graph.empty()) return result;
-  std::vector<NodeBlend> blends(input.model_points.size());
+  if (!input.model_blends.empty() && input.model_blends.size() != input.model_points.size())
+    throw InputError("the deformation solve", "has " + std::to_string(input.model_points.size()) + " model points but " +
+                                                  std::to_string(input.model_blends.size()) + " blends");
+  const std::vector<NodeBlend> blends = input.model_blends.empty() ? graph.blends(input.model_points) : input.model_blends;
   std::vector<std::pair<int, int>> coupled;
   for (size_t i = 0; i < blends.size(); ++i) {
-    blends[i] = graph.blend(input.model_points[i]);
     for (int a = 0; a < blends[i].count; ++a)
       for (int b = a + 1; b < blends[i].count; ++b) coupled.push_back({blends[i].node[a], blends[i].node[b]});
   }

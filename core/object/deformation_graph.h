@@ -6,13 +6,15 @@
 //   D(x) = x + sum_j w_j(x) [R_j (x - g_j) + g_j + t_j - x],   W(x) = W_rigid D(x),
 // blended linearly over the node_neighbours nearest nodes with w_j ~ exp(-|x - g_j|^2 / (2 s^2)),
 // s = node_spacing_m. docs/method.md, "Non-rigid objects", states the solve term by term:
-//   E = w_data E_data + w_rigid E_rigid + w_pen E_pen
+//   E = w_data E_data + w_rigid E_rigid + w_pen E_pen + w_rest E_rest
 //  E_data   point-to-plane: the warped camera-facing model samples against their nearest object
 //           points of the frame, along the warped normal (m, Huber), plus a weaker point-to-point
 //           part that holds the surface where the planes leave it free to slide along itself;
 //  E_rigid  as-rigid-as-possible: node j's transform moves each graph neighbour k where k's own
 //           transform moves it (m);
-//  E_pen    the warped samples may not enter the hand's spheres (m).
+//  E_pen    the warped samples may not enter the hand's spheres (m);
+//  E_rest   each node's transform against the identity (m): W_rigid carries the rigid motion, and
+//           nodes no data holds drift back to rest instead of away.
 // Each term is normalised by its count, as the hand ICP's are. Gauss-Newton with Levenberg
 // damping on analytic Jacobians; the normal equations are block-sparse (6 unknowns a node) and
 // solved by conjugate gradients preconditioned with their 6x6 diagonal blocks.
@@ -40,9 +42,14 @@ struct NonRigidOptions {
   double huber_m = 0.002;
   double point_to_point_weight = 0.1;  // of the data term's point-to-point part, relative to point-to-plane
   double max_correspondence_m = 0.01;  // a sample without an object point this near has no data
+  double min_facing_cosine = 0.34;     // samples facing the camera less (beyond 70 degrees) have none
   double rigidity_weight = 1.0;
+  double rest_weight = 0.1;           // E_rest: a node's transform against none (per node)
   double penetration_weight = 1.0;
   double damping = 1e-4;               // Levenberg lambda, relative to the diagonal (plus its mean)
+  // While the model is fused, its surface is extracted and the graph grown onto it every this many
+  // frames (extraction costs tens of milliseconds); the model's new parts are rigid until then.
+  int graph_grow_frames = 10;
   static constexpr const char* kParameterStage = "object";  // its parameters are object.*
   template <class Self, class Fields> static void describe(Self& self, Fields& f) {
     f.flag("nonrigid", self.nonrigid, "Stage I: track the object with a deformation graph on top of its rigid motion");
@@ -59,10 +66,16 @@ struct NonRigidOptions {
            "Stage I: weight of the deformation's point-to-point data, relative to point-to-plane (holds sliding)");
     f.real("nonrigid_max_correspondence_m", self.max_correspondence_m, 1e-4, 0.2,
            "Stage I: a model sample farther than this from every object point has no data (m)");
+    f.real("nonrigid_min_facing_cosine", self.min_facing_cosine, -1.0, 1.0,
+           "Stage I: model samples whose normal faces the camera less than this cosine take no data");
     f.real("rigidity_weight", self.rigidity_weight, 0.0, 1e8, "Stage I: weight of the deformation's as-rigid-as-possible term");
+    f.real("rest_weight", self.rest_weight, 0.0, 1e8,
+           "Stage I: weight of the deformation's pull towards none, where no data holds it");
     f.real("nonrigid_penetration_weight", self.penetration_weight, 0.0, 1e8,
            "Stage I: weight of the hand's non-penetration in the deformation solve");
     f.real("nonrigid_damping", self.damping, 1e-9, 1e6, "Stage I: Levenberg damping of the deformation solve, relative to the diagonal");
+    f.integer("graph_grow_frames", self.graph_grow_frames, 1, 100000,
+              "Stage I: while fusing, the deformation graph grows onto the extracted surface every this many frames");
   }
   void validate() const;  // throws InputError naming "object.<field>"
 };
@@ -80,6 +93,38 @@ struct NodeBlend {
   int count = 0;
   std::array<int, kMaxNodes> node{};
   std::array<double, kMaxNodes> weight{};
+};
+
+// Points bucketed in a dense grid of cells over their bounding box: visitNear(x) visits every point
+// in the 27 cells around x, which holds all within one cell size of it. A cloud too wide for some
+// 2M cells gets larger cells (the visit still holds all within the size asked for).
+class CellIndex {
+ public:
+  void build(const std::vector<Eigen::Vector3d>& points, double cell_m);
+  template <class Visit>
+  void visitNear(const Eigen::Vector3d& x, Visit visit) const {
+    if (members_.empty()) return;
+    const Eigen::Vector3i c = cellOf(x);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+          if ((n.array() < 0).any() || (n.array() >= size_.array()).any()) continue;
+          const int cell = n.x() + size_.x() * (n.y() + size_.y() * n.z());
+          for (int m = start_[cell]; m < start_[cell + 1]; ++m) visit(members_[m]);
+        }
+  }
+
+ private:
+  Eigen::Vector3i cellOf(const Eigen::Vector3d& x) const {
+    // Clamped to one cell beyond the grid on each side, so that far points visit nothing.
+    const Eigen::Vector3d c = ((x - origin_) / cell_).array().floor().max(-2.0).min((size_.cast<double>().array() + 1.0));
+    return c.cast<int>();
+  }
+  double cell_ = 1.0;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
+  std::vector<int> start_, members_;
 };
 
 class DeformationGraph {
@@ -106,11 +151,18 @@ class DeformationGraph {
   Eigen::Vector3d warp(const Eigen::Vector3d& x) const;  // D(x), canonical
   Eigen::Vector3d warp(const Eigen::Vector3d& x, const NodeBlend& blend) const;
   Eigen::Vector3d warpNormal(const Eigen::Vector3d& n, const NodeBlend& blend) const;  // unit
-  // Every vertex through D (the faces are kept): the deformed model, still canonical.
+  std::vector<NodeBlend> blends(const std::vector<Eigen::Vector3d>& points) const;
+  // Every vertex through D (the faces are kept): the deformed model, still canonical. With the
+  // vertices' blends (blends(mesh.vertices), valid until the graph grows) it skips their search.
   TriangleMesh warpMesh(const TriangleMesh& mesh) const;
+  TriangleMesh warpMesh(const TriangleMesh& mesh, const std::vector<NodeBlend>& vertex_blends) const;
   // |D(x) - x| at the nodes, the largest (m).
   double maxNodeDisplacementM() const;
   void resetDeformation();  // identity transforms, the nodes kept
+  // The rigid motion T that best maps the nodes onto where D takes them (least squares), taken out
+  // of D: afterwards D(x) = T^-1 D_before(x), so that W_rigid T D is the same motion field and D
+  // holds only what bends. Returns T (canonical frame).
+  Eigen::Isometry3d removeRigidPart();
 
   void saveState(StateWriter& out) const;
   void restoreState(StateReader& in);  // throws InputError for a corrupt state
@@ -119,15 +171,10 @@ class DeformationGraph {
   void addNode(const Eigen::Vector3d& position);
   void rebuildIndex();
   void connect();
-  long long cellKey(const Eigen::Vector3i& cell) const;
-  Eigen::Vector3i cellOf(const Eigen::Vector3d& x) const;
-  // Every node in the 27 index cells around x (all nodes within two spacings, and some beyond).
-  template <class Visit> void visitNodesNear(const Eigen::Vector3d& x, Visit visit) const;
 
   NonRigidOptions options_;
   std::vector<DeformationNode> nodes_;
-  // Nodes by grid cell of two spacings (the reach of a blend), sorted by key.
-  std::vector<std::pair<long long, int>> cells_;
+  CellIndex index_;  // the nodes in cells of two spacings (the reach of a blend)
 };
 
 struct HandSphereObstacle {
@@ -141,6 +188,9 @@ struct NonRigidInput {
   std::vector<Eigen::Vector3f> live_points;    // the frame's object points, camera frame
   Eigen::Isometry3d camera_from_object = Eigen::Isometry3d::Identity();  // W_rigid
   std::vector<HandSphereObstacle> hand_spheres;  // E_pen (may be empty)
+  // The model points' blends in the graph (DeformationGraph::blends), kept by a caller that solves
+  // frame after frame on the same samples; empty: searched here.
+  std::vector<NodeBlend> model_blends;
 };
 
 struct NonRigidResult {

@@ -58,6 +58,12 @@ void TsdfVolume::fillFromSignedDistance(const std::function<double(const Eigen::
 
 void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
                            const Eigen::Isometry3d& camera_from_object) {
+  integrate(depth_m, pixel_classes, intrinsics, camera_from_object, nullptr);
+}
+
+void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
+                           const Eigen::Isometry3d& camera_from_object,
+                           const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& deform) {
   if (depth_m.type() != CV_32FC1 || pixel_classes.type() != CV_8UC1 || depth_m.size() != pixel_classes.size() ||
       depth_m.cols != intrinsics.width || depth_m.rows != intrinsics.height)
     throw InputError("TSDF integration", "needs a CV_32FC1 depth map and a CV_8UC1 class map of the camera's size");
@@ -74,6 +80,29 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
   const Eigen::Vector3f origin = origin_.cast<float>();
   const Eigen::Vector3f step_x = rotation.col(0) * voxel;
   const int n = static_cast<int>(n_);
+  // D(x) - x on a lattice every kDeformStepVoxels voxels (it reaches one step past the last voxel).
+  const int step = kDeformStepVoxels, lattice = n / step + 2;
+  std::vector<Eigen::Vector3f> displacement;
+  if (deform) {
+    displacement.resize(static_cast<size_t>(lattice) * lattice * lattice);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int c = 0; c < lattice; ++c)
+      for (int b = 0; b < lattice; ++b)
+        for (int a = 0; a < lattice; ++a) {
+          const Eigen::Vector3d x = origin_ + voxel_size_ * step * Eigen::Vector3d(a, b, c);
+          displacement[a + lattice * (b + static_cast<size_t>(lattice) * c)] = (deform(x) - x).cast<float>();
+        }
+  }
+  auto displaced = [&](int x, int y, int z) {
+    const int a = x / step, b = y / step, c = z / step;
+    const float fa = float(x % step) / step, fb = float(y % step) / step, fc = float(z % step) / step;
+    auto at = [&](int i, int j, int k) -> const Eigen::Vector3f& {
+      return displacement[(a + i) + lattice * ((b + j) + static_cast<size_t>(lattice) * (c + k))];
+    };
+    const Eigen::Vector3f d = (1 - fc) * ((1 - fb) * ((1 - fa) * at(0, 0, 0) + fa * at(1, 0, 0)) + fb * ((1 - fa) * at(0, 1, 0) + fa * at(1, 1, 0))) +
+                              fc * ((1 - fb) * ((1 - fa) * at(0, 0, 1) + fa * at(1, 0, 1)) + fb * ((1 - fa) * at(0, 1, 1) + fa * at(1, 1, 1)));
+    return Eigen::Vector3f(origin + voxel * Eigen::Vector3f(x, y, z) + d);
+  };
 
 #pragma omp parallel for schedule(dynamic, 4)
   for (int z = 0; z < n; ++z) {
@@ -81,6 +110,7 @@ void TsdfVolume::integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes,
       Eigen::Vector3f camera = rotation * (origin + Eigen::Vector3f(0.0f, y * voxel, z * voxel)) + translation;
       size_t i = index(0, y, z);
       for (int x = 0; x < n; ++x, ++i, camera += step_x) {
+        if (deform) camera = rotation * displaced(x, y, z) + translation;
         if (camera.z() <= 1e-3f) continue;
         const float inverse_z = 1.0f / camera.z();
         const float pu = fx * camera.x() * inverse_z + cx, pv = fy * camera.y() * inverse_z + cy;

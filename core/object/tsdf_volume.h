@@ -58,6 +58,14 @@ class TsdfVolume {
   // PixelClass, same size). camera_from_object = W^t (object canonical -> camera).
   void integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
                  const Eigen::Isometry3d& camera_from_object);
+  // The same through a non-rigid motion field W(x) = W_rigid D(x) (object/deformation_graph.h): a
+  // voxel at canonical x is fused where the camera sees D(x). D is sampled every kDeformStepVoxels
+  // voxels (from several threads at once: it must be safe to call concurrently) and interpolated
+  // trilinearly in between; the deformation graph's nodes are several voxels apart.
+  static constexpr int kDeformStepVoxels = 4;
+  void integrate(const cv::Mat& depth_m, const cv::Mat& pixel_classes, const PinholeIntrinsics& intrinsics,
+                 const Eigen::Isometry3d& camera_from_object,
+                 const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& deform);
 
   // A known model instead of fusion: every voxel takes `signed_distance` (metres, negative inside,
   // canonical frame) at its centre, clipped to the truncation, at full weight, as if seen from

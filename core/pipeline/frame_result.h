@@ -47,6 +47,9 @@ struct FrameResult {
   double hand_unsupported_ratio = 0.0;
   bool lost = false;
   bool recovered = false;
+  // object.nonrigid: the largest displacement of the object's deformation graph nodes (D(g) - g) in
+  // this frame; 0 for a rigid object.
+  double object_deformation_mm = 0.0;
   HandPose theta_kinematic = HandPose::Zero();
   HandPose theta = HandPose::Zero();  // refined (= kinematic in bl)
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();

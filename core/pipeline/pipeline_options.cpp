@@ -46,6 +46,7 @@ ParameterRegistry makeParameterRegistry(PipelineOptions& o) {
   registerOptions(r, t.detect);
   registerOptions(r, o.calibrate);
   registerOptions(r, t.completion);
+  registerOptions(r, t.nonrigid);
   return r;
 }
 

@@ -34,6 +34,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   j["hand_unsupported_ratio"] = r.hand_unsupported_ratio;
   j["lost"] = r.lost;
   j["recovered"] = r.recovered;
+  j["object_deformation_mm"] = r.object_deformation_mm;
   j["theta"] = std::vector<double>(r.theta.data(), r.theta.data() + kHandDofCount);
   j["theta_kinematic"] = std::vector<double>(r.theta_kinematic.data(), r.theta_kinematic.data() + kHandDofCount);
   for (int f = 0; f < kFingerCount; ++f) {
@@ -127,6 +128,9 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
   r.hand_unsupported_ratio = jf.value("hand_unsupported_ratio", 0.0);
   r.lost = jf.value("lost", false);
   r.recovered = jf.value("recovered", false);
+  r.object_deformation_mm = jf.value("object_deformation_mm", 0.0);
+  if (!std::isfinite(r.object_deformation_mm) || r.object_deformation_mm < 0.0)
+    throw InputError(where + ": object_deformation_mm", "must be a finite length of at least 0 mm");
   const auto pose = [&](const char* key, HandPose* theta) {
     const auto& j = requireField(jf, key, where);
     if (!j.is_array() || j.size() != kHandDofCount) throw InputError(where + ": " + key, "must hold 28 numbers");

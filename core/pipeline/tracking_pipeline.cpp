@@ -51,6 +51,7 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
   result.hand_unsupported_ratio = estimate_.hand_health.unsupported_ratio;
   result.lost = estimate_.hand_lost || estimate_.hand_tracking_lost || estimate_.object_lost;
   result.recovered = estimate_.hand_recovered;
+  result.object_deformation_mm = estimate_.object_deformation_mm;
   // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
   if (mode_ != RefinementMode::kBaseline && result.physics_active) tracker_.feedback(result.theta);
   return result;
@@ -58,7 +59,7 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
 
 std::string TrackingPipeline::saveState() const {
   StateWriter out;
-  out.write(std::string("hoi-tracking-pipeline/1"));
+  out.write(std::string("hoi-tracking-pipeline/2"));
   out.write(static_cast<std::int32_t>(mode_));
   tracker_.saveState(out);
   out.write(frames_since_object_lost_);
@@ -69,7 +70,7 @@ std::string TrackingPipeline::saveState() const {
 
 void TrackingPipeline::restoreState(const std::string& bytes, const std::string& where) {
   StateReader in(bytes, where);
-  in.expect(std::string("hoi-tracking-pipeline/1"), "the format");
+  in.expect(std::string("hoi-tracking-pipeline/2"), "the format");
   in.expect(static_cast<std::int32_t>(mode_), "the mode");
   tracker_.restoreState(in);
   in.read(frames_since_object_lost_);

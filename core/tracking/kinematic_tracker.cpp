@@ -31,6 +31,7 @@ void TrackerOptions::validate() const {
   tsdf.validate();
   completion.validate();
   detect.validate();
+  nonrigid.validate();
   checkOptionRanges(*this);
 }
 
@@ -124,6 +125,25 @@ void KinematicTracker::rebuildModel() {
 }
 
 void KinematicTracker::useSurface(TriangleMesh surface) {
+  canonical_surface_ = std::move(surface);
+  if (options_.nonrigid.nonrigid) {
+    if (!deformation_)
+      deformation_ = std::make_unique<DeformationGraph>(canonical_surface_.vertices, options_.nonrigid);
+    else
+      deformation_->extend(canonical_surface_.vertices);
+    sampleMeshVertices(canonical_surface_, options_.nonrigid.max_points, &deformation_samples_, &deformation_normals_);
+    updateBlends();
+  }
+  publishModel();
+}
+
+void KinematicTracker::updateBlends() {
+  sample_blends_ = deformation_->blends(deformation_samples_);
+  surface_blends_ = deformation_->blends(canonical_surface_.vertices);
+}
+
+void KinematicTracker::publishModel() {
+  TriangleMesh surface = deformation_ ? deformation_->warpMesh(canonical_surface_, surface_blends_) : canonical_surface_;
   std::shared_ptr<const ObjectShape> nearest_vertex = makeFusedObjectShape(std::move(surface), volume_->voxelSizeM(), "fused");
   // The complete model is queried by the physics in every frame from now on: through a grid filled
   // as the queries reach it.
@@ -131,6 +151,22 @@ void KinematicTracker::useSurface(TriangleMesh surface) {
                ? makeDistanceGridShape(std::move(nearest_vertex), volume_->voxelSizeM(), options_.distance_grid_margin_m)
                : std::move(nearest_vertex);
   model_changed_ = true;
+}
+
+void KinematicTracker::trackDeformation(const std::vector<Eigen::Vector3f>& object_points, Eigen::Isometry3d* object_pose,
+                                        const PosedHand& hand, KinematicEstimate* estimate) {
+  NonRigidInput input;
+  input.model_points = deformation_samples_;
+  input.model_normals = deformation_normals_;
+  input.model_blends = sample_blends_;
+  input.live_points = object_points;
+  input.camera_from_object = *object_pose;
+  for (size_t s = 0; s < hand.centres.size(); ++s) input.hand_spheres.push_back({hand.centres[s], hand_.spheres()[s].radius});
+  const NonRigidResult result = solveDeformation(*deformation_, input, options_.nonrigid);
+  // What of D is a rigid motion goes to W^t: D keeps only what bends.
+  *object_pose = orthonormalized(*object_pose * deformation_->removeRigidPart());
+  estimate->deformation_rms_mm = result.data_rms_mm;
+  publishModel();
 }
 
 namespace {
@@ -171,8 +207,8 @@ void KinematicTracker::saveState(StateWriter& out) const {
   const SavedModel saved = !model_ ? SavedModel::kNone : model_ == known_object_ ? SavedModel::kKnown : SavedModel::kFused;
   out.write(static_cast<std::uint8_t>(saved));
   if (saved == SavedModel::kFused) {
-    out.writeEach(model_->mesh().vertices);
-    out.writeEach(model_->mesh().faces);
+    out.writeEach(canonical_surface_.vertices);
+    out.writeEach(canonical_surface_.faces);
   }
   out.write(unseen_surface_fraction_);
   writePlane(out, plane_);
@@ -184,6 +220,8 @@ void KinematicTracker::saveState(StateWriter& out) const {
   out.write(hand_lost_previous_);
   out.write(last_healthy_theta_);
   out.write(frames_since_recovery_);
+  out.write(deformation_ != nullptr);
+  if (deformation_) deformation_->saveState(out);
 }
 
 void KinematicTracker::restoreState(StateReader& in) {
@@ -204,6 +242,8 @@ void KinematicTracker::restoreState(StateReader& in) {
   std::uint8_t saved = 0;
   in.read(saved);
   model_.reset();
+  deformation_.reset();
+  canonical_surface_ = TriangleMesh();
   if (saved == static_cast<std::uint8_t>(SavedModel::kKnown)) {
     if (!known_object_) in.mismatch("a known object model (--object-model)");
     model_ = known_object_;
@@ -228,6 +268,14 @@ void KinematicTracker::restoreState(StateReader& in) {
   in.read(hand_lost_previous_);
   in.read(last_healthy_theta_);
   in.read(frames_since_recovery_);
+  bool has_deformation = false;
+  in.read(has_deformation);
+  if (has_deformation != (deformation_ != nullptr)) in.mismatch("object.nonrigid");
+  if (has_deformation) {
+    deformation_->restoreState(in);
+    updateBlends();
+    publishModel();
+  }
   if (!theta_.allFinite() || !theta_previous_.allFinite() || !wrist_step_.allFinite() ||
       (last_healthy_theta_ && !last_healthy_theta_->allFinite()))
     in.corrupt("the hand poses");
@@ -317,10 +365,10 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   step = std::chrono::steady_clock::now();
   Eigen::Isometry3d object_pose = predicted_object;
   bool object_refused = false;
+  std::vector<Eigen::Vector3f> object_points;
+  object_points.reserve(segmentation.object_points.size());
+  for (int i : segmentation.object_points) object_points.push_back(cloud.points[i]);
   if (volume_->integratedFrames() > 0) {
-    std::vector<Eigen::Vector3f> object_points;
-    object_points.reserve(segmentation.object_points.size());
-    for (int i : segmentation.object_points) object_points.push_back(cloud.points[i]);
     const ObjectIcpResult icp = trackObject(object_points, *volume_, predicted_object, options_.object_icp, &object_pose_);
     object_pose = icp.camera_from_object;
     estimate.object_rms_mm = 1000.0 * icp.rms_m;
@@ -329,8 +377,24 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   }
   estimate.object_ms = millisecondsSince(step);
 
+  // object.nonrigid: the deformation D on top of W^t (object/deformation_graph.h), from the last
+  // frame's D, against the same object points, with the predicted hand's spheres kept out.
   step = std::chrono::steady_clock::now();
-  if (!complete_ && !object_refused) {  // a pose the ICP did not confirm would smear the model
+  if (deformation_ && !object_refused && !object_points.empty())
+    trackDeformation(object_points, &object_pose, predicted_hand, &estimate);
+  if (deformation_) {
+    estimate.deformation_nodes = deformation_->nodeCount();
+    estimate.object_deformation_mm = 1000.0 * deformation_->maxNodeDisplacementM();
+  }
+  estimate.deformation_ms = millisecondsSince(step);
+
+  step = std::chrono::steady_clock::now();
+  if (!complete_ && !object_refused && deformation_) {  // fused where the camera sees W^t D(x)
+    const DeformationGraph& graph = *deformation_;
+    volume_->integrate(depth_m, classes_, cameras_.depth, object_pose, [&graph](const Eigen::Vector3d& x) { return graph.warp(x); });
+    updateCompletion(frame.index);
+    if (complete_ || (frames_tracked_ + 1) % options_.nonrigid.graph_grow_frames == 0) rebuildModel();
+  } else if (!complete_ && !object_refused) {  // a pose the ICP did not confirm would smear the model
     volume_->integrate(depth_m, classes_, cameras_.depth, object_pose);
     updateCompletion(frame.index);
     // The physics' model: the first frame's surface (for the contact distances while the physics

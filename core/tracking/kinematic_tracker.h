@@ -1,8 +1,9 @@
 #pragma once
 // Stage I of the paper (Sec. 4.1; Zhang et al. 2021 without GPUs or a network), one frame at a time:
 //   preprocess depth -> predict hand and object -> segment hand / object / background ->
-//   object ICP against the fused TSDF -> fuse the frame into the TSDF (until the model is complete) ->
-//   articulated hand ICP (with the object for non-penetration).
+//   object ICP against the fused TSDF -> (object.nonrigid: the deformation graph's solve) -> fuse the
+//   frame into the TSDF (until the model is complete) -> articulated hand ICP (with the object for
+//   non-penetration).
 // The physics' refined pose of frame t is handed back with feedback() and initialises frame t+1.
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "geometry/camera.h"
 #include "hand/hand_model.h"
 #include "io/frame.h"
+#include "object/deformation_graph.h"
 #include "object/object_shape.h"
 #include "object/tsdf_volume.h"
 #include "tracking/depth_preprocessing.h"
@@ -51,6 +53,7 @@ struct TrackerOptions {
   HandIcpOptions hand_icp;
   TsdfOptions tsdf;
   ObjectCompletionOptions completion;
+  NonRigidOptions nonrigid;  // object.*: the deformation graph on top of the rigid object motion
   // The paper feeds the whole refined pose back. The wrist, though, is seen by a thousand points
   // while the tip IK moves it by millimetres a frame to reach its targets; fed back, those steps
   // accumulate (movebox: the wrist 47 mm off after 150 frames of cso). true: only the finger joints
@@ -135,7 +138,13 @@ struct KinematicEstimate {
   HandHealth hand_health;
   bool hand_tracking_lost = false;  // seen, but the fit is unhealthy (TrackerOptions::min_explained_ratio, ...)
   bool hand_recovered = false;      // the automatic start replaced an unhealthy fit in this frame
-  double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0, total_ms = 0.0;
+  // object.nonrigid: the deformation graph's nodes and the largest displacement D(g) - g among them
+  // (0 for a rigid object), and what its solve fitted.
+  int deformation_nodes = 0;
+  double object_deformation_mm = 0.0;
+  double deformation_rms_mm = 0.0;
+  double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, deformation_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0,
+         total_ms = 0.0;
 };
 
 class KinematicTracker {
@@ -174,11 +183,16 @@ class KinematicTracker {
 
   bool objectComplete() const { return complete_; }
   // The fused surface as an ObjectShape for the physics (rebuilt while fusing, see track()); null
-  // before the first frame.
+  // before the first frame. With object.nonrigid, the surface deformed by this frame's D (still in
+  // the canonical frame, so that W^t places it live); it is new in every frame.
   const ObjectShape* objectModel() const { return model_.get(); }
   // The same model, shared: whoever keeps it (the physics, the workbench) keeps it alive.
   std::shared_ptr<const ObjectShape> sharedObjectModel() const { return model_; }
   const TsdfVolume* volume() const { return volume_.get(); }
+  // object.nonrigid: the deformation graph (null before the first model, and for a rigid object) and
+  // the undeformed fused surface it deforms.
+  const DeformationGraph* deformation() const { return deformation_.get(); }
+  const TriangleMesh& canonicalSurface() const { return canonical_surface_; }
   // TsdfVolume::unseenSurfaceFraction of the current fused model (0 for a known one).
   double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
   // The last frame in metres, unfiltered, at the sequence's own resolution (the physics' Eq. 12).
@@ -203,8 +217,14 @@ class KinematicTracker {
   void restoreState(StateReader& in);
 
  private:
-  // The physics' model of an extracted surface (the distance grid around it once complete).
+  // The physics' model of an extracted surface (the distance grid around it once complete); with
+  // object.nonrigid the deformation graph grows onto it.
   void useSurface(TriangleMesh surface);
+  // model_ from the canonical surface through the current deformation.
+  void publishModel();
+  // The deformation's solve; the rigid part it found moves W^t (object_pose).
+  void trackDeformation(const std::vector<Eigen::Vector3f>& object_points, Eigen::Isometry3d* object_pose,
+                        const PosedHand& hand, KinematicEstimate* estimate);
   void rebuildModel();
   void updateCompletion(int frame_index);
 
@@ -226,6 +246,11 @@ class KinematicTracker {
   Eigen::Isometry3d object_pose_previous_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<TsdfVolume> volume_;
   std::shared_ptr<const ObjectShape> model_;
+  TriangleMesh canonical_surface_;                   // the fused surface model_ shows (deformed)
+  std::unique_ptr<DeformationGraph> deformation_;    // object.nonrigid
+  std::vector<Eigen::Vector3d> deformation_samples_, deformation_normals_;  // of canonical_surface_
+  std::vector<NodeBlend> sample_blends_, surface_blends_;  // theirs and the surface's vertices' in the graph
+  void updateBlends();
   std::shared_ptr<const ObjectShape> known_object_;  // set: no fusion
   std::shared_ptr<const HandPosePrior> pose_prior_;  // null: the shipped prior
   bool model_changed_ = false;

@@ -79,6 +79,18 @@ TEST(DeformationGraph, ATranslationOfEveryNodeMovesTheSurfaceByItAndFadesAwayFro
   EXPECT_LT(moved, 0.003);
 }
 
+// The mean and the largest distance (along z, m) of the warped plate to the bent one.
+std::pair<double, double> distanceToBent(const DeformationGraph& graph, const std::vector<Eigen::Vector3d>& points) {
+  double worst = 0.0, sum = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d w = graph.warp(p);
+    const double e = std::abs(w.z() - bent(w).z());
+    worst = std::max(worst, e);
+    sum += e;
+  }
+  return {sum / points.size(), worst};
+}
+
 TEST(DeformationGraph, TheSolveFollowsABentPlate) {
   std::vector<Eigen::Vector3d> points, normals;
   plate(&points, &normals);
@@ -86,28 +98,31 @@ TEST(DeformationGraph, TheSolveFollowsABentPlate) {
   std::vector<Eigen::Vector3d> dense, dense_normals;
   plate(&dense, &dense_normals, 0.001);
   for (const Eigen::Vector3d& p : dense) live.push_back(bent(p));
-  NonRigidOptions options;
-  options.max_iterations = 10;
-  options.max_correspondence_m = 0.02;
-  DeformationGraph graph(points, options);
   const NonRigidInput input = inputFor(points, normals, live);
-  // Frame after frame the bend is taken up (each frame starts from the last one's deformation).
-  NonRigidResult result;
-  for (int frame = 0; frame < 3; ++frame) result = solveDeformation(graph, input, options);
-  EXPECT_LT(result.energy_after, result.energy_before + 1e-15);
-  double worst_before = 0.0, worst_after = 0.0, sum_after = 0.0;
-  for (const Eigen::Vector3d& p : points) {
-    // The distance along z to the bent surface at the warped point's x.
-    const Eigen::Vector3d w = graph.warp(p);
-    worst_before = std::max(worst_before, std::abs(bent(p).z() - p.z()));
-    const double e = std::abs(w.z() - bent(w).z());
-    worst_after = std::max(worst_after, e);
-    sum_after += e;
-  }
+  const auto [mean_before, worst_before] = distanceToBent(DeformationGraph(points, NonRigidOptions{}), points);
+  EXPECT_GT(mean_before, 0.004);
   EXPECT_GT(worst_before, 0.012);
-  EXPECT_LT(sum_after / points.size(), 0.0005) << "mean distance to the bent plate, m";
-  EXPECT_LT(worst_after, 0.002);
+  // Without E_rest the bend is taken up whole, frame after frame (each starts from the last one's D).
+  NonRigidOptions free;
+  free.max_iterations = 10;
+  free.max_correspondence_m = 0.02;
+  free.rest_weight = 0.0;
+  DeformationGraph graph(points, free);
+  NonRigidResult result;
+  for (int frame = 0; frame < 3; ++frame) result = solveDeformation(graph, input, free);
+  EXPECT_LT(result.energy_after, result.energy_before + 1e-15);
+  const auto [mean_free, worst_free] = distanceToBent(graph, points);
+  EXPECT_LT(mean_free, 0.0005);
+  EXPECT_LT(worst_free, 0.002);
   EXPECT_GT(result.max_node_displacement_mm, 8.0);
+  // With the default E_rest, most of it: the pull towards rest costs the plate's ends a few mm.
+  NonRigidOptions held = free;
+  held.rest_weight = NonRigidOptions{}.rest_weight;
+  DeformationGraph rested(points, held);
+  for (int frame = 0; frame < 3; ++frame) solveDeformation(rested, input, held);
+  const auto [mean_held, worst_held] = distanceToBent(rested, points);
+  EXPECT_LT(mean_held, 0.2 * mean_before);
+  EXPECT_LT(worst_held, 0.5 * worst_before);
 }
 
 TEST(DeformationGraph, RigidityCarriesWhatNoPointSeesAlongWithWhatTheySee) {
@@ -119,6 +134,7 @@ TEST(DeformationGraph, RigidityCarriesWhatNoPointSeesAlongWithWhatTheySee) {
     if (p.x() < 0.0) live.push_back(p - Eigen::Vector3d(0, 0, 0.004));
   NonRigidOptions options;
   options.max_iterations = 10;
+  options.rest_weight = 0.0;  // what E_rigid alone does
   DeformationGraph graph(points, options);
   const NonRigidInput input = inputFor(points, normals, live);
   for (int frame = 0; frame < 3; ++frame) solveDeformation(graph, input, options);
@@ -165,6 +181,31 @@ TEST(DeformationGraph, AHandSpherePushesTheSurfaceOutOfItself) {
   // It is dented away from the camera (+z), not thrown off.
   EXPECT_GT(graph.warp(Eigen::Vector3d::Zero()).z(), 0.002);
   EXPECT_LT(graph.maxNodeDisplacementM(), 0.01);
+}
+
+TEST(DeformationGraph, ItsRigidPartGoesToTheRigidMotionAndTheFieldStaysTheSame) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  // A turn of 0.1 rad about y and a 5 mm shift, with the plate's middle dented 2 mm on top.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.005, 0.0, 0.0);
+  for (DeformationNode& g : graph.mutableNodes()) {
+    const double dent = 0.002 * std::exp(-g.position.squaredNorm() / (2 * 0.015 * 0.015));
+    g.rotation = T.linear();
+    g.translation = T * (g.position + Eigen::Vector3d(0, 0, dent)) - g.position;
+  }
+  std::vector<Eigen::Vector3d> before;
+  for (const Eigen::Vector3d& p : points) before.push_back(graph.warp(p));
+  const Eigen::Isometry3d found = graph.removeRigidPart();
+  EXPECT_LT((found.linear() - T.linear()).norm(), 0.01);
+  EXPECT_LT((found.translation() - T.translation()).norm(), 0.001);
+  // T D is the field it was; D itself is the dent (some 2 mm at most) and no longer the turn.
+  double worst = 0.0;
+  for (size_t i = 0; i < points.size(); ++i) worst = std::max(worst, (found * graph.warp(points[i]) - before[i]).norm());
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(graph.maxNodeDisplacementM(), 0.0025);
 }
 
 TEST(DeformationGraph, ExtendAddsNodesOnlyWhereTheModelGrew) {

@@ -66,6 +66,37 @@ TEST(TsdfVolume, OneViewGivesTheSeenSurfaceAndDistancesInFrontOfIt) {
 // Behind the seen face no view has reached: the observed distance is undefined there, the hull's
 // (what the segmentation and the hand's non-penetration may ask) is inside, and at the hull's back,
 // hidden_depth_m behind the face, it rises away from the camera.
+TEST(TsdfVolume, FusedThroughADeformationItIsWhereTheDeformationPutsTheView) {
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const auto box = makeObjectByName("box");
+  const test::RenderedFrame frame = test::renderTrackingScene(camera, nullptr, HandPose::Zero(), *box, objectAt(0.5), 0.0);
+  TsdfVolume rigid(TsdfOptions{}, Eigen::Vector3d::Zero()), deformed(TsdfOptions{}, Eigen::Vector3d::Zero());
+  rigid.integrate(frame.depth_m, frame.classes, camera, objectAt(0.5));
+  // W_rigid 1 cm short of the box, D moving everything the last centimetre: the same view.
+  deformed.integrate(frame.depth_m, frame.classes, camera, objectAt(0.49),
+                     [](const Eigen::Vector3d& x) { return Eigen::Vector3d(x + Eigen::Vector3d(0.0, 0.0, 0.01)); });
+  ASSERT_EQ(rigid.distances().size(), deformed.distances().size());
+  double worst = 0.0;
+  for (size_t i = 0; i < rigid.distances().size(); ++i) {
+    EXPECT_EQ(rigid.weights()[i], deformed.weights()[i]) << i;
+    worst = std::max(worst, double(std::abs(rigid.distances()[i] - deformed.distances()[i])));
+  }
+  EXPECT_LT(worst, 1e-4);
+  // A deformation that bends: the face towards the camera, pushed 5 mm back in its middle only, is
+  // found 5 mm in front of the seen surface there and unmoved at its rim.
+  const auto dent = [](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d(x + Eigen::Vector3d(0.0, 0.0, 0.005 * std::exp(-(x.x() * x.x() + x.y() * x.y()) / (2 * 0.01 * 0.01))));
+  };
+  TsdfVolume dented(TsdfOptions{}, Eigen::Vector3d::Zero());
+  dented.integrate(frame.depth_m, frame.classes, camera, objectAt(0.5), dent);
+  const Eigen::Vector3d centre = box->closestPoint(Eigen::Vector3d(0.0, 0.0, -0.5));
+  float at_centre = 0, at_rim = 0;
+  ASSERT_TRUE(dented.distance(centre.cast<float>(), &at_centre));
+  ASSERT_TRUE(dented.distance((centre + Eigen::Vector3d(0.03, 0.0, 0.0)).cast<float>(), &at_rim));
+  EXPECT_NEAR(at_centre, -0.005, 0.0015);  // D puts the canonical face 5 mm behind the seen one
+  EXPECT_NEAR(at_rim, 0.0, 0.0015);
+}
+
 TEST(TsdfVolume, TheHullHasADistanceWhereNoViewReached) {
   const PinholeIntrinsics camera = sr300CameraRig().depth;
   const auto box = makeObjectByName("box");

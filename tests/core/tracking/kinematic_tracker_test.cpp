@@ -6,6 +6,7 @@
 
 #include "geometry/rigid_transform.h"
 #include "base/error.h"
+#include "base/state_stream.h"
 #include "eval/frame_events.h"
 #include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
@@ -139,6 +140,89 @@ struct MovingBoxScene {
     return frame;
   }
 };
+
+// object.nonrigid: a box pressed in at the middle of the face towards the camera (a Gaussian dent
+// growing to 8 mm) after its model is complete. The deformation graph takes the dent up; the rigid
+// tracker cannot. Measured on the dented region of the face: the distance of the true surface to
+// the tracked live one (W^t applied to objectModel(), the deformed model).
+TEST(KinematicTracker, ANonRigidObjectFollowsADentThatARigidOneCannot) {
+  const RgbdCameraRig rig = sr300CameraRig();
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  HandPose away = hand.restPose();
+  away[0] += 0.5;
+  Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
+  W.translation() = Eigen::Vector3d(0.0, 0.0, 0.45);
+  const TriangleMesh box = subdivideToEdgeLength(makeObjectByName("box")->mesh(), 0.004);
+  auto dentAt = [](const Eigen::Vector3d& v, double depth_m) {
+    // The face towards the camera is z = -0.035; pressed along +z, 15 mm wide.
+    const double weight = std::exp(-(v.x() * v.x() + v.y() * v.y()) / (2 * 0.015 * 0.015)) * std::clamp((0.0 - v.z()) / 0.035, 0.0, 1.0);
+    return Eigen::Vector3d(v + Eigen::Vector3d(0.0, 0.0, depth_m * weight));
+  };
+  auto dentedBox = [&](double depth_m) {
+    TriangleMesh mesh = box;
+    for (Eigen::Vector3d& v : mesh.vertices) v = dentAt(v, depth_m);
+    return makeMeshShape(std::move(mesh), "dented box");
+  };
+  std::vector<Frame> frames;
+  std::vector<double> depths;
+  for (int k = 0; k < 18; ++k) {
+    depths.push_back(k < 8 ? 0.0 : std::min(0.008, 0.001 * (k - 7)));
+    Frame frame;
+    frame.index = k;
+    frame.depth = quantizeDepth(test::renderTrackingScene(rig.depth, nullptr, away, *dentedBox(depths.back()), W, 0.0).depth_m,
+                                kSr300DepthScaleM);
+    frames.push_back(frame);
+  }
+  auto run = [&](bool nonrigid) {
+    PipelineOptions options;
+    options.tracker.completion.complete_at_frame = 6;
+    options.tracker.nonrigid.nonrigid = nonrigid;
+    KinematicTracker tracker(hand, rig, options.preprocess, options.tracker);
+    tracker.initialise(away, W);
+    const double depth_m = depths.back();
+    double error = 0.0;
+    Eigen::Isometry3d tracked = W;
+    std::string checkpoint;
+    for (int k = 0; k < 18; ++k) {
+      const KinematicEstimate e = tracker.track(frames[k], kSr300DepthScaleM);
+      tracked = e.object_pose;
+      if (k < 8) EXPECT_LT(e.object_deformation_mm, 3.0) << "frame " << k << ": nothing bends yet (the one-view model's rim aside)";
+      if (k == 12) {
+        StateWriter out;
+        tracker.saveState(out);
+        checkpoint = out.bytes();
+      }
+    }
+    // A tracker restored from frame 12's state tracks the rest to the same pose and deformation.
+    KinematicTracker resumed(hand, rig, options.preprocess, options.tracker);
+    StateReader in(checkpoint, "the test's checkpoint");
+    resumed.restoreState(in);
+    KinematicEstimate last;
+    for (int k = 13; k < 18; ++k) last = resumed.track(frames[k], kSr300DepthScaleM);
+    EXPECT_LT((last.object_pose.matrix() - tracked.matrix()).norm(), 1e-9);
+    EXPECT_EQ(resumed.objectModel()->mesh().vertices, tracker.objectModel()->mesh().vertices);
+    // The true dented face within 12 mm of the dent's middle, and the face beyond 25 mm of it (where
+    // it is all but flat), against the tracked surface.
+    const Eigen::Isometry3d to_model = tracked.inverse() * W;
+    int count = 0, flat_count = 0;
+    double flat_error = 0.0;
+    for (const Eigen::Vector3d& v : box.vertices) {
+      if (std::abs(v.z() + 0.035) > 1e-6) continue;
+      const double e = std::abs(tracker.objectModel()->signedDistance(to_model * dentAt(v, depth_m)));
+      if (v.head<2>().norm() < 0.012) error += e, ++count;
+      if (v.head<2>().norm() > 0.025 && v.head<2>().cwiseAbs().maxCoeff() < 0.03) flat_error += e, ++flat_count;
+    }
+    EXPECT_GT(count, 10);
+    EXPECT_GT(flat_count, 10);
+    return std::make_pair(error / count, flat_error / flat_count);
+  };
+  const auto [rigid, rigid_flat] = run(false);
+  const auto [nonrigid, nonrigid_flat] = run(true);
+  EXPECT_GT(rigid, 0.004) << "the rigid model stays flat where the face is 5-8 mm in";
+  EXPECT_LT(nonrigid, 0.5 * rigid);
+  EXPECT_LT(nonrigid, 0.0015);
+  EXPECT_LT(nonrigid_flat, rigid_flat + 0.001) << "the rest of the face stays where it is";
+}
 
 // An object that leaves the depth is lost: the tracker keeps the pose where it was last seen
 // instead of carrying it on at its last speed (a runaway of half a metre on movebox seed 3), and
