@@ -228,6 +228,19 @@ TriangleMesh DeformationGraph::warpMesh(const TriangleMesh& mesh, const std::vec
   return out;
 }
 
+Eigen::Vector3d DeformationGraph::motionSince(const std::vector<DeformationNode>& before, const Eigen::Vector3d& y) const {
+  const NodeBlend b = blend(y);
+  Eigen::Vector3d motion = Eigen::Vector3d::Zero();
+  for (int i = 0; i < b.count; ++i) {
+    const int j = b.node[i];
+    if (j >= static_cast<int>(before.size())) continue;
+    const DeformationNode& now = nodes_[j];
+    const DeformationNode& then = before[j];
+    motion += b.weight[i] * ((now.rotation - then.rotation) * (y - now.position) + now.translation - then.translation);
+  }
+  return motion;
+}
+
 double DeformationGraph::maxNodeDisplacementM() const {
   double largest = 0.0;
   for (const DeformationNode& g : nodes_) largest = std::max(largest, g.translation.norm());

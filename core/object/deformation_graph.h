@@ -156,6 +156,9 @@ class DeformationGraph {
   // vertices' blends (blends(mesh.vertices), valid until the graph grows) it skips their search.
   TriangleMesh warpMesh(const TriangleMesh& mesh) const;
   TriangleMesh warpMesh(const TriangleMesh& mesh, const std::vector<NodeBlend>& vertex_blends) const;
+  // D(y) - D_before(y): how the surface at y moved between a graph state `before` (its nodes, from
+  // nodes() at that time) and now. Nodes added since count as unmoved.
+  Eigen::Vector3d motionSince(const std::vector<DeformationNode>& before, const Eigen::Vector3d& y) const;
   // |D(x) - x| at the nodes, the largest (m).
   double maxNodeDisplacementM() const;
   void resetDeformation();  // identity transforms, the nodes kept

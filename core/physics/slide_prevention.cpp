@@ -61,10 +61,16 @@ SlideDecision decideSlide(const Eigen::Vector3d& refined_tip, const Eigen::Vecto
                           const Eigen::Vector3d& previous_final_tip, const Eigen::Isometry3d& object_pose,
                           const Eigen::Isometry3d& previous_object_pose, double normal_force_n, double object_weight_n,
                           double confidence, bool use_confidence, const SlidePreventionOptions& options) {
-  SlideDecision out;
-  const Eigen::Vector3d n = normal.normalized();
   // Where last frame's final tip is now, carried along by the object's motion.
   const Eigen::Vector3d carried = object_pose * (previous_object_pose.inverse() * previous_final_tip);
+  return decideSlideFrom(refined_tip, normal, carried, normal_force_n, object_weight_n, confidence, use_confidence, options);
+}
+
+SlideDecision decideSlideFrom(const Eigen::Vector3d& refined_tip, const Eigen::Vector3d& normal,
+                              const Eigen::Vector3d& carried, double normal_force_n, double object_weight_n,
+                              double confidence, bool use_confidence, const SlidePreventionOptions& options) {
+  SlideDecision out;
+  const Eigen::Vector3d n = normal.normalized();
   const Eigen::Matrix3d tangential = Eigen::Matrix3d::Identity() - n * n.transpose();
   out.no_slide_tip = refined_tip - tangential * (refined_tip - carried);  // Eq. 13
   const bool loaded = normal_force_n >= options.alpha * object_weight_n;

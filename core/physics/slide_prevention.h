@@ -43,5 +43,10 @@ SlideDecision decideSlide(const Eigen::Vector3d& refined_tip, const Eigen::Vecto
                           const Eigen::Vector3d& previous_final_tip, const Eigen::Isometry3d& object_pose,
                           const Eigen::Isometry3d& previous_object_pose, double normal_force_n, double object_weight_n,
                           double confidence, bool use_confidence, const SlidePreventionOptions& options);
+// The same with W^t (W^{t-1})^-1 T^(f),t-1 given: last frame's final tip carried along by the
+// object's motion field (a deforming object's surface moves under the tip as well as with W).
+SlideDecision decideSlideFrom(const Eigen::Vector3d& refined_tip, const Eigen::Vector3d& normal,
+                              const Eigen::Vector3d& carried_previous_tip, double normal_force_n, double object_weight_n,
+                              double confidence, bool use_confidence, const SlidePreventionOptions& options);
 
 }  // namespace hoi

@@ -115,9 +115,11 @@ bool PhysicsRefiner::objectIsCarried(const Eigen::Isometry3d& W) const {
   return rotationAngleBetween(newer, older) >= o.activation_rotation_rad;
 }
 
-void PhysicsRefiner::setObjectModel(const ObjectShape& object) {
+void PhysicsRefiner::setObjectModel(const ObjectShape& object) { setObjectModel(object, object.mesh()); }
+
+void PhysicsRefiner::setObjectModel(const ObjectShape& object, const TriangleMesh& inertia_surface) {
   object_ = &object;
-  mass_ = hollowMassProperties(object.mesh().vertices, options_.dynamics.object_mass_kg);
+  mass_ = hollowMassProperties(inertia_surface.vertices, options_.dynamics.object_mass_kg);
   if (first_pose_) support_level_ = lowestPointAlongGravity(*first_pose_);
 }
 
@@ -218,9 +220,12 @@ FrameResult PhysicsRefiner::process(int index, const HandPose& theta_kin, const 
       tip.slide.tip = target_tip;
       tip.slide.no_slide_tip = target_tip;
       if ((mode_ == RefinementMode::kContactStatusFriction || mode_ == RefinementMode::kFull) && previous_final_tips_) {
-        tip.slide = decideSlide(tip.optimized.refined_tip, candidates[f].push_normal, (*previous_final_tips_)[f], W,
-                                previous_poses_.back(), tip.optimized.normal_force_n, weight_n,
-                                tip.confidence.confidence, mode_ == RefinementMode::kFull, options_.slide);
+        // W^t (W^{t-1})^-1 T^(f),t-1, through the surface's own motion where the object deforms.
+        Eigen::Vector3d in_model = previous_poses_.back().inverse() * (*previous_final_tips_)[f];
+        if (surface_motion_) in_model = surface_motion_(in_model);
+        tip.slide = decideSlideFrom(tip.optimized.refined_tip, candidates[f].push_normal, W * in_model,
+                                    tip.optimized.normal_force_n, weight_n, tip.confidence.confidence,
+                                    mode_ == RefinementMode::kFull, options_.slide);
         target_tip = tip.slide.tip;
       }
       // Tips beyond the optimiser's reach keep their kinematic pose (no IK target): a target there

@@ -4,6 +4,7 @@
 // Keeps W^{t-1}, W^{t-2} and the final tips T^(f) of the previous frame.
 #include <array>
 #include <deque>
+#include <functional>
 #include <vector>
 #include <optional>
 #include <opencv2/core/mat.hpp>
@@ -32,6 +33,13 @@ class PhysicsRefiner {
   // Swaps in another object model (the tracker's fused model grows, then freezes); the mass
   // properties (Eq. 4) and the support level follow it. `object` must outlive the refiner's use.
   void setObjectModel(const ObjectShape& object);
+  // The same for a deformed model (object.nonrigid) with the mass properties of its undeformed
+  // surface: inertia stays fixed while the object deforms, as the paper has it (its limitations).
+  void setObjectModel(const ObjectShape& object, const TriangleMesh& inertia_surface);
+  // Eq. 13 on a deforming object: `motion` maps a point of last frame's model (canonical
+  // coordinates, deformed as it was) to where the surface took it in this frame's model; T^(f),t-1
+  // is carried by W^t motion (W^{t-1})^-1. Unset: the model is rigid (motion is the identity).
+  void setSurfaceMotion(std::function<Eigen::Vector3d(const Eigen::Vector3d&)> motion) { surface_motion_ = std::move(motion); }
   // The state before a frame, from an earlier run: the first frame's object pose (support level),
   // the object poses of the frames just before (oldest first) and the final tips T^(f) of the
   // frame before (none: the slide rule has no reference yet).
@@ -57,6 +65,7 @@ class PhysicsRefiner {
   const HandModel& hand_;
   const ObjectShape* object_;
   MassProperties mass_;
+  std::function<Eigen::Vector3d(const Eigen::Vector3d&)> surface_motion_;  // Eq. 13 on a deforming object
   PipelineOptions options_;
   RefinementMode mode_;
   double dt_s_;

@@ -23,6 +23,16 @@ std::unique_ptr<PhysicsRefiner> TrackingPipeline::makeRefiner(const ObjectShape&
   return refiner;
 }
 
+void TrackingPipeline::useObjectModel(const ObjectShape& model) {
+  // A deformed model (object.nonrigid) keeps the undeformed surface's mass properties.
+  if (tracker_.deformation()) {
+    refiner_->setObjectModel(model, tracker_.canonicalSurface());
+    refiner_->setSurfaceMotion([this](const Eigen::Vector3d& y) { return tracker_.carryAlongSurface(y); });
+  } else {
+    refiner_->setObjectModel(model);
+  }
+}
+
 FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) {
   estimate_ = tracker_.track(frame, depth_scale_m);
   const std::shared_ptr<const ObjectShape> model = tracker_.sharedObjectModel();
@@ -30,10 +40,8 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
     throw InputError("frame " + std::to_string(frame.index), "shows no object to fuse", "check the initial object pose");
   if (model != refiner_object_) {
     refiner_object_ = model;
-    if (refiner_)
-      refiner_->setObjectModel(*model);
-    else
-      refiner_ = makeRefiner(*model);
+    if (!refiner_) refiner_ = makeRefiner(*model);
+    useObjectModel(*model);
   }
   // Eq. 4's finite differences over W^{t-2}, W^{t-1}, W^t must not span a lost object's jump back:
   // the physics waits while the object or the hand is lost and for two frames after the object was.
@@ -82,6 +90,7 @@ void TrackingPipeline::restoreState(const std::string& bytes, const std::string&
     refiner_object_ = tracker_.sharedObjectModel();
     if (!refiner_object_) in.corrupt("physics without an object model");
     refiner_ = makeRefiner(*refiner_object_);
+    useObjectModel(*refiner_object_);
     refiner_->restoreState(in);
   }
   if (!in.atEnd()) in.corrupt("bytes after the state");

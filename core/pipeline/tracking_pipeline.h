@@ -42,6 +42,8 @@ class TrackingPipeline {
 
  private:
   std::unique_ptr<PhysicsRefiner> makeRefiner(const ObjectShape& model) const;
+  // Hands the tracker's model to the refiner (a deformed one with its undeformed inertia).
+  void useObjectModel(const ObjectShape& model);
   const HandModel& hand_;
   RgbdCameraRig cameras_;
   double fps_;

@@ -114,6 +114,9 @@ void KinematicTracker::forceObjectComplete() {
 void KinematicTracker::useKnownObject(std::shared_ptr<const ObjectShape> object) {
   if (frames_tracked_ > 0) throw InputError("known object model", "set after the first frame", "give it before tracking starts");
   if (object && object->mesh().empty()) throw InputError("known object model", "has no surface");
+  if (object && options_.nonrigid.nonrigid)
+    throw InputError("object.nonrigid", "deforms a fused model, not a known one (--object-model)",
+                     "drop --object-model, or set object.nonrigid=false");
   known_object_ = std::move(object);
 }
 
@@ -151,6 +154,10 @@ void KinematicTracker::publishModel() {
                ? makeDistanceGridShape(std::move(nearest_vertex), volume_->voxelSizeM(), options_.distance_grid_margin_m)
                : std::move(nearest_vertex);
   model_changed_ = true;
+}
+
+Eigen::Vector3d KinematicTracker::carryAlongSurface(const Eigen::Vector3d& y) const {
+  return deformation_ ? Eigen::Vector3d(y + deformation_->motionSince(deformation_before_, y)) : y;
 }
 
 void KinematicTracker::trackDeformation(const std::vector<Eigen::Vector3f>& object_points, Eigen::Isometry3d* object_pose,
@@ -221,7 +228,14 @@ void KinematicTracker::saveState(StateWriter& out) const {
   out.write(last_healthy_theta_);
   out.write(frames_since_recovery_);
   out.write(deformation_ != nullptr);
-  if (deformation_) deformation_->saveState(out);
+  if (deformation_) {
+    deformation_->saveState(out);
+    out.write(static_cast<std::uint64_t>(deformation_before_.size()));
+    for (const DeformationNode& g : deformation_before_) {
+      out.write(g.rotation);
+      out.write(g.translation);
+    }
+  }
 }
 
 void KinematicTracker::restoreState(StateReader& in) {
@@ -273,6 +287,15 @@ void KinematicTracker::restoreState(StateReader& in) {
   if (has_deformation != (deformation_ != nullptr)) in.mismatch("object.nonrigid");
   if (has_deformation) {
     deformation_->restoreState(in);
+    std::uint64_t before = 0;
+    in.read(before);
+    if (before > static_cast<std::uint64_t>(deformation_->nodeCount())) in.corrupt("the deformation before the last frame");
+    deformation_before_.assign(deformation_->nodes().begin(), deformation_->nodes().begin() + static_cast<long>(before));
+    for (DeformationNode& g : deformation_before_) {
+      in.read(g.rotation);
+      in.read(g.translation);
+      if (!g.rotation.allFinite() || !g.translation.allFinite()) in.corrupt("the deformation before the last frame");
+    }
     updateBlends();
     publishModel();
   }
@@ -380,6 +403,7 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   // object.nonrigid: the deformation D on top of W^t (object/deformation_graph.h), from the last
   // frame's D, against the same object points, with the predicted hand's spheres kept out.
   step = std::chrono::steady_clock::now();
+  if (deformation_) deformation_before_ = deformation_->nodes();
   if (deformation_ && !object_refused && !object_points.empty())
     trackDeformation(object_points, &object_pose, predicted_hand, &estimate);
   if (deformation_) {

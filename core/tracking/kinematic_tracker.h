@@ -193,6 +193,9 @@ class KinematicTracker {
   // the undeformed fused surface it deforms.
   const DeformationGraph* deformation() const { return deformation_.get(); }
   const TriangleMesh& canonicalSurface() const { return canonical_surface_; }
+  // Where the last frame's deformation moved a point y of the model before it (canonical, deformed
+  // as it was): y + D^t(y) - D^{t-1}(y) (y itself for a rigid object). Eq. 13's T^(f) follows it.
+  Eigen::Vector3d carryAlongSurface(const Eigen::Vector3d& y) const;
   // TsdfVolume::unseenSurfaceFraction of the current fused model (0 for a known one).
   double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
   // The last frame in metres, unfiltered, at the sequence's own resolution (the physics' Eq. 12).
@@ -248,6 +251,7 @@ class KinematicTracker {
   std::shared_ptr<const ObjectShape> model_;
   TriangleMesh canonical_surface_;                   // the fused surface model_ shows (deformed)
   std::unique_ptr<DeformationGraph> deformation_;    // object.nonrigid
+  std::vector<DeformationNode> deformation_before_;  // its nodes before the last frame's solve
   std::vector<Eigen::Vector3d> deformation_samples_, deformation_normals_;  // of canonical_surface_
   std::vector<NodeBlend> sample_blends_, surface_blends_;  // theirs and the surface's vertices' in the graph
   void updateBlends();

@@ -208,6 +208,18 @@ TEST(DeformationGraph, ItsRigidPartGoesToTheRigidMotionAndTheFieldStaysTheSame) 
   EXPECT_LT(graph.maxNodeDisplacementM(), 0.0025);
 }
 
+TEST(DeformationGraph, TheMotionSinceAnEarlierStateIsHowTheSurfaceMoved) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  for (DeformationNode& g : graph.mutableNodes()) g.translation = Eigen::Vector3d(0.0, 0.0, 0.002);
+  const std::vector<DeformationNode> before = graph.nodes();
+  for (DeformationNode& g : graph.mutableNodes()) g.translation = Eigen::Vector3d(0.001, 0.0, 0.005);
+  const Eigen::Vector3d y(0.01, 0.005, 0.002);
+  EXPECT_LT((graph.motionSince(before, y) - Eigen::Vector3d(0.001, 0.0, 0.003)).norm(), 1e-12);
+  EXPECT_EQ(graph.motionSince(graph.nodes(), y), Eigen::Vector3d::Zero());
+}
+
 TEST(DeformationGraph, ExtendAddsNodesOnlyWhereTheModelGrew) {
   std::vector<Eigen::Vector3d> points, normals;
   plate(&points, &normals);

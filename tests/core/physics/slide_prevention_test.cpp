@@ -49,6 +49,18 @@ TEST(SlidePrevention, NoSlidePositionFollowsTheObjectAndKeepsTheNormalPart) {
   EXPECT_TRUE(d.no_slide_tip.isApprox(Eigen::Vector3d(0.01, 0.0, 0.498), 1e-12));
 }
 
+// A deforming object (object.nonrigid): the surface under the tip moved 3 mm along x by the
+// deformation while W stayed; the no-slide position follows the carried point, not W alone.
+TEST(SlidePrevention, OnADeformingSurfaceTheNoSlidePositionFollowsTheSurface) {
+  SlideCase c;
+  const Eigen::Vector3d carried = c.previous + Eigen::Vector3d(0.003, 0.0, 0.0);
+  const SlideDecision d = decideSlideFrom(c.refined, c.normal, carried, 1.0, 1.962, 0.0, true, SlidePreventionOptions());
+  EXPECT_EQ(d.branch, SlideBranch::kPrevented);
+  EXPECT_TRUE(d.no_slide_tip.isApprox(Eigen::Vector3d(0.003, 0.0, 0.5), 1e-12));
+  const SlideDecision rigid = decideSlide(c.refined, c.normal, c.previous, c.pose, c.pose, 1.0, 1.962, 0.0, true, SlidePreventionOptions());
+  EXPECT_TRUE(rigid.no_slide_tip.isApprox(c.previous, 1e-12));
+}
+
 TEST(KinematicConfidence, CountsPointsNearTheTipSphere) {
   const PinholeIntrinsics k{320, 240, 236.6, 236.6, 158.3, 122.6};
   // A wall 1 mm behind the front of a 5 mm sphere at 0.4 m: points near its surface only close to its centre.

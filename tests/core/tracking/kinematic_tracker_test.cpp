@@ -186,7 +186,9 @@ TEST(KinematicTracker, ANonRigidObjectFollowsADentThatARigidOneCannot) {
     for (int k = 0; k < 18; ++k) {
       const KinematicEstimate e = tracker.track(frames[k], kSr300DepthScaleM);
       tracked = e.object_pose;
-      if (k < 8) EXPECT_LT(e.object_deformation_mm, 3.0) << "frame " << k << ": nothing bends yet (the one-view model's rim aside)";
+      if (k < 8) {
+        EXPECT_LT(e.object_deformation_mm, 3.0) << "frame " << k << ": nothing bends yet (the one-view model's rim aside)";
+      }
       if (k == 12) {
         StateWriter out;
         tracker.saveState(out);
