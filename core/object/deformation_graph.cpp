@@ -330,16 +330,21 @@ SampleJacobian sampleJacobian(const DeformationGraph& graph, const Eigen::Vector
 class BlockNormalEquations {
  public:
   BlockNormalEquations(int nodes, const std::vector<std::pair<int, int>>& pairs) : nodes_(nodes) {
-    pairs_ = pairs;
-    for (int j = 0; j < nodes; ++j) pairs_.push_back({j, j});
-    for (auto& p : pairs_)
-      if (p.first > p.second) std::swap(p.first, p.second);
-    std::sort(pairs_.begin(), pairs_.end());
-    pairs_.erase(std::unique(pairs_.begin(), pairs_.end()), pairs_.end());
+    // Each node's row of the upper triangle, (j, j) first, sorted: per-row lists are short.
+    std::vector<std::vector<int>> rows(nodes);
+    for (int j = 0; j < nodes; ++j) rows[j].push_back(j);
+    for (auto [i, j] : pairs) {
+      if (i > j) std::swap(i, j);
+      if (i != j) rows[i].push_back(j);
+    }
+    for (int i = 0; i < nodes; ++i) {
+      std::sort(rows[i].begin(), rows[i].end());
+      rows[i].erase(std::unique(rows[i].begin(), rows[i].end()), rows[i].end());
+      diagonal_.push_back(static_cast<int>(pairs_.size()));
+      for (int j : rows[i]) pairs_.push_back({i, j});
+    }
     blocks_.resize(pairs_.size());
     gradient_.resize(6 * nodes);
-    for (int j = 0; j < nodes; ++j)
-      diagonal_.push_back(static_cast<int>(std::lower_bound(pairs_.begin(), pairs_.end(), std::make_pair(j, j)) - pairs_.begin()));
   }
   void clear() {
     for (auto& b : blocks_) b.setZero();

@@ -239,7 +239,8 @@ void runPhysicsFrames(benchmark::State& state, const PipelineOptions& options,
 }
 // The deformation solve of a non-rigid object (object/deformation_graph.h) at 300 graph nodes: a
 // sphere whose surface carries 300 nodes at the default spacing, squeezed 9 mm at its equator, seen
-// from the front; the default iterations and samples, from the identity each time, on one core.
+// from the front; the default iterations and samples, from the identity each time, on one core (the
+// samples' blends kept, as the tracker keeps them).
 void BM_NonRigidSolve300(benchmark::State& state) {
   const NonRigidOptions options;
   TriangleMesh sphere;
@@ -251,6 +252,7 @@ void BM_NonRigidSolve300(benchmark::State& state) {
   }
   NonRigidInput input;
   sampleMeshVertices(sphere, options.max_points, &input.model_points, &input.model_normals);
+  input.model_blends = graph.blends(input.model_points);  // as the tracker keeps them from frame to frame
   input.camera_from_object.translation() = Eigen::Vector3d(0.0, 0.0, 0.4);
   for (const Eigen::Vector3d& v : sphere.vertices) {
     const Eigen::Vector3d squeezed(v.x() * (1.0 - 0.15 * std::exp(-std::pow(v.z() / 0.03, 2))), v.y(), v.z());
