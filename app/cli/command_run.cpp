@@ -293,6 +293,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
                              : std::string(),
                g_interrupted && checkpointed_frames == results.size() ? " [interrupted]" : "");
     if (!object_report.empty()) fmt::print("{}\n", object_report);
+    if (registry.get("object.nonrigid") != 0.0 && args->kinematics == "tracker") {
+      double largest = 0.0;
+      for (const FrameResult& r : results) largest = std::max(largest, r.object_deformation_mm);
+      fmt::print("tracker: the object's deformation graph moved its nodes by {:.1f} mm in the median frame, {:.1f} mm at most "
+                 "(object.nonrigid; object_deformation_mm per frame in {})\n",
+                 median([](const FrameResult& r) { return r.object_deformation_mm; }), largest, args->out);
+    }
     // Interrupted during the last frame, the run is whole: runFrames checkpoints only a run it stopped.
     if (g_interrupted && checkpointed_frames == results.size()) {
       fmt::print("interrupted: {} keeps the run; the same command with --resume continues from frame {}\n",
