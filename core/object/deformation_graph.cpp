@@ -110,10 +110,10 @@ void DeformationGraph::addNode(const Eigen::Vector3d& position) {
     // The new node continues the deformation around it: D near g is R (x - g) + g + t.
     const NodeBlend b = blend(position);
     if (b.count > 0) {
-      int nearest = b.node[0];
+      int nearest = 0;
       for (int i = 1; i < b.count; ++i)
-        if (b.weight[i] > b.weight[0]) nearest = b.node[i];
-      node.rotation = nodes_[nearest].rotation;
+        if (b.weight[i] > b.weight[nearest]) nearest = i;
+      node.rotation = nodes_[b.node[nearest]].rotation;
       node.translation = warp(position, b) - position;
     }
   }

@@ -231,6 +231,25 @@ TEST(DeformationGraph, ExtendAddsNodesOnlyWhereTheModelGrew) {
   EXPECT_EQ(graph.extend(grown), before);
 }
 
+TEST(DeformationGraph, NodesAddedBesideTheGraphContinueItsDeformation) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (DeformationNode& g : graph.mutableNodes()) g.rotation = turn, g.translation = Eigen::Vector3d(0.0, 0.0, 0.002);
+  const int before = graph.nodeCount();
+  // The plate grows 1.5 cm along +x: the new nodes lie within the old ones' reach.
+  std::vector<Eigen::Vector3d> grown = points;
+  for (double y = -0.02; y <= 0.02 + 1e-9; y += 0.002) grown.push_back({0.055, y, 0.0});
+  ASSERT_GT(graph.extend(grown), 0);
+  for (int j = before; j < graph.nodeCount(); ++j) {
+    const DeformationNode& g = graph.nodes()[j];
+    EXPECT_LT((g.rotation - turn).norm(), 1e-12) << "node " << j;
+    EXPECT_GT(g.translation.z(), 0.0) << "node " << j;
+    EXPECT_LE(g.translation.z(), 0.002 + 1e-12) << "node " << j;
+  }
+}
+
 TEST(DeformationGraph, StateRoundTripsAndCorruptionIsNamed) {
   std::vector<Eigen::Vector3d> points, normals;
   plate(&points, &normals);
