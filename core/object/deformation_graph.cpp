@@ -584,7 +584,9 @@ NonRigidResult solveDeformation(DeformationGraph& graph, const NonRigidInput& in
   if (!input.model_blends.empty() && input.model_blends.size() != input.model_points.size())
     throw InputError("the deformation solve", "has " + std::to_string(input.model_points.size()) + " model points but " +
                                                   std::to_string(input.model_blends.size()) + " blends");
-  const std::vector<NodeBlend> blends = input.model_blends.empty() ? graph.blends(input.model_points) : input.model_blends;
+  std::vector<NodeBlend> searched;
+  if (input.model_blends.empty()) searched = graph.blends(input.model_points);
+  const std::vector<NodeBlend>& blends = input.model_blends.empty() ? searched : input.model_blends;
   std::vector<std::pair<int, int>> coupled;
   for (size_t i = 0; i < blends.size(); ++i) {
     for (int a = 0; a < blends[i].count; ++a)

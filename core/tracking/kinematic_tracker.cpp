@@ -161,7 +161,7 @@ Eigen::Vector3d KinematicTracker::carryAlongSurface(const Eigen::Vector3d& y) co
 }
 
 void KinematicTracker::trackDeformation(const std::vector<Eigen::Vector3f>& object_points, Eigen::Isometry3d* object_pose,
-                                        const PosedHand& hand, KinematicEstimate* estimate) {
+                                        const PosedHand& hand) {
   NonRigidInput input;
   input.model_points = deformation_samples_;
   input.model_normals = deformation_normals_;
@@ -169,11 +169,9 @@ void KinematicTracker::trackDeformation(const std::vector<Eigen::Vector3f>& obje
   input.live_points = object_points;
   input.camera_from_object = *object_pose;
   for (size_t s = 0; s < hand.centres.size(); ++s) input.hand_spheres.push_back({hand.centres[s], hand_.spheres()[s].radius});
-  const NonRigidResult result = solveDeformation(*deformation_, input, options_.nonrigid);
+  solveDeformation(*deformation_, input, options_.nonrigid);
   // What of D is a rigid motion goes to W^t: D keeps only what bends.
   *object_pose = orthonormalized(*object_pose * deformation_->removeRigidPart());
-  estimate->deformation_rms_mm = result.data_rms_mm;
-  publishModel();
 }
 
 namespace {
@@ -403,28 +401,29 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
   // object.nonrigid: the deformation D on top of W^t (object/deformation_graph.h), from the last
   // frame's D, against the same object points, with the predicted hand's spheres kept out.
   step = std::chrono::steady_clock::now();
+  const bool deforms = deformation_ && !object_refused && !object_points.empty();
   if (deformation_) deformation_before_ = deformation_->nodes();
-  if (deformation_ && !object_refused && !object_points.empty())
-    trackDeformation(object_points, &object_pose, predicted_hand, &estimate);
-  if (deformation_) {
-    estimate.deformation_nodes = deformation_->nodeCount();
-    estimate.object_deformation_mm = 1000.0 * deformation_->maxNodeDisplacementM();
-  }
+  if (deforms) trackDeformation(object_points, &object_pose, predicted_hand);
+  if (deformation_) estimate.object_deformation_mm = 1000.0 * deformation_->maxNodeDisplacementM();
   estimate.deformation_ms = millisecondsSince(step);
 
   step = std::chrono::steady_clock::now();
-  if (!complete_ && !object_refused && deformation_) {  // fused where the camera sees W^t D(x)
-    const DeformationGraph& graph = *deformation_;
-    volume_->integrate(depth_m, classes_, cameras_.depth, object_pose, [&graph](const Eigen::Vector3d& x) { return graph.warp(x); });
-    updateCompletion(frame.index);
-    if (complete_ || (frames_tracked_ + 1) % options_.nonrigid.graph_grow_frames == 0) rebuildModel();
-  } else if (!complete_ && !object_refused) {  // a pose the ICP did not confirm would smear the model
-    volume_->integrate(depth_m, classes_, cameras_.depth, object_pose);
+  if (!complete_ && !object_refused) {  // a pose the ICP did not confirm would smear the model
+    if (deformation_) {  // fused where the camera sees W^t D(x)
+      const DeformationGraph& graph = *deformation_;
+      volume_->integrate(depth_m, classes_, cameras_.depth, object_pose, [&graph](const Eigen::Vector3d& x) { return graph.warp(x); });
+    } else {
+      volume_->integrate(depth_m, classes_, cameras_.depth, object_pose);
+    }
     updateCompletion(frame.index);
     // The physics' model: the first frame's surface (for the contact distances while the physics
-    // waits), then the complete one (extraction and its search tree take tens of milliseconds).
-    if (complete_ || model_ == nullptr) rebuildModel();
+    // waits), then the complete one (extraction and its search tree take tens of milliseconds);
+    // with a deformation graph also every graph_grow_frames frames, for the graph to grow onto.
+    const bool grow = deformation_ && (frames_tracked_ + 1) % options_.nonrigid.graph_grow_frames == 0;
+    if (complete_ || model_ == nullptr || grow) rebuildModel();
   }
+  // The deformed model for the physics, unless the rebuild above made it already.
+  if (deforms && !model_changed_) publishModel();
   estimate.fusion_ms = millisecondsSince(step);
 
   step = std::chrono::steady_clock::now();

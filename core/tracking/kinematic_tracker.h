@@ -138,11 +138,9 @@ struct KinematicEstimate {
   HandHealth hand_health;
   bool hand_tracking_lost = false;  // seen, but the fit is unhealthy (TrackerOptions::min_explained_ratio, ...)
   bool hand_recovered = false;      // the automatic start replaced an unhealthy fit in this frame
-  // object.nonrigid: the deformation graph's nodes and the largest displacement D(g) - g among them
-  // (0 for a rigid object), and what its solve fitted.
-  int deformation_nodes = 0;
+  // object.nonrigid: the largest displacement D(g) - g among the deformation graph's nodes (0 for a
+  // rigid object).
   double object_deformation_mm = 0.0;
-  double deformation_rms_mm = 0.0;
   double preprocess_ms = 0.0, segment_ms = 0.0, object_ms = 0.0, deformation_ms = 0.0, fusion_ms = 0.0, hand_ms = 0.0,
          total_ms = 0.0;
 };
@@ -227,7 +225,7 @@ class KinematicTracker {
   void publishModel();
   // The deformation's solve; the rigid part it found moves W^t (object_pose).
   void trackDeformation(const std::vector<Eigen::Vector3f>& object_points, Eigen::Isometry3d* object_pose,
-                        const PosedHand& hand, KinematicEstimate* estimate);
+                        const PosedHand& hand);
   void rebuildModel();
   void updateCompletion(int frame_index);
 
