@@ -109,7 +109,7 @@ hoi_core_module(synth
 # The independent benchmark's ground truth, simulated by MuJoCo (docs/benchmarks.md). Only the
 # benchmark links it; the method never sees MuJoCo.
 hoi_core_module(sim
-  SOURCES sim/object_primitives.cpp sim/interaction_simulation.cpp sim/skinned_hand.cpp
+  SOURCES sim/object_primitives.cpp sim/interaction_simulation.cpp sim/skinned_hand.cpp sim/object_deformation.cpp
           sim/benchmark_split.cpp sim/benchmark_evaluation.cpp
   DEPENDS base geometry hand object physics io pipeline synth
   PRIVATE_LIBS mujoco::mujoco Ceres::ceres)

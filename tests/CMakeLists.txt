@@ -54,6 +54,7 @@ add_executable(hoi_core_tests
   core/sim/interaction_simulation_test.cpp
   core/sim/object_primitives_test.cpp
   core/sim/benchmark_split_test.cpp
+  core/sim/object_deformation_test.cpp
   core/sim/skinned_hand_test.cpp
   core/sim/benchmark_evaluation_test.cpp
   core/synth/sensor_noise_test.cpp

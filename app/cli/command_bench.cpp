@@ -20,6 +20,7 @@
 #include "pipeline/pipeline_options.h"
 #include "pipeline/results_io.h"
 #include "pipeline/sequence_run.h"
+#include "pipeline/tracking_pipeline.h"
 #include "sim/benchmark_evaluation.h"
 #include "sim/benchmark_split.h"
 
@@ -139,6 +140,19 @@ std::string reportMarkdown(const std::string& split, const std::string& kinemati
     }
     md += "\n";
   }
+  // object_surface_mm: the tracked live surface against the true one (a deform split's deformation).
+  md += "\n## The object's live surface (mm from the tracked to the true surface; split mean, then per sequence)\n\n| |";
+  for (const auto& name : mode_names) md += " " + name + " |";
+  md += "\n|---|";
+  for (size_t k = 0; k < mode_names.size(); ++k) md += "---|";
+  md += "\n| mean |";
+  for (size_t k = 0; k < mode_names.size(); ++k) md += " " + number(means[k].object_surface_mm) + " |";
+  md += "\n";
+  for (size_t s = 0; s < specs.size(); ++s) {
+    md += "| " + specs[s].name + " |";
+    for (size_t k = 0; k < mode_names.size(); ++k) md += " " + number(per_sequence[s][k].object_surface_mm) + " |";
+    md += "\n";
+  }
   return md;
 }
 
@@ -208,7 +222,10 @@ void writePlots(const fs::path& folder, const std::vector<std::string>& mode_nam
 
 CommandRunner registerBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArguments>();
-  app.add_option("--split", args->split, "dev (for choosing parameters) or test (for reporting)")->required();
+  app.add_option("--split", args->split,
+                 "dev (for choosing parameters) or test (for reporting); dev-deform and test-deform: soft objects that "
+                 "bend or dent")
+      ->required();
   app.add_option("--out", args->out, "folder for report.json, report.md, the runs and the plots");
   app.add_option("--kinematics", args->kinematics, "Stage I: tracker (the depth tracker) or perturbed-gt")
       ->check(CLI::IsMember({"tracker", "perturbed-gt"}))
@@ -293,6 +310,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
       prepareBenchmarkObject(spec, folder);
       const SimulatedInteraction sim = simulateInteraction(spec.interaction);
       const Eigen::Isometry3d world_from_camera = benchmarkCameraPoseInWorld(spec, sim);
+      const TrueObjectSurface true_surface(spec, sim, world_from_camera);
       std::vector<BenchmarkMetrics> metrics;
       nlohmann::json mode_blocks, calibration_json;
       std::unique_ptr<HandModel> calibrated;  // once per sequence, for every mode
@@ -305,6 +323,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         std::vector<FrameResult> results;
         std::unique_ptr<HandModel> hand;
         SequenceInfo info;
+        double surface_sum_m = 0.0;
+        int surface_frames = 0;
         if (args->kinematics == "tracker") {
           TrackerInputs inputs =
               loadTrackerInputs(folder, {}, {}, args->init == "auto" ? TrackerStart::kAutomatic : TrackerStart::kPoseOrTruth);
@@ -333,7 +353,16 @@ CommandRunner registerBenchCommand(CLI::App& app) {
           }
           inputs.pose_prior = pose_prior;
           info = inputs.source->info();
-          results = runTracker(inputs, options, modes[k], args->frames, {progress});
+          // object_surface_mm: the live model at the run's pose against the true live surface.
+          const TrackerFrameObserver measure_surface = [&](const FrameResult& result, const TrackingPipeline& pipeline) {
+            const std::shared_ptr<const ObjectShape> model = pipeline.objectModel();
+            if (!model || model->mesh().vertices.empty()) return;
+            const double d = true_surface.meanDistanceM(
+                result.index,
+                TrueObjectSurface::livePoints(model->mesh(), pipeline.tracker().objectSurfaceSeen(), result.object_pose));
+            if (std::isfinite(d)) surface_sum_m += d, ++surface_frames;
+          };
+          results = runTracker(inputs, options, modes[k], args->frames, {progress}, nullptr, nullptr, measure_surface);
           hand = std::move(inputs.hand);
         } else {
           PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);
@@ -346,6 +375,10 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         writeResults(run_dir / (mode_names[k] + ".json"), spec.name, mode_names[k], args->kinematics, registry.toJson(),
                      results, {}, {}, args->kinematics == "tracker" ? hand.get() : nullptr);
         metrics.push_back(evaluateBenchmarkRun(results, truth, sim, world_from_camera, *hand, info.cameras));
+        if (surface_frames > 0) {
+          metrics.back().object_surface_mm = 1000.0 * surface_sum_m / surface_frames;
+          metrics.back().surface_frames = surface_frames;
+        }
         mode_blocks[mode_names[k]] = benchmarkMetricsJson(metrics.back());
       }
       sequences.push_back({{"name", spec.name},
@@ -359,6 +392,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
                            {"seed", spec.seed},
                            {"modes", mode_blocks}});
       if (!calibration_json.is_null()) sequences.back()["hand_calibration"] = calibration_json;
+      if (spec.deformation.active()) sequences.back()["deformation"] = objectDeformationKindName(spec.deformation.kind);
       per_sequence.push_back(std::move(metrics));
       truths.push_back(truth);
     }

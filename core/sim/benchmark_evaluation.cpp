@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "object/triangle_mesh_distance.h"
 
 namespace hoi {
 namespace {
@@ -218,6 +219,43 @@ BenchmarkMetrics evaluateBenchmarkRun(const std::vector<FrameResult>& run, const
   return m;
 }
 
+TrueObjectSurface::TrueObjectSurface(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim,
+                                     const Eigen::Isometry3d& world_from_camera)
+    : sim_(sim), camera_from_world_(world_from_camera.inverse()), deformation_(benchmarkDeformation(spec, sim)) {
+  if (deformation_.active())
+    rest_ = deformableRestMesh(sim.object->mesh());
+  else
+    rigid_ = std::make_unique<TriangleMeshDistance>(sim.object->mesh(), spec.name + " (the true object)", false);
+}
+
+TrueObjectSurface::~TrueObjectSurface() = default;
+
+double TrueObjectSurface::meanDistanceM(int frame, const std::vector<Eigen::Vector3d>& points) const {
+  if (points.empty() || frame < 0 || frame >= static_cast<int>(sim_.frames.size()))
+    return std::numeric_limits<double>::quiet_NaN();
+  // In the true object's canonical frame, against the frame's deformed surface.
+  const Eigen::Isometry3d object_from_camera = (camera_from_world_ * sim_.frames[frame].object_pose).inverse();
+  std::unique_ptr<TriangleMeshDistance> deformed;
+  if (!rigid_) deformed = std::make_unique<TriangleMeshDistance>(deformation_.deformedMesh(rest_, frame), "the true live surface", false);
+  const TriangleMeshDistance& surface = rigid_ ? *rigid_ : *deformed;
+  Mean mean;
+  for (const Eigen::Vector3d& p : points) mean.add(surface.nearest(object_from_camera * p).distance);
+  return mean.value();
+}
+
+std::vector<Eigen::Vector3d> TrueObjectSurface::livePoints(const TriangleMesh& model, const std::vector<bool>& seen,
+                                                           const Eigen::Isometry3d& pose, int count) {
+  const size_t n = model.vertices.size();
+  const bool all = seen.size() != n;
+  const size_t kept = all ? n : static_cast<size_t>(std::count(seen.begin(), seen.end(), true));
+  const size_t stride = std::max<size_t>(1, kept / std::max(1, count));
+  std::vector<Eigen::Vector3d> points;
+  size_t k = 0;
+  for (size_t i = 0; i < n; ++i)
+    if ((all || seen[i]) && k++ % stride == 0) points.push_back(pose * model.vertices[i]);
+  return points;
+}
+
 BenchmarkMetrics averageBenchmarkMetrics(const std::vector<BenchmarkMetrics>& sequences) {
   BenchmarkMetrics out;
   const auto average = [&](double BenchmarkMetrics::*field) {
@@ -233,7 +271,8 @@ BenchmarkMetrics averageBenchmarkMetrics(const std::vector<BenchmarkMetrics>& se
         &BenchmarkMetrics::penetration_true_mm, &BenchmarkMetrics::intersection_cm3,
         &BenchmarkMetrics::sim_displacement_mm, &BenchmarkMetrics::contact_f1, &BenchmarkMetrics::contact_precision,
         &BenchmarkMetrics::contact_recall, &BenchmarkMetrics::force_error_n, &BenchmarkMetrics::replay_drift_mm,
-        &BenchmarkMetrics::replay_drift_true_mm, &BenchmarkMetrics::lost_ratio, &BenchmarkMetrics::recovered_frames})
+        &BenchmarkMetrics::replay_drift_true_mm, &BenchmarkMetrics::lost_ratio, &BenchmarkMetrics::recovered_frames,
+        &BenchmarkMetrics::object_surface_mm})
     average(field);
   for (const auto& s : sequences) {
     out.frames += s.frames;
@@ -242,6 +281,7 @@ BenchmarkMetrics averageBenchmarkMetrics(const std::vector<BenchmarkMetrics>& se
     out.tips_hidden += s.tips_hidden;
     out.sampled_frames += s.sampled_frames;
     out.replay_windows += s.replay_windows;
+    out.surface_frames += s.surface_frames;
   }
   for (int tau = 0; tau <= 50; ++tau) {
     Mean mean;
@@ -267,6 +307,8 @@ nlohmann::json benchmarkMetricsJson(const BenchmarkMetrics& m) {
           {"sim_displacement_mm", number(m.sim_displacement_mm)},
           {"lost_ratio", number(m.lost_ratio)},
           {"recovered_frames", number(m.recovered_frames)},
+          {"object_surface_mm", number(m.object_surface_mm)},
+          {"surface_frames", m.surface_frames},
           {"contact_f1", number(m.contact_f1)},
           {"contact_precision", number(m.contact_precision)},
           {"contact_recall", number(m.contact_recall)},

@@ -5,6 +5,8 @@
 // and forces against MuJoCo's, and the field's plausibility figures (ObMan, ContactOpt):
 // penetration, intersection volume, simulation displacement, plus the force replay.
 #include <array>
+#include <limits>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "geometry/camera.h"
 #include "hand/hand_model.h"
 #include "pipeline/frame_result.h"
+#include "sim/benchmark_split.h"
 #include "sim/interaction_simulation.h"
 #include "io/ground_truth.h"
 
@@ -33,8 +36,13 @@ struct BenchmarkMetrics {
   double replay_drift_true_mm = 0;  // the same replay, against the true pose
   double lost_ratio = 0;      // frames the tracker reported lost (hand unseen or unhealthy, or object lost) / frames
   double recovered_frames = 0;  // frames in which the automatic start found the hand again
+  // The mean distance from the tracked live object surface (the fused model's seen part, through
+  // the run's deformation, at its pose) to the true live surface, over the frames with a model
+  // (NaN: none). The hull's guessed back is left out: its error is tsdf.hidden_depth_m's guess.
+  double object_surface_mm = std::numeric_limits<double>::quiet_NaN();
   // What the means are over.
   int frames = 0, held_frames = 0, tips_visible = 0, tips_hidden = 0, sampled_frames = 0, replay_windows = 0;
+  int surface_frames = 0;
   std::array<double, 51> pck{};  // fraction of tips within tau px, tau = 0..50
   // Per evaluated frame (a sequence's, for the plots; empty in averages): the mean tip error (px)
   // and which tips the run has in contact.
@@ -62,6 +70,30 @@ BenchmarkMetrics evaluateBenchmarkRun(const std::vector<FrameResult>& run, const
                                       const SimulatedInteraction& sim, const Eigen::Isometry3d& world_from_camera,
                                       const HandModel& hand, const RgbdCameraRig& cameras,
                                       const BenchmarkEvaluationOptions& options = {});
+
+class TriangleMeshDistance;
+// The true object's live surface, frame by frame (object_surface_mm): the simulated object's mesh
+// at the frame's true pose, through the sequence's deformation where it has one.
+class TrueObjectSurface {
+ public:
+  TrueObjectSurface(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim,
+                    const Eigen::Isometry3d& world_from_camera);
+  ~TrueObjectSurface();
+  // The mean unsigned distance (m) from `points` (camera frame) to frame `frame`'s true surface;
+  // NaN without points or for a frame the simulation does not have.
+  double meanDistanceM(int frame, const std::vector<Eigen::Vector3d>& points) const;
+  // Up to `count` of a model mesh's vertices that `seen` keeps (empty: all), evenly through its
+  // list, placed by `pose`: the live surface a run's model and pose give.
+  static std::vector<Eigen::Vector3d> livePoints(const TriangleMesh& model, const std::vector<bool>& seen,
+                                                 const Eigen::Isometry3d& pose, int count = 2000);
+
+ private:
+  const SimulatedInteraction& sim_;
+  Eigen::Isometry3d camera_from_world_;
+  ObjectDeformationField deformation_;
+  TriangleMesh rest_;
+  std::unique_ptr<TriangleMeshDistance> rigid_;  // the rigid object's, built once
+};
 
 // The mean of each figure over the sequences (each sequence weighs the same).
 BenchmarkMetrics averageBenchmarkMetrics(const std::vector<BenchmarkMetrics>& sequences);

@@ -41,17 +41,27 @@ struct BenchmarkObject {
   std::string id;
   std::string family;  // a sim family, or "mesh" (a bottle written as a PLY and read back)
   double scale;
+  ObjectDeformationSpec::Kind deformation = ObjectDeformationSpec::Kind::kNone;
 };
 
-// Test objects never appear in dev: other sizes of each family.
+// Test objects never appear in dev: other sizes of each family. The deform splits' soft objects
+// are their own (a bending foam bar and a denting bottle).
 const std::vector<BenchmarkObject>& splitObjects(const std::string& split) {
+  using Kind = ObjectDeformationSpec::Kind;
   static const std::vector<BenchmarkObject> dev = {{"box-a", "box", 0.85},       {"cylinder-a", "cylinder", 0.9},
                                                    {"sphere-a", "sphere", 0.85}, {"mug-a", "mug", 1.0},
                                                    {"plate-a", "plate", 0.9},    {"bottle-a", "mesh", 0.9}};
   static const std::vector<BenchmarkObject> test = {{"box-b", "box", 1.15},       {"cylinder-b", "cylinder", 1.1},
                                                     {"sphere-b", "sphere", 1.1},  {"mug-b", "mug", 0.9},
                                                     {"plate-b", "plate", 1.1},    {"bottle-b", "mesh", 1.05}};
-  return split == "dev" ? dev : test;
+  static const std::vector<BenchmarkObject> dev_deform = {{"foam-bar-a", "bar", 0.9, Kind::kBend},
+                                                          {"soft-bottle-a", "mesh", 0.95, Kind::kDent}};
+  static const std::vector<BenchmarkObject> test_deform = {{"foam-bar-b", "bar", 1.1, Kind::kBend},
+                                                           {"soft-bottle-b", "mesh", 1.15, Kind::kDent}};
+  if (split == "dev") return dev;
+  if (split == "dev-deform") return dev_deform;
+  if (split == "test-deform") return test_deform;
+  return test;
 }
 
 // The mesh family's object: a bottle (a revolved profile) as a closed triangle mesh.
@@ -116,24 +126,61 @@ Eigen::Vector3d familyAlbedo(const std::string& family) {
   if (family == "sphere") return {0.15, 0.75, 0.90};
   if (family == "mug") return {0.85, 0.85, 0.85};
   if (family == "plate") return {0.12, 0.12, 0.14};  // dark: the sensor loses some of it
+  if (family == "bar") return {0.90, 0.80, 0.25};
   return {0.30, 0.70, 0.25};
 }
 
 }  // namespace
 
 const std::vector<std::string>& benchmarkSplitNames() {
-  static const std::vector<std::string> names = {"dev", "test"};
+  static const std::vector<std::string> names = {"dev", "test", "dev-deform", "test-deform"};
   return names;
 }
 
 std::string benchmarkGeneratorVersion() { return "hoi-bench-split/3"; }
 
+namespace {
+
+// The draws every sequence makes, in the order the first splits made them (their frames stay).
+void drawInteraction(BenchmarkSequenceSpec& s, const BenchmarkObject& object, double mass_lo, double mass_hi) {
+  Draw draw(s.seed);
+  InteractionSpec& sim = s.interaction;
+  const double mass = draw.uniform(mass_lo, mass_hi), mu = draw.uniform(0.3, 1.0);
+  if (object.family == "mesh") {
+    sim.object.family = "mesh";
+    sim.object.mass_kg = mass;
+    sim.object.friction_mu = mu;
+    // The PLY is written beside the sequence by writeBenchmarkSequence.
+    sim.object.mesh_file = "source-object.ply";
+  } else {
+    sim.object = makeSimObject(object.family, object.scale, mass, mu);
+  }
+  sim.hand.hand_length_m = 0.18 * draw.uniform(0.85, 1.15);
+  sim.hand.palm_width_m = 0.085 * draw.uniform(0.85, 1.15);
+  sim.hand.width_scale = draw.uniform(0.85, 1.15);
+  sim.object_position_m = Vec3(draw.uniform(-0.03, 0.03), 0.0, draw.uniform(0.47, 0.53));
+  sim.object_yaw_rad = draw.uniform(-0.35, 0.35);
+  sim.lift_m = draw.uniform(0.07, 0.12);
+  sim.turn_rad = draw.uniform(-0.6, 0.6);
+  // The rendered skin's shape (drawn last, so that the draws above stay those of earlier splits).
+  s.skin.finger_flatness = draw.uniform(0.05, 0.2);
+  s.skin.forearm_flatness = draw.uniform(0.1, 0.25);
+  s.skin.forearm_taper = draw.uniform(0.1, 0.35);
+  sim.frames = 120;
+  sim.seed = s.seed;
+}
+
+}  // namespace
+
 std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split) {
-  if (split != "dev" && split != "test")
-    throw InputError("--split " + split, "is not a split", "use dev (to choose parameters) or test (to report)");
+  const auto& names = benchmarkSplitNames();
+  if (std::find(names.begin(), names.end(), split) == names.end())
+    throw InputError("--split " + split, "is not a split",
+                     "use dev (to choose parameters) or test (to report); dev-deform and test-deform for deforming objects");
+  const bool deform = split == "dev-deform" || split == "test-deform";
   std::vector<BenchmarkSequenceSpec> out;
   const auto& objects = splitObjects(split);
-  const unsigned base_seed = split == "dev" ? 1000 : 2000;
+  const unsigned base_seed = split == "dev" ? 1000 : split == "test" ? 2000 : split == "dev-deform" ? 3000 : 4000;
   static const char* kTasks[3] = {"pick-place", "slide", "drop"};
   int n = 0;
   for (size_t o = 0; o < objects.size(); ++o)
@@ -148,37 +195,28 @@ std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split) {
       s.depth_height = high_resolution ? 480 : 240;
       s.clutter = n % 2 == 0 || n % 3 == 0;
       s.other_hand = n % 3 == 1;
-      Draw draw(s.seed);
-      InteractionSpec& sim = s.interaction;
-      // A thin plate cannot be pinched off the table: it is slid.
-      const std::string task = n % 6 == 2 || objects[o].family == "plate" ? kTasks[1] : (n % 6 == 5 ? kTasks[2] : kTasks[0]);
-      sim.task = task;
-      const double mass = draw.uniform(0.05, 0.8), mu = draw.uniform(0.3, 1.0);
-      const double scale = objects[o].scale;
-      if (objects[o].family == "mesh") {
-        sim.object.family = "mesh";
-        sim.object.mass_kg = mass;
-        sim.object.friction_mu = mu;
-        // The PLY is written beside the sequence by writeBenchmarkSequence.
-        sim.object.mesh_file = "source-object.ply";
+      if (deform) {
+        // Soft objects are light (foam, thin plastic); each is carried (the field sets in as it is lifted).
+        drawInteraction(s, objects[o], 0.03, 0.12);
+        s.interaction.task = kTasks[0];
+        s.deformation.kind = objects[o].deformation;
+        if (s.deformation.kind == ObjectDeformationSpec::Kind::kBend) {
+          s.deformation.amplitude = 0.3;  // 17 degrees each way
+          s.deformation.width_m = 0.02;
+        } else {
+          s.deformation.amplitude = 0.009;
+          s.deformation.width_m = 0.015;
+        }
+        s.name = split.substr(0, split.find('-')) + "-deform-" + twoDigits(n + 1) + "-" + s.object + "-" +
+                 objectDeformationKindName(s.deformation.kind) + "-" + s.camera;
       } else {
-        sim.object = makeSimObject(objects[o].family, scale, mass, mu);
+        drawInteraction(s, objects[o], 0.05, 0.8);
+        // A thin plate cannot be pinched off the table: it is slid.
+        s.interaction.task =
+            n % 6 == 2 || objects[o].family == "plate" ? kTasks[1] : (n % 6 == 5 ? kTasks[2] : kTasks[0]);
+        s.name = split + "-" + twoDigits(n + 1) + "-" + s.object + "-" + s.camera;
       }
-      sim.hand.hand_length_m = 0.18 * draw.uniform(0.85, 1.15);
-      sim.hand.palm_width_m = 0.085 * draw.uniform(0.85, 1.15);
-      sim.hand.width_scale = draw.uniform(0.85, 1.15);
-      sim.object_position_m = Vec3(draw.uniform(-0.03, 0.03), 0.0, draw.uniform(0.47, 0.53));
-      sim.object_yaw_rad = draw.uniform(-0.35, 0.35);
-      sim.lift_m = draw.uniform(0.07, 0.12);
-      sim.turn_rad = draw.uniform(-0.6, 0.6);
-      // The rendered skin's shape (drawn last, so that the draws above stay those of earlier splits).
-      s.skin.finger_flatness = draw.uniform(0.05, 0.2);
-      s.skin.forearm_flatness = draw.uniform(0.1, 0.25);
-      s.skin.forearm_taper = draw.uniform(0.1, 0.35);
-      sim.frames = 120;
-      sim.seed = s.seed;
-      s.name = split + "-" + twoDigits(n + 1) + "-" + s.object + "-" + s.camera;
-      sim.name = s.name;
+      s.interaction.name = s.name;
       out.push_back(std::move(s));
     }
   return out;
@@ -210,6 +248,11 @@ nlohmann::json benchmarkListingJson(const std::vector<BenchmarkSequenceSpec>& sp
                     {"friction_mu", s.interaction.object.friction_mu},
                     {"seed", s.seed},
                     {"frames", s.interaction.frames}});
+  for (size_t k = 0; k < split.size(); ++k)
+    if (split[k].deformation.active())  // (the rigid splits' listings, and so their cache stamps, stay)
+      list[k]["deformation"] = {{"kind", objectDeformationKindName(split[k].deformation.kind)},
+                                {"amplitude", split[k].deformation.amplitude},
+                                {"width_m", split[k].deformation.width_m}};
   return list;
 }
 
@@ -229,6 +272,10 @@ Iso benchmarkCameraPoseInWorld(const BenchmarkSequenceSpec& spec, const Simulate
   // from the camera's side along -z), looking down past the forearm at the object.
   const Vec3 centre = sim.frames.front().object_pose.translation();
   return lookAt(centre + Vec3(-0.16, -0.40, -0.24), centre + Vec3(0.03, 0.0, 0.0));
+}
+
+ObjectDeformationField benchmarkDeformation(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim) {
+  return ObjectDeformationField(spec.deformation, sim, benchmarkCameraPoseInWorld(spec, sim).translation());
 }
 
 void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::filesystem::path& out,
@@ -303,6 +350,9 @@ void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::fil
   for (const TriangleMesh& p : props) prop_normals.push_back(p.vertexNormals());
   const TriangleMesh& object_mesh = sim.object->mesh();
   const std::vector<Eigen::Vector3d> object_normals = object_mesh.vertexNormals();
+  // A deforming object is rendered through its field, frame by frame, from a finer rest mesh.
+  const ObjectDeformationField deformation = benchmarkDeformation(spec, sim);
+  const TriangleMesh deformable_rest = deformation.active() ? deformableRestMesh(object_mesh) : TriangleMesh();
 
   SequenceFolderWriter writer(out, info, true);
   HandModel::makeDefaultRightHand().save(out / "hand.json");  // the tracker's hand, not the truth's
@@ -337,7 +387,12 @@ void writeBenchmarkSequence(const BenchmarkSequenceSpec& spec_in, const std::fil
     std::vector<MeshInstance> instances;
     for (size_t k = 0; k < props.size(); ++k)
       instances.push_back({&props[k], &prop_normals[k], Iso::Identity(), prop_label[k], prop_albedo[k]});
-    instances.push_back({&object_mesh, &object_normals, sf.object_pose, SceneLabel::kObject, familyAlbedo(family)});
+    const TriangleMesh deformed = deformation.active() ? deformation.deformedMesh(deformable_rest, sf.index) : TriangleMesh();
+    const std::vector<Eigen::Vector3d> deformed_normals = deformed.vertexNormals();
+    if (deformation.active())
+      instances.push_back({&deformed, &deformed_normals, sf.object_pose, SceneLabel::kObject, familyAlbedo(family)});
+    else
+      instances.push_back({&object_mesh, &object_normals, sf.object_pose, SceneLabel::kObject, familyAlbedo(family)});
     instances.push_back({&hand_mesh, &hand_normals, Iso::Identity(), SceneLabel::kHand, {0.55, 0.66, 0.88}});
     MeshRenderOptions depth_options;  // with colour: the grey level at the depth camera (dark surfaces)
     const MeshRenderedView depth_view = renderMeshes(instances, info.cameras.depth, world_from_camera, depth_options);

@@ -2,7 +2,9 @@
 // The independent benchmark's splits (docs/benchmarks.md): sequences simulated by MuJoCo
 // (sim/interaction_simulation), rendered with a skinned mesh on the simulated hand's chain
 // (sim/skinned_hand; neither the tracker's sphere-mesh nor the simulator's capsules) under SR300-like artefacts, from a third-person or an egocentric camera. `dev` is for choosing
-// parameters, `test` for reporting: the two share no object and no seed.
+// parameters, `test` for reporting: the two share no object and no seed. `dev-deform` and
+// `test-deform` hold soft objects whose rendered surface deforms by a known field
+// (sim/object_deformation.h), apart from the rigid splits so that their figures stay comparable.
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
@@ -10,13 +12,14 @@
 #include <vector>
 
 #include "sim/interaction_simulation.h"
+#include "sim/object_deformation.h"
 #include "sim/skinned_hand.h"
 
 namespace hoi {
 
 struct BenchmarkSequenceSpec {
   std::string name;    // e.g. "test-03-mug-b-egocentric"
-  std::string split;   // "dev" or "test"
+  std::string split;   // "dev", "test", "dev-deform" or "test-deform"
   std::string object;  // the object's id, e.g. "mug-b" (an id belongs to one split)
   std::string camera;  // "third-person" or "egocentric"
   int depth_width = 320, depth_height = 240;  // 320x240 or 640x480; colour is 640x480
@@ -25,9 +28,10 @@ struct BenchmarkSequenceSpec {
   unsigned seed = 1;        // the draws of this sequence and its sensor noise
   InteractionSpec interaction;
   SkinnedHandOptions skin;  // the rendered hand's shape, drawn per sequence
+  ObjectDeformationSpec deformation;  // the deform splits' soft objects; none elsewhere
 };
 
-const std::vector<std::string>& benchmarkSplitNames();  // dev, test
+const std::vector<std::string>& benchmarkSplitNames();  // dev, test, dev-deform, test-deform
 // The split's sequences, drawn from fixed seeds. Throws InputError for an unknown split.
 std::vector<BenchmarkSequenceSpec> benchmarkSplit(const std::string& split);
 // Keeps the sequences whose name contains `filter` (empty: all). Throws InputError naming the
@@ -46,6 +50,9 @@ void prepareBenchmarkObject(BenchmarkSequenceSpec& spec, const std::filesystem::
 
 // The depth camera's pose in the simulation's world (identity for the third-person camera).
 Eigen::Isometry3d benchmarkCameraPoseInWorld(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim);
+
+// The true deformation of a simulated sequence (inactive for a rigid object).
+ObjectDeformationField benchmarkDeformation(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim);
 
 // Simulates and renders one sequence into `out` (a sequence folder with ground_truth.json naming
 // the simulator, hand.json the tracker's default hand, true-hand.json the simulated hand's chain,

@@ -219,6 +219,9 @@ SimObjectSpec makeSimObject(const std::string& family, double scale, double mass
     spec.primitives = {primitive(Kind::kSphere, s * Vec3(0.04, 0, 0))};
   } else if (family == "plate") {
     spec.primitives = {primitive(Kind::kBox, s * Vec3(0.065, 0.035, 0.008))};
+  } else if (family == "bar") {
+    // A tall bar, pinched across its depth (z) near its top: the benchmark's swinging foam bar.
+    spec.primitives = {primitive(Kind::kBox, s * Vec3(0.025, 0.075, 0.02))};
   } else if (family == "mug") {
     // A body and a handle of three capsules on its +x side.
     const double r = 0.037 * s, h = 0.045 * s, t = 0.006 * s;
@@ -229,7 +232,7 @@ SimObjectSpec makeSimObject(const std::string& family, double scale, double mass
       spec.primitives.push_back(primitive(Kind::kCapsule, Vec3(t, 0.5 * (b - a).norm(), 0), segmentFrame(a, b)));
   } else {
     throw InputError("object family \"" + family + "\"", "is unknown",
-                     "use box, cylinder, sphere, mug or plate, or give a PLY/OBJ mesh");
+                     "use box, bar, cylinder, sphere, mug or plate, or give a PLY/OBJ mesh");
   }
   return spec;
 }

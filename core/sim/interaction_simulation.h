@@ -27,7 +27,7 @@
 
 namespace hoi {
 
-// An object of the benchmark. family: box, cylinder, sphere, mug, plate, or mesh (mesh_file).
+// An object of the benchmark. family: box, bar, cylinder, sphere, mug, plate, or mesh (mesh_file).
 struct SimObjectSpec {
   std::string family = "box";
   std::vector<ShapePrimitive> primitives;  // the shape (empty for a mesh)

@@ -156,6 +156,17 @@ void KinematicTracker::publishModel() {
   model_changed_ = true;
 }
 
+std::vector<bool> KinematicTracker::objectSurfaceSeen() const {
+  if (!model_) return {};
+  const size_t n = model_->mesh().vertices.size();
+  // The published mesh is the canonical surface's vertices (deformed, in the same order).
+  if (!volume_ || model_ == known_object_ || canonical_surface_.vertices.size() != n) return std::vector<bool>(n, true);
+  std::vector<bool> seen(n);
+  float d;
+  for (size_t i = 0; i < n; ++i) seen[i] = volume_->distance(canonical_surface_.vertices[i].cast<float>(), &d);
+  return seen;
+}
+
 Eigen::Vector3d KinematicTracker::carryAlongSurface(const Eigen::Vector3d& y) const {
   return deformation_ ? Eigen::Vector3d(y + deformation_->motionSince(deformation_before_, y)) : y;
 }

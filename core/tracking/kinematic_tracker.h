@@ -194,6 +194,9 @@ class KinematicTracker {
   // Where the last frame's deformation moved a point y of the model before it (canonical, deformed
   // as it was): y + D^t(y) - D^{t-1}(y) (y itself for a rigid object). Eq. 13's T^(f) follows it.
   Eigen::Vector3d carryAlongSurface(const Eigen::Vector3d& y) const;
+  // Per vertex of objectModel()'s mesh: whether a view has reached it, as against the hull's guessed
+  // faces (TsdfVolume::unseenSurfaceFraction). Every vertex of a known model counts as seen.
+  std::vector<bool> objectSurfaceSeen() const;
   // TsdfVolume::unseenSurfaceFraction of the current fused model (0 for a known one).
   double objectUnseenSurfaceFraction() const { return unseen_surface_fraction_; }
   // The last frame in metres, unfiltered, at the sequence's own resolution (the physics' Eq. 12).

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "synth/sr300_cameras.h"
 
 namespace hoi {
@@ -95,6 +97,48 @@ TEST(BenchmarkEvaluation, TheClickedTipIsTheFingertipSpheresFarEnd) {
     const Eigen::Vector3d joint = posed.joint_frames[hand.fingertipJoint(f)].translation();
     EXPECT_NEAR((clicked[f] - joint).norm() - (posed.centres[s] - joint).norm(), hand.spheres()[s].radius, 1e-9);
   }
+}
+
+// object_surface_mm's distance: the true live surface is the rest mesh through the sequence's field.
+TEST(BenchmarkEvaluation, TheTrueLiveSurfaceIsTheDeformedOne) {
+  BenchmarkSequenceSpec spec;
+  spec.name = "bent";
+  spec.camera = "third-person";
+  spec.deformation.kind = ObjectDeformationSpec::Kind::kBend;
+  spec.deformation.amplitude = 0.3;
+  SimulatedInteraction sim;
+  sim.spec.fps = 30.0;
+  sim.spec.object = makeSimObject("bar", 1.0, 0.1, 0.5);
+  sim.object = makePrimitiveUnionShape(sim.spec.object.primitives, "bar");
+  for (int k = 0; k < 6; ++k) {
+    SimulatedFrame f;
+    f.index = k;
+    f.object_pose = Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.07 - 0.01 * k, 0.5));
+    f.tip_touching[0] = f.tip_touching[1] = true;
+    f.tip_contact_point_m[0] = f.object_pose * Eigen::Vector3d(0.0, -0.054, -0.02);
+    f.tip_contact_point_m[1] = f.object_pose * Eigen::Vector3d(0.0, -0.054, 0.02);
+    sim.frames.push_back(f);
+  }
+  const Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  const TrueObjectSurface surface(spec, sim, world_from_camera);
+  const TriangleMesh rest = deformableRestMesh(sim.object->mesh());
+  const ObjectDeformationField field = benchmarkDeformation(spec, sim);
+  const int k = 5;
+  const auto posed = [&](const TriangleMesh& m) { return TrueObjectSurface::livePoints(m, {}, sim.frames[k].object_pose); };
+  EXPECT_LT(surface.meanDistanceM(k, posed(field.deformedMesh(rest, k))), 1e-6);
+  const double rigid = surface.meanDistanceM(k, posed(rest));
+  EXPECT_GT(rigid, 0.002) << "a rigid model misses the swinging part";
+  // On the table the rest surface is the true one; without points or frame there is no figure.
+  EXPECT_LT(surface.meanDistanceM(0, TrueObjectSurface::livePoints(rest, {}, sim.frames[0].object_pose)), 1e-6);
+  EXPECT_TRUE(std::isnan(surface.meanDistanceM(k, {})));
+  EXPECT_TRUE(std::isnan(surface.meanDistanceM(99, posed(rest))));
+  // livePoints keeps the seen vertices only, at most `count` of them.
+  std::vector<bool> seen(rest.vertices.size(), false);
+  seen[3] = seen[7] = true;
+  const auto kept = TrueObjectSurface::livePoints(rest, seen, Eigen::Isometry3d::Identity());
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[1], rest.vertices[7]);
+  EXPECT_LE(TrueObjectSurface::livePoints(rest, {}, Eigen::Isometry3d::Identity(), 100).size(), 200u);
 }
 
 }  // namespace

@@ -57,6 +57,38 @@ TEST(BenchmarkSplit, AnUnknownSplitOrFilterIsRefused) {
   EXPECT_EQ(filterBenchmarkSplit(benchmarkSplit("dev"), "egocentric").size(), 6u);
 }
 
+TEST(BenchmarkSplit, TheDeformSplitsHoldSoftObjectsApartFromTheRigidOnes) {
+  std::set<std::string> objects, names;
+  std::set<unsigned> seeds;
+  for (const std::string& split : {"dev", "test"})
+    for (const auto& s : benchmarkSplit(split)) {
+      objects.insert(s.object);
+      seeds.insert(s.seed);
+      EXPECT_FALSE(s.deformation.active()) << s.name;
+      EXPECT_FALSE(benchmarkListingJson({s}).at(0).contains("deformation")) << "the rigid splits' cache stamps stay";
+    }
+  std::set<std::string> kinds;
+  for (const std::string& split : {"dev-deform", "test-deform"}) {
+    const auto specs = benchmarkSplit(split);
+    EXPECT_EQ(filterBenchmarkSplit(specs, "deform").size(), specs.size()) << "--filter deform keeps them all";
+    for (const auto& s : specs) {
+      EXPECT_TRUE(s.deformation.active()) << s.name;
+      EXPECT_EQ(s.interaction.task, "pick-place") << "the field sets in as the object is lifted";
+      EXPECT_EQ(objects.count(s.object), 0u) << s.name;
+      EXPECT_TRUE(seeds.insert(s.seed).second) << s.name;
+      EXPECT_TRUE(names.insert(s.name).second) << s.name;
+      kinds.insert(objectDeformationKindName(s.deformation.kind));
+      EXPECT_NE(s.name.find(objectDeformationKindName(s.deformation.kind)), std::string::npos);
+      EXPECT_EQ(benchmarkListingJson({s}).at(0).at("deformation").at("kind"), objectDeformationKindName(s.deformation.kind));
+    }
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"bend", "dent"}));
+  // dev-deform and test-deform share no object.
+  std::set<std::string> dev;
+  for (const auto& s : benchmarkSplit("dev-deform")) dev.insert(s.object);
+  for (const auto& s : benchmarkSplit("test-deform")) EXPECT_EQ(dev.count(s.object), 0u) << s.name;
+}
+
 // The hand silhouette (pixels labelled hand) of meshes posed in the camera frame.
 cv::Mat silhouette(const TriangleMesh& mesh) {
   const std::vector<MeshInstance> instances = {{&mesh, nullptr, Eigen::Isometry3d::Identity(), SceneLabel::kHand, {}}};
