@@ -81,6 +81,71 @@ std::optional<SupportPlane> fitPlane(const DepthPointCloud& cloud, double band_m
   return plane;
 }
 
+// Calls visit(j) for the points j at the 8 pixels around `pixel` that have one (point_at: the
+// point index of each pixel, -1 where there is none).
+template <class Visit>
+void forEachNeighbourPoint(const cv::Mat& point_at, const Eigen::Vector2i& pixel, Visit&& visit) {
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du) {
+      const int u = pixel.x() + du, v = pixel.y() + dv;
+      if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= point_at.cols || v >= point_at.rows) continue;
+      const int j = point_at.at<int>(v, u);
+      if (j >= 0) visit(j);
+    }
+}
+
+// Pass 3 before the first fusion: the object is one surface. From its point nearest the initial
+// pose the object label spreads over neighbouring pixels whose points lie within
+// first_object_step_m; the object points it does not reach are another surface (clutter, the other
+// hand) and become background, unless they touch the hand or arm in the image: there the hand may
+// have cut the object in two, and the part beyond it says nothing (kInvalid) until a later view.
+void keepFirstObjectSurface(const DepthPointCloud& cloud, const cv::Mat& point_at, const Eigen::Vector3f& object_origin,
+                            const SegmentationOptions& options, cv::Mat& classes) {
+  const auto classAt = [&](int i) {
+    return static_cast<PixelClass>(classes.at<std::uint8_t>(cloud.pixels[static_cast<size_t>(i)].y(),
+                                                            cloud.pixels[static_cast<size_t>(i)].x()));
+  };
+  int seed = -1;
+  float nearest = std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (classAt(static_cast<int>(i)) == PixelClass::kObject && (cloud.points[i] - object_origin).norm() < nearest) {
+      nearest = (cloud.points[i] - object_origin).norm();
+      seed = static_cast<int>(i);
+    }
+  if (seed < 0) return;
+  const float step = static_cast<float>(options.first_object_step_m);
+  // component[i]: 0 unvisited, 1 the object's surface, 2.. the other surfaces.
+  std::vector<int> component(cloud.size(), 0);
+  std::vector<bool> touches_hand(2, false);
+  const auto spread = [&](int start, int id) {
+    std::vector<int> queue = {start};
+    component[static_cast<size_t>(start)] = id;
+    bool by_hand = false;
+    for (size_t k = 0; k < queue.size(); ++k) {
+      const int i = queue[k];
+      forEachNeighbourPoint(point_at, cloud.pixels[static_cast<size_t>(i)], [&](int j) {
+        const PixelClass c = classAt(j);
+        if (c == PixelClass::kHand || c == PixelClass::kArm) by_hand = true;
+        if (c != PixelClass::kObject || component[static_cast<size_t>(j)] != 0) return;
+        if ((cloud.points[static_cast<size_t>(j)] - cloud.points[static_cast<size_t>(i)]).norm() > step) return;
+        component[static_cast<size_t>(j)] = id;
+        queue.push_back(j);
+      });
+    }
+    return by_hand;
+  };
+  spread(seed, 1);
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (classAt(static_cast<int>(i)) == PixelClass::kObject && component[i] == 0) {
+      const int id = static_cast<int>(touches_hand.size());
+      touches_hand.push_back(spread(static_cast<int>(i), id));
+    }
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (component[i] >= 2)
+      classes.at<std::uint8_t>(cloud.pixels[i].y(), cloud.pixels[i].x()) = static_cast<std::uint8_t>(
+          touches_hand[static_cast<size_t>(component[i])] ? PixelClass::kInvalid : PixelClass::kBackground);
+}
+
 }  // namespace
 
 int skinAtPoint(const Eigen::Vector3f& p, const cv::Mat& colour, const RgbdCameraRig& cameras,
@@ -223,20 +288,17 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
         queue.push_back(static_cast<int>(i));
     for (size_t k = 0; k < queue.size(); ++k) {
       const int i = queue[k];
-      const Eigen::Vector2i& pixel = cloud.pixels[static_cast<size_t>(i)];
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du) {
-          const int u = pixel.x() + du, v = pixel.y() + dv;
-          if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= point_at.cols || v >= point_at.rows) continue;
-          const int j = point_at.at<int>(v, u);
-          if (j < 0 || !growable[static_cast<size_t>(j)]) continue;
-          if ((cloud.points[static_cast<size_t>(j)] - cloud.points[static_cast<size_t>(i)]).norm() > step) continue;
-          growable[static_cast<size_t>(j)] = 0;
-          out.classes.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(PixelClass::kHand);
-          queue.push_back(j);
-        }
+      forEachNeighbourPoint(point_at, cloud.pixels[static_cast<size_t>(i)], [&](int j) {
+        if (!growable[static_cast<size_t>(j)]) return;
+        if ((cloud.points[static_cast<size_t>(j)] - cloud.points[static_cast<size_t>(i)]).norm() > step) return;
+        growable[static_cast<size_t>(j)] = 0;
+        const Eigen::Vector2i& at = cloud.pixels[static_cast<size_t>(j)];
+        out.classes.at<std::uint8_t>(at.y(), at.x()) = static_cast<std::uint8_t>(PixelClass::kHand);
+        queue.push_back(j);
+      });
     }
   }
+  if (empty_model && options.first_object_step_m > 0.0) keepFirstObjectSurface(cloud, point_at, object_origin, options, out.classes);
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector2i& pixel = cloud.pixels[i];
     const auto decided = static_cast<PixelClass>(out.classes.at<std::uint8_t>(pixel.y(), pixel.x()));

@@ -186,5 +186,48 @@ TEST(HandObjectSegmentation, TheHandRegionGrowsOverFingersThatMovedBeyondTheBand
   EXPECT_GT(grown, banded + 0.03) << "band only " << banded;
 }
 
+// Before the first fusion the object is the surface at the initial pose: a can 15 cm beside it, in
+// reach of the first region, is background (it would be fused into the model otherwise).
+TEST(HandObjectSegmentation, BeforeTheFirstFusionTheObjectIsTheSurfaceAtItsPoseNotClutterBesideIt) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  HandPose theta = hand.restPose();
+  setWristInTheta(theta, Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 3.0)), theta);  // out of the way
+  RgbdCameraRig rig;
+  rig.depth = sr300CameraRig().depth;
+  // Two 6 cm squares facing the camera at 0.5 m: the object at x = 0, the clutter at x = 0.15.
+  std::vector<Eigen::Vector3d> points;
+  std::vector<bool> on_object;
+  for (int v = 0; v < rig.depth.height; ++v)
+    for (int u = 0; u < rig.depth.width; ++u) {
+      const Eigen::Vector3d p = rig.depth.backProject(u, v, 0.5);
+      const bool object = std::abs(p.x()) < 0.03 && std::abs(p.y()) < 0.03;
+      const bool clutter = std::abs(p.x() - 0.15) < 0.03 && std::abs(p.y()) < 0.03;
+      if (!object && !clutter) continue;
+      points.push_back(p);
+      on_object.push_back(object);
+    }
+  const DepthPointCloud cloud = cloudAt(points, rig.depth);
+  const TsdfVolume volume(TsdfOptions{}, Eigen::Vector3d::Zero());  // nothing fused yet
+  const Eigen::Isometry3d pose(Eigen::Translation3d(0.0, 0.0, 0.52));  // the object's middle, behind its face
+  SegmentationOptions options;
+  options.use_colour = false;
+  ASSERT_LT(0.15, 0.75 * volume.options().volume_size_m) << "the clutter is in reach of the first region";
+  const auto objectShare = [&](const Segmentation& seg, bool of_object) {
+    int object = 0, total = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (on_object[i] != of_object) continue;
+      ++total;
+      object += seg.classes.at<std::uint8_t>(cloud.pixels[i].y(), cloud.pixels[i].x()) == static_cast<std::uint8_t>(PixelClass::kObject);
+    }
+    return static_cast<double>(object) / total;
+  };
+  Segmentation seg = segmentHandObject(cloud, rig.depth, cv::Mat(), rig, hand, hand.pose(theta), volume, pose, std::nullopt, options);
+  EXPECT_EQ(objectShare(seg, true), 1.0);
+  EXPECT_EQ(objectShare(seg, false), 0.0);
+  options.first_object_step_m = 0.0;  // every candidate near the pose, as before the rule
+  seg = segmentHandObject(cloud, rig.depth, cv::Mat(), rig, hand, hand.pose(theta), volume, pose, std::nullopt, options);
+  EXPECT_EQ(objectShare(seg, false), 1.0);
+}
+
 }  // namespace
 }  // namespace hoi
