@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
@@ -95,55 +97,78 @@ void forEachNeighbourPoint(const cv::Mat& point_at, const Eigen::Vector2i& pixel
 }
 
 // Pass 3 before the first fusion: the object is one surface. From its point nearest the initial
-// pose the object label spreads over neighbouring pixels whose points lie within
-// first_object_step_m; the object points it does not reach are another surface (clutter, the other
-// hand) and become background, unless they touch the hand or arm in the image: there the hand may
-// have cut the object in two, and the part beyond it says nothing (kInvalid) until a later view.
-void keepFirstObjectSurface(const DepthPointCloud& cloud, const cv::Mat& point_at, const Eigen::Vector3f& object_origin,
+// pose the object label spreads to the object points within first_object_step_m in space (in
+// space, not across pixels: a dark object's depth has holes); the object points it does not reach
+// are another surface (clutter, the other hand) and become background, unless one of them lies as
+// near a hand or arm point: there the hand may have cut the object in two, and the part beyond it
+// says nothing (kInvalid) until a later view.
+void keepFirstObjectSurface(const DepthPointCloud& cloud, const Eigen::Vector3f& object_origin,
                             const SegmentationOptions& options, cv::Mat& classes) {
-  const auto classAt = [&](int i) {
-    return static_cast<PixelClass>(classes.at<std::uint8_t>(cloud.pixels[static_cast<size_t>(i)].y(),
-                                                            cloud.pixels[static_cast<size_t>(i)].x()));
+  const auto classAt = [&](size_t i) {
+    return static_cast<PixelClass>(classes.at<std::uint8_t>(cloud.pixels[i].y(), cloud.pixels[i].x()));
   };
+  const float step = static_cast<float>(options.first_object_step_m);
+  // The object and hand points in cells of the step's size: a point's neighbours within the step
+  // lie in its cell and the 26 around it.
+  const auto cellOf = [&](const Eigen::Vector3f& p) {
+    const Eigen::Vector3i c = (p / step).array().floor().cast<int>();
+    return (static_cast<std::int64_t>(c.x() & 0x1FFFFF) << 42) | (static_cast<std::int64_t>(c.y() & 0x1FFFFF) << 21) |
+           static_cast<std::int64_t>(c.z() & 0x1FFFFF);
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> cells;
   int seed = -1;
   float nearest = std::numeric_limits<float>::infinity();
-  for (size_t i = 0; i < cloud.size(); ++i)
-    if (classAt(static_cast<int>(i)) == PixelClass::kObject && (cloud.points[i] - object_origin).norm() < nearest) {
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const PixelClass c = classAt(i);
+    if (c != PixelClass::kObject && c != PixelClass::kHand && c != PixelClass::kArm) continue;
+    cells[cellOf(cloud.points[i])].push_back(static_cast<int>(i));
+    if (c == PixelClass::kObject && (cloud.points[i] - object_origin).norm() < nearest) {
       nearest = (cloud.points[i] - object_origin).norm();
       seed = static_cast<int>(i);
     }
+  }
   if (seed < 0) return;
-  const float step = static_cast<float>(options.first_object_step_m);
+  const auto forEachNear = [&](int i, const auto& visit) {
+    const Eigen::Vector3f& p = cloud.points[static_cast<size_t>(i)];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(cellOf(p + step * Eigen::Vector3f(dx, dy, dz)));
+          if (it == cells.end()) continue;
+          for (int j : it->second)
+            if (j != i && (cloud.points[static_cast<size_t>(j)] - p).norm() <= step) visit(j);
+        }
+  };
   // component[i]: 0 unvisited, 1 the object's surface, 2.. the other surfaces.
   std::vector<int> component(cloud.size(), 0);
-  std::vector<bool> touches_hand(2, false);
+  std::vector<bool> near_hand(2, false);
   const auto spread = [&](int start, int id) {
     std::vector<int> queue = {start};
     component[static_cast<size_t>(start)] = id;
     bool by_hand = false;
-    for (size_t k = 0; k < queue.size(); ++k) {
-      const int i = queue[k];
-      forEachNeighbourPoint(point_at, cloud.pixels[static_cast<size_t>(i)], [&](int j) {
-        const PixelClass c = classAt(j);
-        if (c == PixelClass::kHand || c == PixelClass::kArm) by_hand = true;
-        if (c != PixelClass::kObject || component[static_cast<size_t>(j)] != 0) return;
-        if ((cloud.points[static_cast<size_t>(j)] - cloud.points[static_cast<size_t>(i)]).norm() > step) return;
+    for (size_t k = 0; k < queue.size(); ++k)
+      forEachNear(queue[k], [&](int j) {
+        const PixelClass c = classAt(static_cast<size_t>(j));
+        if (c != PixelClass::kObject) {
+          by_hand = true;
+          return;
+        }
+        if (component[static_cast<size_t>(j)] != 0) return;
         component[static_cast<size_t>(j)] = id;
         queue.push_back(j);
       });
-    }
     return by_hand;
   };
   spread(seed, 1);
   for (size_t i = 0; i < cloud.size(); ++i)
-    if (classAt(static_cast<int>(i)) == PixelClass::kObject && component[i] == 0) {
-      const int id = static_cast<int>(touches_hand.size());
-      touches_hand.push_back(spread(static_cast<int>(i), id));
+    if (classAt(i) == PixelClass::kObject && component[i] == 0) {
+      const int id = static_cast<int>(near_hand.size());
+      near_hand.push_back(spread(static_cast<int>(i), id));
     }
   for (size_t i = 0; i < cloud.size(); ++i)
     if (component[i] >= 2)
       classes.at<std::uint8_t>(cloud.pixels[i].y(), cloud.pixels[i].x()) = static_cast<std::uint8_t>(
-          touches_hand[static_cast<size_t>(component[i])] ? PixelClass::kInvalid : PixelClass::kBackground);
+          near_hand[static_cast<size_t>(component[i])] ? PixelClass::kInvalid : PixelClass::kBackground);
 }
 
 }  // namespace
@@ -298,7 +323,7 @@ Segmentation segmentHandObject(const DepthPointCloud& cloud, const PinholeIntrin
       });
     }
   }
-  if (empty_model && options.first_object_step_m > 0.0) keepFirstObjectSurface(cloud, point_at, object_origin, options, out.classes);
+  if (empty_model && options.first_object_step_m > 0.0) keepFirstObjectSurface(cloud, object_origin, options, out.classes);
   for (size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector2i& pixel = cloud.pixels[i];
     const auto decided = static_cast<PixelClass>(out.classes.at<std::uint8_t>(pixel.y(), pixel.x()));

@@ -12,8 +12,9 @@
 //     is object; where both could explain it, skin colour decides (the hand is skin, the object is
 //     not), and without colour the nearer model wins. Before the first fusion the object is what
 //     else lies within 0.75 of the volume's side of the initial object pose and is one surface with
-//     the point nearest the pose (first_object_step_m): clutter and a second hand beside it are
-//     background, and a part the hand may cut off from it says nothing (kInvalid);
+//     the point nearest the pose (points within first_object_step_m of each other in space):
+//     clutter and a second hand beside it are background, and a part the hand may cut off from it
+//     says nothing (kInvalid);
 //  4. the forearm cut: a point in the hand's region, behind the wrist (forearm_cut_m), not object and
 //     nearer the forearm capsule than the hand is never hand: within forearm_band_m of the capsule
 //     it is arm (kArm), farther background;
@@ -61,8 +62,8 @@ struct SegmentationOptions {
   // are within this (m) of each other; 0: no growth (only the band around the prediction is hand).
   double hand_grow_step_m = 0.008;
   // Before the first fusion, the object is the surface connected to its point nearest the initial
-  // object pose through neighbouring pixels whose points are within this (m); 0: every candidate.
-  double first_object_step_m = 0.01;
+  // object pose through points within this (m) of each other; 0: every candidate.
+  double first_object_step_m = 0.02;  // dev: a tie on the tips, the model 78 -> 2.5 mm (docs/tracker.md)
   bool grow_requires_skin = true;  // with colour, the region grows only over skin
   bool use_colour = true;
   // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).
@@ -82,7 +83,7 @@ struct SegmentationOptions {
            "Stage I: the hand region grows over neighbouring pixels whose points are this near each other (m); 0: no growth");
     f.real("first_object_step_m", self.first_object_step_m, 0.0, 0.1,
            "Stage I: before the first fusion the object is the surface connected to its point nearest the initial pose "
-           "through neighbouring points this near each other (m); 0: everything near the pose");
+           "through points this near each other (m); 0: everything near the pose");
     f.flag("grow_requires_skin", self.grow_requires_skin, "Stage I: with colour, the hand region grows only over skin-coloured pixels");
     f.flag("support_plane_any_tilt", self.support_plane_any_tilt,
            "Stage I: without a near-horizontal table the support plane is any plane holding a third of the points (a head-mounted camera)");
