@@ -63,7 +63,7 @@ struct SegmentationOptions {
   double hand_grow_step_m = 0.008;
   // Before the first fusion, the object is the surface connected to its point nearest the initial
   // object pose through points within this (m) of each other; 0: every candidate.
-  double first_object_step_m = 0.02;  // dev: a tie on the tips, the model 78 -> 2.5 mm (docs/tracker.md)
+  double first_object_step_m = 0.0;  // dev: off; 0.02 ties from the truth, costs 18 mm from the automatic start (docs/tracker.md)
   bool grow_requires_skin = true;  // with colour, the region grows only over skin
   bool use_colour = true;
   // Skin in YCrCb (the classic Chai-Ngan ranges, widened for rendered and indoor light).

@@ -211,6 +211,7 @@ TEST(HandObjectSegmentation, BeforeTheFirstFusionTheObjectIsTheSurfaceAtItsPoseN
   const Eigen::Isometry3d pose(Eigen::Translation3d(0.0, 0.0, 0.52));  // the object's middle, behind its face
   SegmentationOptions options;
   options.use_colour = false;
+  options.first_object_step_m = 0.02;  // the rule on (off by default)
   ASSERT_LT(0.15, 0.75 * volume.options().volume_size_m) << "the clutter is in reach of the first region";
   const auto objectShare = [&](const Segmentation& seg, bool of_object) {
     int object = 0, total = 0;
@@ -224,7 +225,7 @@ TEST(HandObjectSegmentation, BeforeTheFirstFusionTheObjectIsTheSurfaceAtItsPoseN
   Segmentation seg = segmentHandObject(cloud, rig.depth, cv::Mat(), rig, hand, hand.pose(theta), volume, pose, std::nullopt, options);
   EXPECT_EQ(objectShare(seg, true), 1.0);
   EXPECT_EQ(objectShare(seg, false), 0.0);
-  options.first_object_step_m = 0.0;  // every candidate near the pose, as before the rule
+  options.first_object_step_m = 0.0;  // the default: every candidate near the pose
   seg = segmentHandObject(cloud, rig.depth, cv::Mat(), rig, hand, hand.pose(theta), volume, pose, std::nullopt, options);
   EXPECT_EQ(objectShare(seg, false), 1.0);
 }
