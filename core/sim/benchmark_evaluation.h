@@ -76,6 +76,7 @@ class TriangleMeshDistance;
 // at the frame's true pose, through the sequence's deformation where it has one.
 class TrueObjectSurface {
  public:
+  // `sim` is kept by reference: it must outlive this.
   TrueObjectSurface(const BenchmarkSequenceSpec& spec, const SimulatedInteraction& sim,
                     const Eigen::Isometry3d& world_from_camera);
   ~TrueObjectSurface();
