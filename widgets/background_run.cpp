@@ -37,7 +37,10 @@ bool BackgroundRun::start(const std::filesystem::path& folder, const PipelineOpt
         }
         if (!resume_) calibrateDefaultHand(inputs, options);  // as hoi run: the default hand fitted to the first frames
         outcome_.hand = *inputs.hand;
-        outcome_.frames = runTracker(inputs, options, mode, 0, control, &outcome_.object_model);
+        TrackerObjectModel object;
+        outcome_.frames = runTracker(inputs, options, mode, 0, control, &object);
+        outcome_.object_model = std::move(object.fused);
+        outcome_.canonical_surface = std::move(object.canonical_surface);
       } else {
         PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);
         outcome_.frames = runPerturbedGroundTruth(inputs, options, mode, 0, control);

@@ -43,6 +43,7 @@ class BackgroundRun {
     std::string error;
     std::vector<FrameResult> frames;
     std::shared_ptr<const ObjectShape> object_model;  // the tracker's fused model
+    std::shared_ptr<const TriangleMesh> canonical_surface;  // object.nonrigid: before the deformation
     std::optional<HandModel> hand;                    // the hand it tracked with
     std::optional<RunCheckpoint> checkpoint;          // a cancelled run: where it stopped, to resume
   };

@@ -30,8 +30,10 @@ void LoadedRun::append(FrameResult result) {
   position_of_frame[index] = full.frames.size() - 1;
 }
 
-size_t LoadedRuns::set(LoadedResults results, std::shared_ptr<const ObjectShape> object_model) {
+size_t LoadedRuns::set(LoadedResults results, std::shared_ptr<const ObjectShape> object_model,
+                       std::shared_ptr<const TriangleMesh> canonical_surface) {
   LoadedRun run(std::move(results), std::move(object_model));
+  run.canonical_surface = std::move(canonical_surface);
   if (const auto k = find(run.summary.mode)) {
     runs_[*k] = std::move(run);
     return *k;

@@ -17,6 +17,9 @@ struct LoadedRun {
   LoadedResults full;      // everything the file holds (contacts, forces, energies, parameters)
   ResultSummary summary;   // what the metrics need (eval/metrics.h)
   std::shared_ptr<const ObjectShape> object_model;  // the run's own model (the tracker's fused surface); null: the sequence's
+  // object.nonrigid: the fused surface before the deformation, which each frame's
+  // object_deformation warps (null: none; the frames' graphs are still drawn)
+  std::shared_ptr<const TriangleMesh> canonical_surface;
   std::map<int, size_t> position_of_frame;          // frame index -> position in full.frames and summary.frames
 
   LoadedRun(LoadedResults results, std::shared_ptr<const ObjectShape> model);
@@ -30,7 +33,8 @@ class LoadedRuns {
  public:
   // Adds a run, replacing the run of the same mode in its place; returns its position. A new mode
   // becomes the inspected one (the most refined mode loaded is shown in 3D).
-  size_t set(LoadedResults results, std::shared_ptr<const ObjectShape> object_model = nullptr);
+  size_t set(LoadedResults results, std::shared_ptr<const ObjectShape> object_model = nullptr,
+             std::shared_ptr<const TriangleMesh> canonical_surface = nullptr);
   void clear();
   size_t size() const { return runs_.size(); }
   bool empty() const { return runs_.empty(); }

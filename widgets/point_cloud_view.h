@@ -20,6 +20,14 @@ class QWindow;
 
 namespace hoi {
 
+class DeformationGraph;
+
+// What the 3D view draws of a deformed object (object.nonrigid).
+struct DeformationLayers {
+  bool graph = true;    // the graph's nodes and edges
+  bool colours = true;  // the surface coloured by how far the deformation moved it
+};
+
 // Rows for text labels at anchors on screen (display pixels, y up), each label `widths_px` wide and
 // centred on its anchor: in order of the anchors' height, a label that would cover one already
 // placed moves up a row (row_px) until it covers none. Returns each label's vertical offset (>= 0).
@@ -53,7 +61,17 @@ class PointCloudView : public QWidget {
   void showFullDetail();
   // Overlays (world = depth-camera frame). An empty mesh hides the layer.
   void setHandSurface(const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& normals);
-  void setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose);
+  // With a deformation (object.nonrigid; may be null) `mesh` is the canonical model: it is drawn
+  // through D, W = pose D, coloured by displacement, with the graph's nodes and edges.
+  void setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose,
+                        std::shared_ptr<const DeformationGraph> deformation = nullptr);
+  void setDeformationLayers(const DeformationLayers& layers);
+  const DeformationLayers& deformationLayers() const;
+  // The deformation graph's nodes and edges drawn, and the surface's largest displacement (mm; 0
+  // for a rigid object), for tests.
+  int deformationNodeCount() const;
+  int deformationEdgeCount() const;
+  double shownDeformationMm() const;
   // Fingertip markers, thumb..pinky, each drawn as a small sphere in its finger's colour.
   void setFingertips(const std::vector<Eigen::Vector3d>& tips);
   void clearOverlays();

@@ -89,6 +89,12 @@ void Session::trackStreamFrame(const Frame& frame) {
     // Append to the live mode's results; its object model is the tracker's.
     LoadedRun& run = runs_[live_results_index_];
     run.object_model = live.objectModel();
+    // object.nonrigid: the surface the frames' deformation warps, copied when the tracker regrew it.
+    if (const TriangleMesh& canonical = live.tracker().canonicalSurface();
+        live.tracker().deformation() && !canonical.empty() &&
+        (!run.canonical_surface || run.canonical_surface->vertices.size() != canonical.vertices.size() ||
+         run.canonical_surface->faces.size() != canonical.faces.size()))
+      run.canonical_surface = std::make_shared<const TriangleMesh>(canonical);
     run.append(std::move(result));
     emit resultsChanged();
   } catch (const InputError& e) {
@@ -236,7 +242,7 @@ void Session::finishApply() {
     results.frames = std::move(outcome.frames);
     results.object_model_spacing_m = tuning_.options().tracker.tsdf.voxelSizeM();
     if (apply_kinematics_ == "tracker") results.hand_model = outcome.hand;
-    setResults(std::move(results), std::move(outcome.object_model));
+    setResults(std::move(results), std::move(outcome.object_model), std::move(outcome.canonical_surface));
   }
   emit applyFinished(outcome.completed);
 }
@@ -327,13 +333,38 @@ void Session::saveResults(size_t mode_index, const std::filesystem::path& path) 
     model_file = model.filename().string();
     model_distance = own->distanceQuery();
   }
+  std::string canonical_file = run.object_canonical_model_path.empty()
+                                   ? std::string()
+                                   : std::filesystem::absolute(run.object_canonical_model_path).string();
+  const TriangleMesh* canonical = runs_[mode_index].canonical_surface.get();
+  if (canonical_file.empty() && canonical && !canonical->empty()) {
+    const std::filesystem::path file = path.parent_path() / (path.stem().string() + ".object.canonical.ply");
+    saveTriangleMeshPly(*canonical, file);
+    canonical_file = file.filename().string();
+  }
   writeResults(path, run.sequence, run.mode, run.kinematics, nlohmann::json::parse(run.parameters_json), run.frames,
-               model_file, model_distance, run.hand_model ? &*run.hand_model : nullptr);
+               model_file, model_distance, run.hand_model ? &*run.hand_model : nullptr, canonical_file);
 }
 
 const ObjectShape* Session::physicsObject() const {
   if (const LoadedRun* run = runs_.inspectedRun(); run && run->object_model) return run->object_model.get();
   return truth_.object.get();
+}
+
+Session::ShownDeformation Session::shownDeformation(const FrameResult& r) const {
+  ShownDeformation shown;
+  if (!r.object_deformation || r.object_deformation->nodes.empty()) return shown;
+  if (r.object_deformation != shown_snapshot_) {
+    try {
+      shown_graph_ = std::make_shared<const DeformationGraph>(*r.object_deformation, "frame " + std::to_string(r.index));
+    } catch (const InputError&) {
+      shown_graph_.reset();  // a graph that cannot be drawn is not drawn (results_io checked its numbers)
+    }
+    shown_snapshot_ = r.object_deformation;
+  }
+  shown.graph = shown_graph_;
+  if (const LoadedRun* run = runs_.inspectedRun()) shown.canonical_surface = run->canonical_surface;
+  return shown;
 }
 
 const TriangleMesh& Session::shownObjectMesh() const {
@@ -347,12 +378,14 @@ void Session::loadResults(const QString& path) {
     throw InputError(path.toStdString(), "holds results of sequence \"" + loaded.sequence + "\", not \"" + info().name + "\"",
                      "load the results of this sequence");
   std::shared_ptr<const ObjectShape> object = loadRunObjectModel(loaded);  // throws InputError naming the PLY
-  setResults(std::move(loaded), std::move(object));
+  std::shared_ptr<const TriangleMesh> canonical = loadRunCanonicalSurface(loaded);
+  setResults(std::move(loaded), std::move(object), std::move(canonical));
 }
 
-void Session::setResults(LoadedResults loaded, std::shared_ptr<const ObjectShape> object_model) {
+void Session::setResults(LoadedResults loaded, std::shared_ptr<const ObjectShape> object_model,
+                         std::shared_ptr<const TriangleMesh> canonical_surface) {
   tuning_.forgetResolved();
-  runs_.set(std::move(loaded), std::move(object_model));
+  runs_.set(std::move(loaded), std::move(object_model), std::move(canonical_surface));
   emit resultsChanged();
 }
 

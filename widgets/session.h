@@ -111,6 +111,14 @@ class Session : public QObject {
   // The object surface to draw with the inspected mode's results: its own model (the fused surface)
   // when it has one, else the sequence's mesh.
   const TriangleMesh& shownObjectMesh() const;
+  // object.nonrigid: how the 3D view draws the object of the inspected run's frame `r`: the
+  // frame's deformation graph (null for a rigid frame) and the surface it warps, the run's canonical
+  // model (null where the run has none: shownObjectMesh() is drawn as it is).
+  struct ShownDeformation {
+    std::shared_ptr<const DeformationGraph> graph;
+    std::shared_ptr<const TriangleMesh> canonical_surface;
+  };
+  ShownDeformation shownDeformation(const FrameResult& r) const;
 
   // The parameters (one registry, the paper's defaults): the tuning panel edits them; each change
   // re-solves the current frame of the inspected mode (tunedFrame), keeping the result shown before
@@ -141,7 +149,8 @@ class Session : public QObject {
   bool isApplying() const { return apply_.running(); }
   // Adds results computed in memory (replacing those of the same mode), with the object model the
   // run used when it is not the sequence's.
-  void setResults(LoadedResults results, std::shared_ptr<const ObjectShape> object_model = nullptr);
+  void setResults(LoadedResults results, std::shared_ptr<const ObjectShape> object_model = nullptr,
+                  std::shared_ptr<const TriangleMesh> canonical_surface = nullptr);
 
   // Capture: the stream of a live device or an .oni file, frame after frame. nextStreamFrame() reads,
   // preprocesses and shows the next frame, writing it to the recording when one is on; it returns
@@ -231,6 +240,9 @@ class Session : public QObject {
   std::unique_ptr<FramePrefetcher> prefetcher_;
   SequenceTruth truth_;  // ground_truth.json and its models
   LoadedRuns runs_;
+  // The graph shownDeformation built last, and the frame's snapshot it came from.
+  mutable std::shared_ptr<const DeformationSnapshot> shown_snapshot_;
+  mutable std::shared_ptr<const DeformationGraph> shown_graph_;
   SequenceLabels labels_;  // the fingertip labels and their autosave
   Tuning tuning_;
   // Apply to the sequence.

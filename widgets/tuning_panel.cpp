@@ -21,6 +21,19 @@ namespace hoi {
 
 TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), session_(session) {
   auto* layout = new QVBoxLayout(this);
+  nonrigid_ = new QCheckBox(tr("Non-rigid object (a deformation graph on its rigid motion)"), this);
+  nonrigid_->setObjectName("nonrigid_object");
+  nonrigid_->setToolTip(tr("object.nonrigid: the tracker deforms the fused object with a deformation graph "
+                           "(docs/tracker.md); off, the object is rigid. Apply to the sequence runs with it."));
+  nonrigid_->setChecked(session_->parameters().get("object.nonrigid") != 0.0);
+  connect(nonrigid_, &QCheckBox::toggled, this, [this](bool on) {
+    try {
+      session_->setParameter("object.nonrigid", on ? 1.0 : 0.0);
+    } catch (const InputError& e) {
+      emit errorOccurred(QString::fromStdString(e.what()));
+    }
+  });
+  layout->addWidget(nonrigid_);
   layout->addWidget(buildEditors(), 1);
   status_ = new QLabel(this);
   status_->setWordWrap(true);
@@ -32,6 +45,7 @@ TuningPanel::TuningPanel(Session* session, QWidget* parent) : QWidget(parent), s
                                             : tr("Re-solving is off: %1.").arg(session_->resolveUnavailableReason()));
   };
   connect(session_, &Session::resultsChanged, this, update_status);
+  connect(session_, &Session::parametersChanged, this, [this] { refreshValues(); });
   connect(session_, &Session::sequenceOpened, this, update_status);
   update_status();
 }
@@ -184,6 +198,10 @@ QLayout* TuningPanel::buildApplyRow() {
 }
 
 void TuningPanel::refreshValues() {
+  {
+    const QSignalBlocker block(nonrigid_);
+    nonrigid_->setChecked(session_->parameters().get("object.nonrigid") != 0.0);
+  }
   for (auto& [name, editor] : editors_) {
     const QSignalBlocker block(editor);
     const double value = session_->parameters().get(name);

@@ -8,6 +8,7 @@
 #include <string>
 
 class QAbstractSpinBox;
+class QCheckBox;
 class QLabel;
 class QLayout;
 class QProgressBar;
@@ -26,6 +27,9 @@ class TuningPanel : public QWidget {
   void refreshValues();
   // The editor of one parameter ("optimizer.friction_mu"), null for an unknown name.
   QAbstractSpinBox* editor(const std::string& name) const;
+  // The rigid / non-rigid switch of the object's tracking (object.nonrigid, the same registry entry
+  // as its editor): Apply to the sequence and live tracking run with it.
+  QCheckBox* nonRigidSwitch() const { return nonrigid_; }
 
  signals:
   void errorOccurred(const QString& message);
@@ -37,6 +41,7 @@ class TuningPanel : public QWidget {
   QLayout* buildApplyRow();     // Apply to the sequence, its progress, cancel
   Session* session_;
   std::map<std::string, QAbstractSpinBox*> editors_;
+  QCheckBox* nonrigid_ = nullptr;
   QLabel* status_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QPushButton* apply_button_ = nullptr;

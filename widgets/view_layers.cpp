@@ -230,9 +230,27 @@ void HandSurfaceLayer::setMesh(const TriangleMesh& mesh, const std::vector<Eigen
 
 ObjectSurfaceLayer::ObjectSurfaceLayer(vtkRenderer* renderer) {
   addSurface(renderer, surface_, mapper_, actor_, {0.25, 0.50, 0.90}, 0.45);  // blue
+  // Displacement: from the object's blue (no motion) to red at kDisplacementColourMaxMm and beyond.
+  colours_->SetHueRange(0.62, 0.0);
+  colours_->SetSaturationRange(0.75, 0.9);
+  colours_->SetValueRange(0.9, 0.95);
+  colours_->SetTableRange(0.0, kDisplacementColourMaxMm);
+  colours_->Build();
+  mapper_->SetLookupTable(colours_);
+  mapper_->SetScalarRange(0.0, kDisplacementColourMaxMm);
+  mapper_->ScalarVisibilityOff();
+  scale_bar_->SetLookupTable(colours_);
+  scale_bar_->SetTitle("deformation (mm)");
+  scale_bar_->SetNumberOfLabels(3);
+  scale_bar_->SetMaximumWidthInPixels(60);
+  scale_bar_->SetMaximumHeightInPixels(200);
+  scale_bar_->SetPosition(0.90, 0.05);
+  scale_bar_->SetVisibility(false);
+  renderer->AddActor2D(scale_bar_);
 }
 
-void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose) {
+void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose,
+                                 const DeformationGraph* deformation, bool colour) {
   // The mesh is filled in the object's own frame when it is another mesh; the pose moves the actor.
   const std::array<double, 8> fingerprint =
       mesh.empty() ? std::array<double, 8>{}
@@ -240,6 +258,7 @@ void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry
                                            mesh.vertices.front().y(), mesh.vertices.front().z(), mesh.vertices.back().x(),
                                            mesh.vertices.back().y(), mesh.vertices.back().z()};
   if (fingerprint != fingerprint_) {
+    surface_->GetPointData()->SetScalars(nullptr);
     fillPolyData(surface_, mesh, nullptr, Eigen::Isometry3d::Identity());
     fingerprint_ = fingerprint;
     if (mesh.faces.size() > kMaxDrawnObjectTriangles) {
@@ -258,9 +277,110 @@ void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry
       simplify->Update();
       surface_->DeepCopy(simplify->GetOutput());
     }
+    canonical_points_->DeepCopy(surface_->GetPoints() ? surface_->GetPoints() : vtkNew<vtkPoints>().Get());
+    warped_ = false;
   }
+  largest_displacement_mm_ = 0.0;
+  const bool deform = deformation && !deformation->empty() && !mesh.empty();
+  if (deform) {
+    // The drawn vertices through D (canonical): the deformed surface, and how far each moved.
+    const vtkIdType count = canonical_points_->GetNumberOfPoints();
+    vtkNew<vtkPoints> warped;
+    warped->SetDataTypeToFloat();
+    warped->SetNumberOfPoints(count);
+    vtkNew<vtkFloatArray> displacement;
+    displacement->SetName("deformation_mm");
+    displacement->SetNumberOfTuples(count);
+    for (vtkIdType i = 0; i < count; ++i) {
+      double p[3];
+      canonical_points_->GetPoint(i, p);
+      const Eigen::Vector3d x(p[0], p[1], p[2]);
+      const Eigen::Vector3d y = deformation->warp(x);
+      warped->SetPoint(i, y.x(), y.y(), y.z());
+      const double mm = 1000.0 * (y - x).norm();
+      displacement->SetValue(i, static_cast<float>(mm));
+      largest_displacement_mm_ = std::max(largest_displacement_mm_, mm);
+    }
+    surface_->SetPoints(warped);
+    surface_->GetPointData()->SetScalars(displacement);
+    surface_->GetPointData()->SetNormals(nullptr);
+    surface_->Modified();
+    warped_ = true;
+  } else if (warped_) {
+    vtkNew<vtkPoints> canonical;
+    canonical->DeepCopy(canonical_points_);
+    surface_->SetPoints(canonical);
+    surface_->GetPointData()->SetScalars(nullptr);
+    surface_->Modified();
+    warped_ = false;
+  }
+  mapper_->SetScalarVisibility(deform && colour);
+  scale_bar_->SetVisibility(deform && colour);
   actor_->SetUserMatrix(vtkMatrixOf(pose));
   actor_->SetVisibility(!mesh.empty());
+}
+
+// ---------------------------------------------------------------------------------------------- deformation graph
+
+DeformationGraphLayer::DeformationGraphLayer(vtkRenderer* renderer, vtkLookupTable* colours) {
+  vtkNew<vtkSphereSource> marker;
+  marker->SetRadius(0.0015);
+  marker->SetThetaResolution(8);
+  marker->SetPhiResolution(8);
+  glyphs_->SetSourceConnection(marker->GetOutputPort());
+  glyphs_->SetInputData(nodes_);
+  glyphs_->SetScaleModeToDataScalingOff();
+  glyphs_->SetColorModeToColorByScalar();
+  vtkNew<vtkPolyDataMapper> node_mapper;
+  node_mapper->SetInputConnection(glyphs_->GetOutputPort());
+  node_mapper->SetLookupTable(colours);
+  node_mapper->SetScalarRange(0.0, ObjectSurfaceLayer::kDisplacementColourMaxMm);
+  node_mapper->SetScalarModeToUsePointData();
+  nodes_actor_->SetMapper(node_mapper);
+  nodes_actor_->SetVisibility(false);
+  renderer->AddActor(nodes_actor_);
+  vtkNew<vtkPolyDataMapper> edge_mapper;
+  edge_mapper->SetInputData(edges_);
+  edge_mapper->ScalarVisibilityOff();
+  edges_actor_->SetMapper(edge_mapper);
+  edges_actor_->GetProperty()->SetColor(0.75, 0.75, 0.78);
+  edges_actor_->GetProperty()->SetOpacity(0.8);
+  edges_actor_->SetVisibility(false);
+  renderer->AddActor(edges_actor_);
+}
+
+void DeformationGraphLayer::setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose, bool visible) {
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkFloatArray> displacement;
+  displacement->SetName("deformation_mm");
+  vtkNew<vtkCellArray> lines;
+  if (graph) {
+    const std::vector<DeformationNode>& nodes = graph->nodes();
+    for (const DeformationNode& g : nodes) {
+      const Eigen::Vector3d y = graph->warp(g.position);  // D(g_j), canonical
+      points->InsertNextPoint(y.x(), y.y(), y.z());
+      displacement->InsertNextValue(static_cast<float>(1000.0 * (y - g.position).norm()));
+    }
+    for (size_t j = 0; j < nodes.size(); ++j)
+      for (int k : nodes[j].neighbours)
+        // Each edge once (an edge one way only is drawn from its one end).
+        if (static_cast<size_t>(k) > j ||
+            std::find(nodes[k].neighbours.begin(), nodes[k].neighbours.end(), static_cast<int>(j)) == nodes[k].neighbours.end()) {
+          const vtkIdType ids[2] = {static_cast<vtkIdType>(j), static_cast<vtkIdType>(k)};
+          lines->InsertNextCell(2, ids);
+        }
+  }
+  nodes_->SetPoints(points);
+  nodes_->GetPointData()->SetScalars(displacement);
+  nodes_->Modified();
+  edges_->SetPoints(points);
+  edges_->SetLines(lines);
+  edges_->Modified();
+  const bool shown = visible && points->GetNumberOfPoints() > 0;
+  nodes_actor_->SetUserMatrix(vtkMatrixOf(pose));
+  edges_actor_->SetUserMatrix(vtkMatrixOf(pose));
+  nodes_actor_->SetVisibility(shown);
+  edges_actor_->SetVisibility(shown);
 }
 
 // ---------------------------------------------------------------------------------------------- tips

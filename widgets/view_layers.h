@@ -5,10 +5,12 @@
 #include <vtkActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkGlyph3D.h>
+#include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 
 #include <Eigen/Geometry>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "geometry/triangle_mesh.h"
+#include "object/deformation_graph.h"
 #include "tracking/depth_preprocessing.h"
 #include "tracking/model_segmentation.h"
 #include "widgets/physics_overlay.h"
@@ -54,17 +57,46 @@ class HandSurfaceLayer {
 };
 
 // The object's model (blue, translucent), filled once per mesh in its own frame and moved by its pose;
-// a fused surface above 20000 triangles is drawn simplified on a 5 mm grid.
+// a fused surface above 20000 triangles is drawn simplified on a 5 mm grid. With a deformation
+// (object.nonrigid) the mesh is the canonical one: its drawn vertices go through D, coloured by how
+// far D moved them (0 blue .. kDisplacementColourMaxMm red, with a scale bar) where `colour` holds.
 class ObjectSurfaceLayer {
  public:
+  static constexpr double kDisplacementColourMaxMm = 10.0;
   explicit ObjectSurfaceLayer(vtkRenderer* renderer);
-  void setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose);
+  void setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose, const DeformationGraph* deformation, bool colour);
+  // The largest displacement drawn (mm; 0 without a deformation), for tests.
+  double largestDisplacementMm() const { return largest_displacement_mm_; }
+  vtkLookupTable* displacementColours() const { return colours_; }
 
  private:
   vtkNew<vtkPolyData> surface_;
   vtkNew<vtkPolyDataMapper> mapper_;
   vtkNew<vtkActor> actor_;
+  vtkNew<vtkPoints> canonical_points_;  // the drawn vertices before D
+  vtkNew<vtkLookupTable> colours_;
+  vtkNew<vtkScalarBarActor> scale_bar_;
   std::array<double, 8> fingerprint_{};  // sizes, first and last vertex of the mesh held
+  bool warped_ = false;
+  double largest_displacement_mm_ = 0.0;
+};
+
+// object.nonrigid: the deformation graph's nodes where D takes them (small spheres coloured as the
+// surface's displacement) and its as-rigid-as-possible edges (grey lines), moved by W_rigid.
+class DeformationGraphLayer {
+ public:
+  DeformationGraphLayer(vtkRenderer* renderer, vtkLookupTable* colours);
+  // Null or an empty graph hides the layer.
+  void setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose, bool visible);
+  int nodeCount() const { return static_cast<int>(nodes_->GetNumberOfPoints()); }
+  int edgeCount() const { return static_cast<int>(edges_->GetNumberOfLines()); }
+
+ private:
+  vtkNew<vtkPolyData> nodes_;
+  vtkNew<vtkGlyph3D> glyphs_;
+  vtkNew<vtkActor> nodes_actor_;
+  vtkNew<vtkPolyData> edges_;
+  vtkNew<vtkActor> edges_actor_;
 };
 
 // Fingertip markers, thumb..pinky: small spheres in the fingers' colours.

@@ -362,7 +362,7 @@ CommandRunner registerBenchCommand(CLI::App& app) {
                 TrueObjectSurface::livePoints(model->mesh(), pipeline.tracker().objectSurfaceSeen(), result.object_pose));
             if (std::isfinite(d)) surface_sum_m += d, ++surface_frames;
           };
-          results = runTracker(inputs, options, modes[k], args->frames, {progress}, nullptr, nullptr, measure_surface);
+          results = runTracker(inputs, options, modes[k], args->frames, {progress}, nullptr, measure_surface);
           hand = std::move(inputs.hand);
         } else {
           PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);

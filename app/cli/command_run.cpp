@@ -180,7 +180,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     };
     const InterruptHandlers interrupt_handlers;
     std::vector<FrameResult> results;
-    std::string name, object_model, object_report;
+    std::string name, object_model, object_canonical_model, object_report;
     DistanceQuery object_model_distance{DistanceQuery::kNearestVertex};
     std::optional<HandModel> tracked_hand;  // the tracker's hand, written into the results
     try {
@@ -225,8 +225,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                      options.calibrate.frames, calibration->summary());
         tracked_hand = *inputs.hand;
         header["hand_model"] = tracked_hand->toJson();
-        std::shared_ptr<const ObjectShape> fused;
-        double unseen_surface = 0.0;
+        TrackerObjectModel tracked_object;
         TrackerFrameObserver save_segmentation;
         if (!args->save_segmentation.empty()) {
           const std::filesystem::path folder(args->save_segmentation);
@@ -242,11 +241,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
               throw InputError(file.string(), "cannot be written", "give a writable folder");
           };
         }
-        results = runTracker(inputs, options, mode, args->frames, control, &fused, &unseen_surface, save_segmentation);
+        results = runTracker(inputs, options, mode, args->frames, control, &tracked_object, save_segmentation);
         // The fused model goes beside the results (the workbench re-solves frames against it).
+        const std::shared_ptr<const ObjectShape>& fused = tracked_object.fused;
         if (fused && !fused->mesh().empty()) {
           if (!inputs.known_object)
-            object_report = unseenSurfaceReport(unseen_surface, options.tracker.tsdf.hidden_depth_m);
+            object_report = unseenSurfaceReport(tracked_object.unseen_surface_fraction, options.tracker.tsdf.hidden_depth_m);
           const std::filesystem::path out(args->out);
           const std::filesystem::path model = args->save_model.empty()
                                                   ? out.parent_path() / (out.stem().string() + ".object.ply")
@@ -255,6 +255,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
           object_model_distance = fused->distanceQuery();
           object_model = model.parent_path() == out.parent_path() ? model.filename().string()
                                                                     : std::filesystem::absolute(model).string();
+          // object.nonrigid: the surface before the deformation, which each frame's object_deformation
+          // warps (the workbench draws every frame's deformed surface from it).
+          if (tracked_object.canonical_surface) {
+            const std::filesystem::path canonical = model.parent_path() / (model.stem().string() + ".canonical.ply");
+            saveTriangleMeshPly(*tracked_object.canonical_surface, canonical);
+            object_canonical_model = canonical.parent_path() == out.parent_path()
+                                         ? canonical.filename().string()
+                                         : std::filesystem::absolute(canonical).string();
+          }
         }
       } else {
         if (!args->object_model.empty())
@@ -271,7 +280,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     if (tty) fmt::print(stderr, "\n");
     writeResults(args->out, name, refinementModeName(mode), args->kinematics, registry.toJson(), results, object_model,
-                 object_model_distance, tracked_hand ? &*tracked_hand : nullptr);
+                 object_model_distance, tracked_hand ? &*tracked_hand : nullptr, object_canonical_model);
     auto median = [&](auto field) {
       std::vector<double> values;
       for (const auto& r : results) values.push_back(field(r));

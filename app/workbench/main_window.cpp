@@ -215,7 +215,12 @@ void MainWindow::showPhysics(int index) {
     cloud_view_->setHandSurface(surface.mesh, surface.normals);
     cloud_view_->setFingertips(std::vector<Eigen::Vector3d>(r->tips_m.begin(), r->tips_m.end()));
   }
-  if (!session_->shownObjectMesh().empty()) cloud_view_->setObjectSurface(session_->shownObjectMesh(), r->object_pose);
+  // object.nonrigid: the run's canonical surface through the frame's deformation, with its graph.
+  const Session::ShownDeformation deformation = session_->shownDeformation(*r);
+  if (deformation.graph && deformation.canonical_surface)
+    cloud_view_->setObjectSurface(*deformation.canonical_surface, r->object_pose, deformation.graph);
+  else if (!shown_mesh.empty())
+    cloud_view_->setObjectSurface(shown_mesh, r->object_pose);
   showInspector();
 }
 

@@ -61,6 +61,22 @@ void ViewMenuController::fillLayerMenu(QMenu* view) {
   toggle(tr("Centre of mass, gravity, residuals"), "layer_dynamics", &PhysicsLayers::dynamics);
   toggle(tr("Ghost of the previous frames' forces"), "layer_ghost", &PhysicsLayers::ghost);
   layers->addSeparator();
+  // object.nonrigid: what is drawn of the object's deformation.
+  const auto deformation_toggle = [&](const QString& name, const QString& object_name, bool DeformationLayers::*field) {
+    QAction* action = layers->addAction(name);
+    action->setObjectName(object_name);
+    action->setCheckable(true);
+    action->setChecked(cloud_view_->deformationLayers().*field);
+    connect(action, &QAction::toggled, this, [this, field](bool on) {
+      DeformationLayers l = cloud_view_->deformationLayers();
+      l.*field = on;
+      cloud_view_->setDeformationLayers(l);
+      cloud_view_->renderNow();
+    });
+  };
+  deformation_toggle(tr("Deformation graph"), "layer_deformation_graph", &DeformationLayers::graph);
+  deformation_toggle(tr("Object coloured by its deformation"), "layer_deformation_colours", &DeformationLayers::colours);
+  layers->addSeparator();
   for (int f = 0; f < kFingerCount; ++f)
     add(QString::fromStdString(fingerNames()[f]), QString("layer_finger_%1").arg(f), true,
         [f](PhysicsLayers& l, bool on) { l.fingers[f] = on; });

@@ -69,6 +69,42 @@ DeformationGraph::DeformationGraph(const std::vector<Eigen::Vector3d>& surface_p
   extend(surface_points);
 }
 
+DeformationGraph::DeformationGraph(const DeformationSnapshot& snapshot, const std::string& where) {
+  options_.node_spacing_m = snapshot.node_spacing_m;
+  options_.node_neighbours = snapshot.node_neighbours;
+  options_.graph_neighbours = snapshot.graph_neighbours;
+  try {
+    options_.validate();
+  } catch (const InputError& e) {
+    throw InputError(where + " (" + e.where() + ")", e.problem(), "write the deformation as hoi run does (docs/formats.md)");
+  }
+  nodes_ = snapshot.nodes;
+  for (size_t j = 0; j < nodes_.size(); ++j) {
+    DeformationNode& g = nodes_[j];
+    const bool rotation_ok = g.rotation.allFinite() && (g.rotation.transpose() * g.rotation - Eigen::Matrix3d::Identity()).norm() < 1e-4 &&
+                             g.rotation.determinant() > 0.0;
+    if (!g.position.allFinite() || !g.translation.allFinite() || !rotation_ok)
+      throw InputError(where + ": nodes[" + std::to_string(j) + "]", "is not a finite node with a rotation",
+                       "write the deformation as hoi run does (docs/formats.md)");
+    g.neighbours.clear();
+  }
+  rebuildIndex();
+  connect();
+}
+
+DeformationSnapshot DeformationGraph::snapshot() const {
+  DeformationSnapshot s;
+  s.node_spacing_m = options_.node_spacing_m;
+  s.node_neighbours = options_.node_neighbours;
+  s.graph_neighbours = options_.graph_neighbours;
+  s.nodes.reserve(nodes_.size());
+  for (const DeformationNode& g : nodes_) {
+    s.nodes.push_back(g);
+    s.nodes.back().neighbours.clear();
+  }
+  return s;
+}
+
 void CellIndex::build(const std::vector<Eigen::Vector3d>& points, double cell_m) {
   start_.clear();
   members_.clear();

@@ -19,6 +19,7 @@
 // damping on analytic Jacobians; the normal equations are block-sparse (6 unknowns a node) and
 // solved by conjugate gradients preconditioned with their 6x6 diagonal blocks.
 #include <array>
+#include <string>
 #include <vector>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -127,9 +128,23 @@ class CellIndex {
   std::vector<int> start_, members_;
 };
 
+// One frame's deformation as a results file carries it (docs/formats.md, "object_deformation"):
+// the nodes' canonical positions g_j and transforms (R_j, t_j) and what blends them. The graph's
+// edges and index are not part of it: DeformationGraph(snapshot) rebuilds them.
+struct DeformationSnapshot {
+  double node_spacing_m = 0.012;
+  int node_neighbours = 4;
+  int graph_neighbours = 6;
+  std::vector<DeformationNode> nodes;  // neighbours left empty
+};
+
 class DeformationGraph {
  public:
   DeformationGraph() = default;
+  // The graph of a snapshot, its edges rebuilt from the node positions. Throws InputError naming
+  // `where` for a spacing or neighbour count out of range, or a node that is not finite or whose
+  // rotation is not one.
+  DeformationGraph(const DeformationSnapshot& snapshot, const std::string& where);
   // Nodes on `surface_points` (canonical): greedily, each point farther than the spacing from every
   // node so far becomes one; identity transforms. Validates the options.
   DeformationGraph(const std::vector<Eigen::Vector3d>& surface_points, const NonRigidOptions& options);
@@ -143,6 +158,7 @@ class DeformationGraph {
   const std::vector<DeformationNode>& nodes() const { return nodes_; }
   std::vector<DeformationNode>& mutableNodes() { return nodes_; }
   const NonRigidOptions& options() const { return options_; }
+  DeformationSnapshot snapshot() const;
 
   // The weights of the nearest nodes within two spacings. Normalised to one where their sum is at
   // least exp(-1/2) (a node one spacing away); farther from the graph the sum falls below one, so

@@ -1,6 +1,7 @@
 #pragma once
 // What the pipeline produces for one frame: everything the CLI writes and the workbench shows.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,8 @@
 #include "physics/slide_prevention.h"
 
 namespace hoi {
+
+struct DeformationSnapshot;  // object/deformation_graph.h
 
 enum class RefinementMode { kBaseline, kContactStatus, kContactStatusFriction, kFull };
 // "bl", "cso", "cso+fri", "full" (= cso+fri+conf). Throws InputError for other names.
@@ -50,6 +53,9 @@ struct FrameResult {
   // object.nonrigid: the largest displacement of the object's deformation graph nodes (D(g) - g) in
   // this frame; 0 for a rigid object.
   double object_deformation_mm = 0.0;
+  // object.nonrigid: the deformation graph of this frame (D of W = W_rigid D, canonical), null for a
+  // rigid object. The workbench warps the canonical model with it (DeformationGraph(snapshot)).
+  std::shared_ptr<const DeformationSnapshot> object_deformation;
   HandPose theta_kinematic = HandPose::Zero();
   HandPose theta = HandPose::Zero();  // refined (= kinematic in bl)
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();

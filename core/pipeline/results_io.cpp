@@ -6,6 +6,7 @@
 
 #include "base/error.h"
 #include "base/json_io.h"
+#include "object/deformation_graph.h"
 #include "physics/friction_cone.h"
 
 namespace hoi {
@@ -21,6 +22,70 @@ Eigen::Vector3d vec3(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) throw InputError(where, "must be 3 numbers");
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
+double rounded(double v, double step) { return std::round(v / step) * step; }
+
+// "object_deformation": each node as g (m), R as a rotation vector (rad), t (m), to a micrometre
+// and a microradian.
+nlohmann::json deformationToJson(const DeformationSnapshot& d) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (const DeformationNode& g : d.nodes) {
+    const Eigen::AngleAxisd r(g.rotation);
+    const Eigen::Vector3d w = r.angle() * r.axis();
+    nlohmann::json node = nlohmann::json::array();
+    for (const Eigen::Vector3d* v : {&g.position, &w, &g.translation})
+      for (int i = 0; i < 3; ++i) node.push_back(rounded((*v)[i], 1e-6));
+    nodes.push_back(std::move(node));
+  }
+  return {{"node_spacing_m", d.node_spacing_m},
+          {"node_neighbours", d.node_neighbours},
+          {"graph_neighbours", d.graph_neighbours},
+          {"nodes", std::move(nodes)}};
+}
+
+std::shared_ptr<const DeformationSnapshot> deformationFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(where, "must be an object with node_spacing_m, node_neighbours, graph_neighbours and nodes");
+  auto d = std::make_shared<DeformationSnapshot>();
+  const auto number = [&](const char* key) {
+    const auto& v = requireField(j, key, where);
+    if (!v.is_number()) throw InputError(where + ": " + key, "must be a number");
+    return v.get<double>();
+  };
+  d->node_spacing_m = number("node_spacing_m");
+  const double blend = number("node_neighbours"), edges = number("graph_neighbours");
+  for (auto [key, v] : {std::pair{"node_neighbours", blend}, std::pair{"graph_neighbours", edges}})
+    if (!(std::abs(v) < 1e6) || v != std::floor(v)) throw InputError(where + ": " + key, "must be a whole number");
+  d->node_neighbours = static_cast<int>(blend);
+  d->graph_neighbours = static_cast<int>(edges);
+  const auto& nodes = requireField(j, "nodes", where);
+  if (!nodes.is_array()) throw InputError(where + ": nodes", "must be a list of nodes of 9 numbers each");
+  d->nodes.reserve(nodes.size());
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    const auto& n = nodes[k];
+    const std::string at = where + ": nodes[" + std::to_string(k) + "]";
+    if (!n.is_array() || n.size() != 9) throw InputError(at, "must be 9 numbers: g (m), R as a rotation vector (rad), t (m)");
+    double v[9];
+    for (int i = 0; i < 9; ++i) {
+      if (!n[i].is_number() || !std::isfinite(n[i].get<double>())) throw InputError(at, "must be 9 finite numbers");
+      v[i] = n[i].get<double>();
+    }
+    DeformationNode g;
+    g.position = {v[0], v[1], v[2]};
+    const Eigen::Vector3d w(v[3], v[4], v[5]);
+    if (w.norm() > 1e-12) g.rotation = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix();
+    g.translation = {v[6], v[7], v[8]};
+    d->nodes.push_back(std::move(g));
+  }
+  NonRigidOptions blend_options;  // the spacing and the counts in their ranges
+  blend_options.node_spacing_m = d->node_spacing_m;
+  blend_options.node_neighbours = d->node_neighbours;
+  blend_options.graph_neighbours = d->graph_neighbours;
+  try {
+    blend_options.validate();
+  } catch (const InputError& e) {
+    throw InputError(where + " (" + e.where() + ")", e.problem(), "write the deformation as hoi run does (docs/formats.md)");
+  }
+  return d;
+}
 }  // namespace
 
 nlohmann::json frameResultToJson(const FrameResult& r) {
@@ -35,6 +100,7 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
   j["lost"] = r.lost;
   j["recovered"] = r.recovered;
   j["object_deformation_mm"] = r.object_deformation_mm;
+  if (r.object_deformation) j["object_deformation"] = deformationToJson(*r.object_deformation);
   j["theta"] = std::vector<double>(r.theta.data(), r.theta.data() + kHandDofCount);
   j["theta_kinematic"] = std::vector<double>(r.theta_kinematic.data(), r.theta_kinematic.data() + kHandDofCount);
   for (int f = 0; f < kFingerCount; ++f) {
@@ -84,7 +150,8 @@ nlohmann::json frameResultToJson(const FrameResult& r) {
 
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
-                  const std::string& object_model, const DistanceQuery& object_model_distance, const HandModel* hand) {
+                  const std::string& object_model, const DistanceQuery& object_model_distance, const HandModel* hand,
+                  const std::string& object_canonical_model) {
   nlohmann::json j;
   j["format"] = kResultsFormatTag;
   j["sequence"] = sequence;
@@ -100,6 +167,7 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
       j["object_model_grid_margin_m"] = object_model_distance.grid_margin_m;
     }
   }
+  if (!object_canonical_model.empty()) j["object_canonical_model"] = object_canonical_model;
   if (hand) j["hand_model"] = hand->toJson();
   j["frames"] = nlohmann::json::array();
   for (const auto& f : frames) j["frames"].push_back(frameResultToJson(f));
@@ -131,6 +199,7 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
   r.object_deformation_mm = jf.value("object_deformation_mm", 0.0);
   if (!std::isfinite(r.object_deformation_mm) || r.object_deformation_mm < 0.0)
     throw InputError(where + ": object_deformation_mm", "must be a finite length of at least 0 mm");
+  if (jf.contains("object_deformation")) r.object_deformation = deformationFromJson(jf["object_deformation"], where + ": object_deformation");
   const auto pose = [&](const char* key, HandPose* theta) {
     const auto& j = requireField(jf, key, where);
     if (!j.is_array() || j.size() != kHandDofCount) throw InputError(where + ": " + key, "must hold 28 numbers");
@@ -258,6 +327,10 @@ LoadedResults readLoadedResults(const std::filesystem::path& path) {
       } else {
         throw InputError(source + ": object_model_distance", "is \"" + distance + "\"", "use exact, nearest_vertex or grid");
       }
+    }
+    if (j.contains("object_canonical_model")) {
+      const std::filesystem::path canonical(requireString(j, "object_canonical_model", source));
+      loaded.object_canonical_model_path = canonical.is_absolute() ? canonical : path.parent_path() / canonical;
     }
     if (j.contains("hand_model")) loaded.hand_model = HandModel::fromJson(j["hand_model"], source + ": hand_model");
     const auto& frames = requireField(j, "frames", source);

@@ -29,12 +29,14 @@ nlohmann::json frameResultToJson(const FrameResult& frame);
 // physics queried it (exactly for a known, closed model; the fused model's nearest vertex; or the
 // distance grid sampled from it, with its spacing and margin).
 // hand (may be null): the hand model the run tracked with (a calibrated one, say), written whole as
-// "hand_model" so that the workbench draws and re-solves the run with it.
+// "hand_model" so that the workbench draws and re-solves the run with it. object_canonical_model
+// (object.nonrigid): the fused surface before the deformation, a PLY named as object_model, which
+// each frame's "object_deformation" warps; empty: none.
 void writeResults(const std::filesystem::path& path, const std::string& sequence, const std::string& mode,
                   const std::string& kinematics, const nlohmann::json& parameters, const std::vector<FrameResult>& frames,
                   const std::string& object_model = {},
                   const DistanceQuery& object_model_distance = {DistanceQuery::kNearestVertex},
-                  const HandModel* hand = nullptr);
+                  const HandModel* hand = nullptr, const std::string& object_canonical_model = {});
 
 // What evaluation needs from a results file.
 struct ResultFrameSummary {
@@ -69,6 +71,8 @@ struct LoadedResults {
   double max_candidate_distance_m = 0.05;  // optimizer.max_candidate_distance_m of the run
   bool object_carried_known = true;  // files of older versions lack object_carried
   std::filesystem::path object_model_path;  // the run's own object surface (resolved), empty: the sequence's
+  // object.nonrigid: the surface the frames' object_deformation warps (resolved), empty: none
+  std::filesystem::path object_canonical_model_path;
   double object_model_spacing_m = 0.3 / 128;  // its mesh spacing (the run's TSDF voxel)
   DistanceQuery object_model_distance{DistanceQuery::kNearestVertex};  // how the run queried it
   std::optional<HandModel> hand_model;  // the hand the run tracked with ("hand_model"; absent in older files)

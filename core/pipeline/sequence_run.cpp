@@ -281,9 +281,16 @@ std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run) 
                           run.object_model_path.filename().string(), run.object_model_distance);
 }
 
+std::shared_ptr<const TriangleMesh> loadRunCanonicalSurface(const LoadedResults& run) {
+  if (run.object_canonical_model_path.empty()) return nullptr;
+  TriangleMesh mesh = loadTriangleMesh(run.object_canonical_model_path);
+  mesh.validate(run.object_canonical_model_path.string());
+  return std::make_shared<const TriangleMesh>(std::move(mesh));
+}
+
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
-                                    int frames, const RunControl& control, std::shared_ptr<const ObjectShape>* fused_model,
-                                    double* unseen_surface_fraction, const TrackerFrameObserver& after_frame) {
+                                    int frames, const RunControl& control, TrackerObjectModel* object_model,
+                                    const TrackerFrameObserver& after_frame) {
   SequenceFolderSource& source = *inputs.source;
   const SequenceInfo& info = source.info();
   TrackingPipeline pipeline(*inputs.hand, info.cameras, info.fps, options, mode, inputs.initial_theta,
@@ -314,8 +321,12 @@ std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions
   };
   std::vector<FrameResult> results =
       runFrames(std::move(done), total, control, process, [&] { return pipeline.saveState(); });
-  if (fused_model) *fused_model = pipeline.objectModel();
-  if (unseen_surface_fraction) *unseen_surface_fraction = pipeline.tracker().objectUnseenSurfaceFraction();
+  if (object_model) {
+    object_model->fused = pipeline.objectModel();
+    if (pipeline.tracker().deformation() && !pipeline.tracker().canonicalSurface().empty())
+      object_model->canonical_surface = std::make_shared<const TriangleMesh>(pipeline.tracker().canonicalSurface());
+    object_model->unseen_surface_fraction = pipeline.tracker().objectUnseenSurfaceFraction();
+  }
   return results;
 }
 

@@ -108,6 +108,9 @@ std::shared_ptr<const ObjectShape> loadKnownObjectModel(const std::filesystem::p
 // queried it (exactly, or by nearest vertex at the run's spacing); nullptr when the run names none
 // (the sequence's own model). Throws InputError naming the PLY.
 std::shared_ptr<const ObjectShape> loadRunObjectModel(const LoadedResults& run);
+// object.nonrigid: the surface a run's frames deform (LoadedResults::object_canonical_model_path);
+// nullptr when the run names none. Throws InputError naming the PLY.
+std::shared_ptr<const TriangleMesh> loadRunCanonicalSurface(const LoadedResults& run);
 
 // The hand: hand_file, else the one the ground truth names, else SEQ/hand.json, else the default
 // right hand. The initial pose: pose_file (`hoi-pose/1`: "frame", "theta" (28 numbers),
@@ -132,17 +135,24 @@ HandCalibration calibrateTrackerHand(TrackerInputs& inputs, const PipelineOption
 // `hoi run` and `hoi bench` do before tracking); nothing otherwise.
 std::optional<HandCalibration> calibrateDefaultHand(TrackerInputs& inputs, const PipelineOptions& options);
 
+// What the depth tracker leaves of the object after its last frame.
+struct TrackerObjectModel {
+  std::shared_ptr<const ObjectShape> fused;  // the model the physics used last (object.nonrigid: deformed)
+  // object.nonrigid: the fused surface before the deformation (canonical), which each frame's
+  // FrameResult::object_deformation warps; empty for a rigid object.
+  std::shared_ptr<const TriangleMesh> canonical_surface;
+  double unseen_surface_fraction = 0.0;  // KinematicTracker::objectUnseenSurfaceFraction
+};
+
 // The depth tracker (Stage I) and the physics frame after frame: the physics starts when the
 // fused object is complete and its refined pose initialises the tracker's next frame (the paper's
-// feedback; bl runs without). control as for runPerturbedGroundTruth. fused_model and
-// unseen_surface_fraction (KinematicTracker::objectUnseenSurfaceFraction) receive the last model.
-// after_frame (may be empty) sees the pipeline after each frame (`hoi run --save-segmentation`).
+// feedback; bl runs without). control as for runPerturbedGroundTruth. object_model (may be null)
+// receives the last model. after_frame (may be empty) sees the pipeline after each frame
+// (`hoi run --save-segmentation`).
 class TrackingPipeline;
 using TrackerFrameObserver = std::function<void(const FrameResult&, const TrackingPipeline&)>;
 std::vector<FrameResult> runTracker(TrackerInputs& inputs, const PipelineOptions& options, RefinementMode mode,
-                                    int frames, const RunControl& control = {},
-                                    std::shared_ptr<const ObjectShape>* fused_model = nullptr,
-                                    double* unseen_surface_fraction = nullptr,
+                                    int frames, const RunControl& control = {}, TrackerObjectModel* object_model = nullptr,
                                     const TrackerFrameObserver& after_frame = {});
 
 // Frame `index` of `run` solved again with `options`: the refiner is primed with the run's object

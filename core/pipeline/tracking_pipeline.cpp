@@ -60,6 +60,8 @@ FrameResult TrackingPipeline::process(const Frame& frame, double depth_scale_m) 
   result.lost = estimate_.hand_lost || estimate_.hand_tracking_lost || estimate_.object_lost;
   result.recovered = estimate_.hand_recovered;
   result.object_deformation_mm = estimate_.object_deformation_mm;
+  if (const DeformationGraph* graph = tracker_.deformation(); graph && !graph->empty())
+    result.object_deformation = std::make_shared<const DeformationSnapshot>(graph->snapshot());
   // The refined pose initialises the next frame (the paper's feedback); bl keeps its own.
   if (mode_ != RefinementMode::kBaseline && result.physics_active) tracker_.feedback(result.theta);
   return result;

@@ -27,7 +27,10 @@
 #include "widgets/timeline_widget.h"
 #include "widgets/tuning_panel.h"
 #include <QAction>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QSpinBox>
+#include "object/deformation_graph.h"
 #include "synth/scenario_writer.h"
 #include "widgets/evaluation_panel.h"
 #include "widgets/frame_prefetcher.h"
@@ -602,6 +605,71 @@ class WorkbenchTest : public QObject {
     window.findChild<QAction*>("layer_forces")->setChecked(true);
   }
 
+  // object.nonrigid: a run's frames carry their deformation graph and the run names the canonical
+  // surface; the 3D view draws the surface through each frame's graph, coloured by displacement,
+  // with the graph's nodes and edges, and the tuning panel switches the tracker rigid / non-rigid.
+  void deformedObjectsAreDrawnThroughTheirGraph() {
+    PhysicsFixture f;
+    QVERIFY(makePhysicsFixture(f, 8));
+    Session session;
+    MainWindow window(&session, false);
+    window.resize(1200, 700);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.openSequence(f.seq));
+    const TriangleMesh canonical = subdivideToEdgeLength(session.objectMesh(), 0.004);
+    QVERIFY(!canonical.empty());
+    DeformationGraph graph(canonical.vertices, NonRigidOptions{});
+    QVERIFY(graph.nodeCount() > 10);
+    // Half the object 6 mm towards the camera (and the rest where it was).
+    for (DeformationNode& g : graph.mutableNodes())
+      if (g.position.x() > 0.0) g.translation = Eigen::Vector3d(0.0, 0.0, -0.006);
+    const auto snapshot = std::make_shared<const DeformationSnapshot>(graph.snapshot());
+    LoadedResults run = readLoadedResults(f.results.toStdString());
+    for (FrameResult& r : run.frames)
+      if (r.index >= 3) r.object_deformation = snapshot;
+    saveTriangleMeshPly(canonical, f.dir.filePath("deformed.object.canonical.ply").toStdString());
+    const QString results = f.dir.filePath("deformed.json");
+    writeResults(results.toStdString(), "movebox", "full", "tracker", nlohmann::json::object(), run.frames, {}, {},
+                 nullptr, "deformed.object.canonical.ply");
+    QVERIFY(window.loadResults(results));
+    PointCloudView* view = window.cloudView();
+    QVERIFY(session.setCurrentFrame(1));  // not deformed yet
+    QCOMPARE(view->deformationNodeCount(), 0);
+    QCOMPARE(view->shownDeformationMm(), 0.0);
+    QVERIFY(session.setCurrentFrame(4));
+    QCOMPARE(view->deformationNodeCount(), graph.nodeCount());
+    QVERIFY(view->deformationEdgeCount() >= graph.nodeCount());
+    QVERIFY2(view->shownDeformationMm() > 5.9 && view->shownDeformationMm() < 6.1,
+             qPrintable(QString::number(view->shownDeformationMm())));
+    view->showFullDetail();
+    view->renderToImage().save(f.dir.filePath("deformed.png"));
+    QAction* graph_layer = window.findChild<QAction*>("layer_deformation_graph");
+    QVERIFY(graph_layer && graph_layer->isChecked());
+    graph_layer->setChecked(false);
+    QVERIFY(!view->deformationLayers().graph);
+    QVERIFY(view->shownDeformationMm() > 3.0);  // the surface stays deformed
+    window.findChild<QAction*>("layer_deformation_colours")->setChecked(false);
+    QVERIFY(!view->deformationLayers().colours);
+    graph_layer->setChecked(true);
+    window.findChild<QAction*>("layer_deformation_colours")->setChecked(true);
+    // Saved from the workbench, the run keeps its deformation and canonical surface.
+    const std::filesystem::path saved = f.dir.filePath("saved.json").toStdString();
+    session.saveResults(0, saved);
+    const LoadedResults back = readLoadedResults(saved);
+    QVERIFY(!back.object_canonical_model_path.empty());
+    QVERIFY(std::filesystem::exists(back.object_canonical_model_path));
+    QVERIFY(back.frames[4].object_deformation && back.frames[4].object_deformation->nodes.size() == snapshot->nodes.size());
+    // The rigid / non-rigid switch is the registry's object.nonrigid.
+    QCheckBox* nonrigid = window.tuningPanel()->nonRigidSwitch();
+    QVERIFY(nonrigid && !nonrigid->isChecked());
+    nonrigid->setChecked(true);
+    QCOMPARE(session.parameters().get("object.nonrigid"), 1.0);
+    QCOMPARE(qobject_cast<QSpinBox*>(window.tuningPanel()->editor("object.nonrigid"))->value(), 1);
+    session.setParameter("object.nonrigid", 0.0);
+    QVERIFY(!nonrigid->isChecked());
+  }
+
   void physicsLayersMarkersAndInspector() {
     PhysicsFixture& f = physics();
     Session session;
@@ -764,8 +832,9 @@ class WorkbenchTest : public QObject {
     PhysicsFixture& f = physics();
     TrackerInputs inputs = loadTrackerInputs(f.seq.toStdString());
     PipelineOptions options;
-    std::shared_ptr<const ObjectShape> fused;
-    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, &fused);
+    TrackerObjectModel tracked;
+    const auto run = runTracker(inputs, options, RefinementMode::kFull, 0, {}, &tracked);
+    const std::shared_ptr<const ObjectShape>& fused = tracked.fused;
     QVERIFY(fused && !fused->mesh().empty());
     saveTriangleMeshPly(fused->mesh(), f.dir.filePath("tracked.object.ply").toStdString());
     ParameterRegistry registry = makeParameterRegistry(options);

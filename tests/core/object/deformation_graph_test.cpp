@@ -277,6 +277,41 @@ TEST(DeformationGraph, StateRoundTripsAndCorruptionIsNamed) {
   }
 }
 
+// A results file carries each frame's graph as a snapshot (nodes and transforms, no edges).
+TEST(DeformationGraph, ASnapshotDrawsTheSameFieldAndABadOneIsNamed) {
+  std::vector<Eigen::Vector3d> points, normals;
+  plate(&points, &normals);
+  DeformationGraph graph(points, NonRigidOptions{});
+  graph.mutableNodes()[2].translation = Eigen::Vector3d(0.0, 0.0, -0.004);
+  graph.mutableNodes()[2].rotation = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const DeformationSnapshot snapshot = graph.snapshot();
+  ASSERT_EQ(snapshot.nodes.size(), graph.nodes().size());
+  for (const DeformationNode& g : snapshot.nodes) EXPECT_TRUE(g.neighbours.empty());
+  const DeformationGraph again(snapshot, "frame 7");
+  for (size_t j = 0; j < graph.nodes().size(); ++j) EXPECT_EQ(again.nodes()[j].neighbours, graph.nodes()[j].neighbours);
+  for (size_t i = 0; i < points.size(); i += 17) EXPECT_LT((again.warp(points[i]) - graph.warp(points[i])).norm(), 1e-12);
+
+  DeformationSnapshot bad = snapshot;
+  bad.nodes[1].translation.x() = std::nan("");
+  try {
+    DeformationGraph broken(bad, "frame 7");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 7: nodes[1]"), std::string::npos) << e.what();
+  }
+  bad = snapshot;
+  bad.nodes[0].rotation *= 2.0;  // not a rotation
+  EXPECT_THROW(DeformationGraph(bad, "frame 7"), InputError);
+  bad = snapshot;
+  bad.node_spacing_m = -1.0;
+  try {
+    DeformationGraph broken(bad, "frame 7");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("node_spacing_m"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DeformationGraph, OptionsOutOfRangeNameTheirParameter) {
   NonRigidOptions options;
   options.node_spacing_m = 0.0;

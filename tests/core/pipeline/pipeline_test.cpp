@@ -445,6 +445,7 @@ TEST(PhysicsRefiner, SeenFingerJointsMoveLessInTheIk) {
 #include "pipeline/sequence_run.h"
 #include "core/test_support.h"
 #include "object/object_shape.h"
+#include "object/deformation_graph.h"
 
 namespace hoi {
 namespace {
@@ -553,6 +554,65 @@ TEST(SequenceRun, KnownObjectModelsAreExactWhenTheirSurfaceIsClosed) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("object_model_distance"), std::string::npos) << e.what();
   }
+}
+
+// object.nonrigid: each frame carries its deformation graph, and the run names the canonical surface
+// the graphs warp; the workbench draws every frame's deformed object from them.
+TEST(SequenceRun, AFramesDeformationAndTheCanonicalSurfaceRoundTripThroughResults) {
+  const test::TempDir dir;
+  std::vector<Eigen::Vector3d> plate;
+  for (double x = -0.03; x <= 0.03 + 1e-9; x += 0.003)
+    for (double y = -0.02; y <= 0.02 + 1e-9; y += 0.003) plate.push_back({x, y, 0.0});
+  DeformationGraph graph(plate, NonRigidOptions{});
+  graph.mutableNodes()[1].translation = Eigen::Vector3d(0.0012345, -0.002, 0.004);
+  graph.mutableNodes()[1].rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  FrameResult r;
+  r.index = 4;
+  r.tips_m.fill(Eigen::Vector3d::Zero());
+  r.tips_px.fill(Eigen::Vector2d::Zero());
+  r.object_deformation = std::make_shared<const DeformationSnapshot>(graph.snapshot());
+  FrameResult rigid = r;
+  rigid.index = 5;
+  rigid.object_deformation = nullptr;
+  TriangleMesh canonical;
+  canonical.vertices = {{0, 0, 0}, {0.01, 0, 0}, {0, 0.01, 0}};
+  canonical.faces = {{0, 1, 2}};
+  saveTriangleMeshPly(canonical, dir / "run.object.canonical.ply");
+  writeResults(dir / "run.json", "plate", "full", "tracker", nlohmann::json::object(), {r, rigid}, {}, {}, nullptr,
+               "run.object.canonical.ply");
+  const LoadedResults run = readLoadedResults(dir / "run.json");
+  ASSERT_EQ(run.frames.size(), 2u);
+  ASSERT_NE(run.frames[0].object_deformation, nullptr);
+  EXPECT_EQ(run.frames[1].object_deformation, nullptr);
+  const DeformationGraph back(*run.frames[0].object_deformation, "frame 4");
+  ASSERT_EQ(back.nodeCount(), graph.nodeCount());
+  // Written to a micrometre and a microradian.
+  for (size_t i = 0; i < plate.size(); i += 7) EXPECT_LT((back.warp(plate[i]) - graph.warp(plate[i])).norm(), 1e-5);
+  EXPECT_EQ(run.object_canonical_model_path, dir / "run.object.canonical.ply");
+  const auto surface = loadRunCanonicalSurface(run);
+  ASSERT_NE(surface, nullptr);
+  EXPECT_EQ(surface->vertices.size(), 3u);
+
+  // A malformed deformation names the frame and the field.
+  nlohmann::json j = frameResultToJson(r);
+  j["object_deformation"]["nodes"][2] = {1, 2, 3};
+  try {
+    frameResultFromJson(j, 0.8, "frame");
+    FAIL() << "a node of 3 numbers was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 4: object_deformation: nodes[2]"), std::string::npos) << e.what();
+  }
+  j = frameResultToJson(r);
+  j["object_deformation"]["node_neighbours"] = 0;
+  try {
+    frameResultFromJson(j, 0.8, "frame");
+    FAIL() << "a blend of no nodes was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("node_neighbours"), std::string::npos) << e.what();
+  }
+  j = frameResultToJson(r);
+  j["object_deformation"]["nodes"][0][4] = "x";
+  EXPECT_THROW(frameResultFromJson(j, 0.8, "frame"), InputError);
 }
 
 }  // namespace
