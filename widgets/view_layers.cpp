@@ -240,11 +240,14 @@ ObjectSurfaceLayer::ObjectSurfaceLayer(vtkRenderer* renderer) {
   mapper_->SetScalarRange(0.0, kDisplacementColourMaxMm);
   mapper_->ScalarVisibilityOff();
   scale_bar_->SetLookupTable(colours_);
-  scale_bar_->SetTitle("deformation (mm)");
+  scale_bar_->SetTitle("deformed\n(mm)");
+  scale_bar_->SetLabelFormat("%.0f");
   scale_bar_->SetNumberOfLabels(3);
-  scale_bar_->SetMaximumWidthInPixels(60);
-  scale_bar_->SetMaximumHeightInPixels(200);
-  scale_bar_->SetPosition(0.90, 0.05);
+  scale_bar_->SetMaximumWidthInPixels(70);
+  scale_bar_->SetMaximumHeightInPixels(220);
+  scale_bar_->SetPosition(0.86, 0.05);
+  scale_bar_->SetWidth(0.12);
+  scale_bar_->SetHeight(0.4);
   scale_bar_->SetVisibility(false);
   renderer->AddActor2D(scale_bar_);
 }
@@ -343,8 +346,8 @@ DeformationGraphLayer::DeformationGraphLayer(vtkRenderer* renderer, vtkLookupTab
   edge_mapper->SetInputData(edges_);
   edge_mapper->ScalarVisibilityOff();
   edges_actor_->SetMapper(edge_mapper);
-  edges_actor_->GetProperty()->SetColor(0.75, 0.75, 0.78);
-  edges_actor_->GetProperty()->SetOpacity(0.8);
+  edges_actor_->GetProperty()->SetColor(0.80, 0.80, 0.84);
+  edges_actor_->GetProperty()->SetOpacity(0.35);
   edges_actor_->SetVisibility(false);
   renderer->AddActor(edges_actor_);
 }

@@ -325,6 +325,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         SequenceInfo info;
         double surface_sum_m = 0.0;
         int surface_frames = 0;
+        std::string object_model, object_canonical_model;
+        DistanceQuery object_model_distance{DistanceQuery::kNearestVertex};
         if (args->kinematics == "tracker") {
           TrackerInputs inputs =
               loadTrackerInputs(folder, {}, {}, args->init == "auto" ? TrackerStart::kAutomatic : TrackerStart::kPoseOrTruth);
@@ -362,8 +364,18 @@ CommandRunner registerBenchCommand(CLI::App& app) {
                 TrueObjectSurface::livePoints(model->mesh(), pipeline.tracker().objectSurfaceSeen(), result.object_pose));
             if (std::isfinite(d)) surface_sum_m += d, ++surface_frames;
           };
-          results = runTracker(inputs, options, modes[k], args->frames, {progress}, nullptr, measure_surface);
+          TrackerObjectModel tracked_object;
+          results = runTracker(inputs, options, modes[k], args->frames, {progress}, &tracked_object, measure_surface);
           hand = std::move(inputs.hand);
+          // object.nonrigid: the fused model and its canonical surface beside the run, as hoi run
+          // writes them, so that the workbench draws each frame's deformed object.
+          if (tracked_object.fused && tracked_object.canonical_surface) {
+            object_model = mode_names[k] + ".object.ply";
+            object_canonical_model = mode_names[k] + ".object.canonical.ply";
+            object_model_distance = tracked_object.fused->distanceQuery();
+            saveTriangleMeshPly(tracked_object.fused->mesh(), run_dir / object_model);
+            saveTriangleMeshPly(*tracked_object.canonical_surface, run_dir / object_canonical_model);
+          }
         } else {
           PerturbedGtInputs inputs = loadPerturbedGtInputs(folder);
           info = inputs.source->info();
@@ -373,7 +385,8 @@ CommandRunner registerBenchCommand(CLI::App& app) {
         done_work += frames;
         report(done_work);
         writeResults(run_dir / (mode_names[k] + ".json"), spec.name, mode_names[k], args->kinematics, registry.toJson(),
-                     results, {}, {}, args->kinematics == "tracker" ? hand.get() : nullptr);
+                     results, object_model, object_model_distance, args->kinematics == "tracker" ? hand.get() : nullptr,
+                     object_canonical_model);
         metrics.push_back(evaluateBenchmarkRun(results, truth, sim, world_from_camera, *hand, info.cameras));
         if (surface_frames > 0) {
           metrics.back().object_surface_mm = 1000.0 * surface_sum_m / surface_frames;

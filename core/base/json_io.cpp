@@ -85,8 +85,8 @@ void writeFileAtomically(const fs::path& path, const std::string& contents) {
   }
 }
 
-void writeJsonFileAtomically(const fs::path& path, const nlohmann::json& json) {
-  writeFileAtomically(path, json.dump(2) + "\n");
+void writeJsonFileAtomically(const fs::path& path, const nlohmann::json& json, int indent) {
+  writeFileAtomically(path, json.dump(indent) + "\n");
 }
 
 const nlohmann::json& requireField(const nlohmann::json& object, const std::string& key,

@@ -15,7 +15,8 @@ nlohmann::json readJsonFileRejectingDuplicateKeys(const std::filesystem::path& p
 
 // Writes text to `path` atomically: a temporary file in the same folder, flushed, then renamed.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& contents);
-void writeJsonFileAtomically(const std::filesystem::path& path, const nlohmann::json& json);
+// indent: spaces per level (2), or -1 for one line (large machine-written files).
+void writeJsonFileAtomically(const std::filesystem::path& path, const nlohmann::json& json, int indent = 2);
 
 // Typed field access that names "source: field" on a missing key or a wrong type.
 const nlohmann::json& requireField(const nlohmann::json& object, const std::string& key,

@@ -22,28 +22,32 @@ Eigen::Vector3d vec3(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) throw InputError(where, "must be 3 numbers");
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
-double rounded(double v, double step) { return std::round(v / step) * step; }
-
-// "object_deformation": each node as g (m), R as a rotation vector (rad), t (m), to a micrometre
-// and a microradian.
+// "object_deformation": the nodes' g and t in whole micrometres and R as a rotation vector in whole
+// microradians (integers: a few characters each, where rounded doubles print seventeen digits).
 nlohmann::json deformationToJson(const DeformationSnapshot& d) {
-  nlohmann::json nodes = nlohmann::json::array();
+  nlohmann::json positions = nlohmann::json::array(), rotations = nlohmann::json::array(),
+                 translations = nlohmann::json::array();
+  const auto micro = [](const Eigen::Vector3d& v) {
+    return nlohmann::json::array({std::llround(1e6 * v.x()), std::llround(1e6 * v.y()), std::llround(1e6 * v.z())});
+  };
   for (const DeformationNode& g : d.nodes) {
     const Eigen::AngleAxisd r(g.rotation);
-    const Eigen::Vector3d w = r.angle() * r.axis();
-    nlohmann::json node = nlohmann::json::array();
-    for (const Eigen::Vector3d* v : {&g.position, &w, &g.translation})
-      for (int i = 0; i < 3; ++i) node.push_back(rounded((*v)[i], 1e-6));
-    nodes.push_back(std::move(node));
+    positions.push_back(micro(g.position));
+    rotations.push_back(micro(r.angle() * r.axis()));
+    translations.push_back(micro(g.translation));
   }
   return {{"node_spacing_m", d.node_spacing_m},
           {"node_neighbours", d.node_neighbours},
           {"graph_neighbours", d.graph_neighbours},
-          {"nodes", std::move(nodes)}};
+          {"positions_um", std::move(positions)},
+          {"rotations_urad", std::move(rotations)},
+          {"translations_um", std::move(translations)}};
 }
 
 std::shared_ptr<const DeformationSnapshot> deformationFromJson(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_object()) throw InputError(where, "must be an object with node_spacing_m, node_neighbours, graph_neighbours and nodes");
+  if (!j.is_object())
+    throw InputError(where, "must be an object with node_spacing_m, node_neighbours, graph_neighbours, positions_um, "
+                            "rotations_urad and translations_um");
   auto d = std::make_shared<DeformationSnapshot>();
   const auto number = [&](const char* key) {
     const auto& v = requireField(j, key, where);
@@ -56,24 +60,38 @@ std::shared_ptr<const DeformationSnapshot> deformationFromJson(const nlohmann::j
     if (!(std::abs(v) < 1e6) || v != std::floor(v)) throw InputError(where + ": " + key, "must be a whole number");
   d->node_neighbours = static_cast<int>(blend);
   d->graph_neighbours = static_cast<int>(edges);
-  const auto& nodes = requireField(j, "nodes", where);
-  if (!nodes.is_array()) throw InputError(where + ": nodes", "must be a list of nodes of 9 numbers each");
-  d->nodes.reserve(nodes.size());
-  for (size_t k = 0; k < nodes.size(); ++k) {
-    const auto& n = nodes[k];
-    const std::string at = where + ": nodes[" + std::to_string(k) + "]";
-    if (!n.is_array() || n.size() != 9) throw InputError(at, "must be 9 numbers: g (m), R as a rotation vector (rad), t (m)");
-    double v[9];
-    for (int i = 0; i < 9; ++i) {
-      if (!n[i].is_number() || !std::isfinite(n[i].get<double>())) throw InputError(at, "must be 9 finite numbers");
-      v[i] = n[i].get<double>();
+  // Each list holds one [x, y, z] a node, all three of the same length.
+  const auto vectors = [&](const char* key, double scale) {
+    const auto& list = requireField(j, key, where);
+    if (!list.is_array()) throw InputError(where + ": " + key, "must be a list of [x, y, z]");
+    std::vector<Eigen::Vector3d> out;
+    out.reserve(list.size());
+    for (size_t k = 0; k < list.size(); ++k) {
+      const auto& v = list[k];
+      const std::string at = where + ": " + key + "[" + std::to_string(k) + "]";
+      if (!v.is_array() || v.size() != 3) throw InputError(at, "must be 3 numbers");
+      Eigen::Vector3d x;
+      for (int i = 0; i < 3; ++i) {
+        if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) throw InputError(at, "must be 3 finite numbers");
+        x[i] = scale * v[i].get<double>();
+      }
+      out.push_back(x);
     }
-    DeformationNode g;
-    g.position = {v[0], v[1], v[2]};
-    const Eigen::Vector3d w(v[3], v[4], v[5]);
+    return out;
+  };
+  const std::vector<Eigen::Vector3d> positions = vectors("positions_um", 1e-6), rotations = vectors("rotations_urad", 1e-6),
+                                     translations = vectors("translations_um", 1e-6);
+  if (rotations.size() != positions.size() || translations.size() != positions.size())
+    throw InputError(where, "holds " + std::to_string(positions.size()) + " positions_um, " + std::to_string(rotations.size()) +
+                                " rotations_urad and " + std::to_string(translations.size()) + " translations_um",
+                     "give one of each a node");
+  d->nodes.resize(positions.size());
+  for (size_t k = 0; k < positions.size(); ++k) {
+    DeformationNode& g = d->nodes[k];
+    g.position = positions[k];
+    const Eigen::Vector3d& w = rotations[k];
     if (w.norm() > 1e-12) g.rotation = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix();
-    g.translation = {v[6], v[7], v[8]};
-    d->nodes.push_back(std::move(g));
+    g.translation = translations[k];
   }
   NonRigidOptions blend_options;  // the spacing and the counts in their ranges
   blend_options.node_spacing_m = d->node_spacing_m;
@@ -171,7 +189,10 @@ void writeResults(const std::filesystem::path& path, const std::string& sequence
   if (hand) j["hand_model"] = hand->toJson();
   j["frames"] = nlohmann::json::array();
   for (const auto& f : frames) j["frames"].push_back(frameResultToJson(f));
-  writeJsonFileAtomically(path, j);
+  // Deformation graphs (object.nonrigid) are some 500 nodes of 9 numbers a frame: indented, one
+  // number a line, they would make the file four times larger.
+  const bool deformed = std::any_of(frames.begin(), frames.end(), [](const FrameResult& f) { return f.object_deformation != nullptr; });
+  writeJsonFileAtomically(path, j, deformed ? -1 : 2);
 }
 
 namespace {

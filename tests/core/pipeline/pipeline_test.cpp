@@ -595,13 +595,16 @@ TEST(SequenceRun, AFramesDeformationAndTheCanonicalSurfaceRoundTripThroughResult
 
   // A malformed deformation names the frame and the field.
   nlohmann::json j = frameResultToJson(r);
-  j["object_deformation"]["nodes"][2] = {1, 2, 3};
+  j["object_deformation"]["translations_um"][2] = {1, 2};
   try {
     frameResultFromJson(j, 0.8, "frame");
-    FAIL() << "a node of 3 numbers was accepted";
+    FAIL() << "a translation of 2 numbers was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("frame 4: object_deformation: nodes[2]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("frame 4: object_deformation: translations_um[2]"), std::string::npos) << e.what();
   }
+  j = frameResultToJson(r);
+  j["object_deformation"]["rotations_urad"].erase(0);
+  EXPECT_THROW(frameResultFromJson(j, 0.8, "frame"), InputError);  // one list short
   j = frameResultToJson(r);
   j["object_deformation"]["node_neighbours"] = 0;
   try {
@@ -611,7 +614,7 @@ TEST(SequenceRun, AFramesDeformationAndTheCanonicalSurfaceRoundTripThroughResult
     EXPECT_NE(std::string(e.what()).find("node_neighbours"), std::string::npos) << e.what();
   }
   j = frameResultToJson(r);
-  j["object_deformation"]["nodes"][0][4] = "x";
+  j["object_deformation"]["positions_um"][0][1] = "x";
   EXPECT_THROW(frameResultFromJson(j, 0.8, "frame"), InputError);
 }
 
