@@ -301,11 +301,12 @@ std::string virtualDeviceUri(const std::filesystem::path& folder, double speed, 
 
 std::filesystem::path oniSequenceSidecar(const std::filesystem::path& oni) { return oni.string() + ".sequence.json"; }
 
-int recordSequenceToOni(const std::filesystem::path& folder, const std::filesystem::path& oni,
-                        const std::function<void(int, int)>& progress) {
-  const SequenceInfo sequence = SequenceFolderSource(folder).info();  // throws naming the folder
-  OpenNIUser user;
-  const std::string uri = virtualDeviceUri(folder, 0.0);
+namespace {
+
+// One recording of the folder's frames into `oni`, the virtual device playing at `speed`.
+void recordOnce(const std::filesystem::path& folder, const SequenceInfo& sequence, const std::filesystem::path& oni,
+                double speed, const std::function<void(int, int)>& progress) {
+  const std::string uri = virtualDeviceUri(folder, speed);
   openni::Device device;
   if (device.open(uri.c_str()) != openni::STATUS_OK)
     throw InputError("OpenNI2 virtual device " + uri, std::string("cannot be opened: ") + openni::OpenNI::getExtendedError(),
@@ -344,6 +345,41 @@ int recordSequenceToOni(const std::filesystem::path& folder, const std::filesyst
   recorder.destroy();  // writes the seek tables and closes the file
   depth.stop();
   if (has_color) color.stop();
+}
+
+// The frames of the stream of each kind an .oni holds (the fewest over its depth and colour).
+int framesRecorded(const std::filesystem::path& oni, bool has_color) {
+  openni::Device device;
+  if (device.open(oni.c_str()) != openni::STATUS_OK) return 0;
+  openni::VideoStream depth, color;
+  if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK) return 0;
+  openni::PlaybackControl* playback = device.getPlaybackControl();
+  int frames = playback ? playback->getNumberOfFrames(depth) : 0;
+  if (has_color) frames = color.create(device, openni::SENSOR_COLOR) == openni::STATUS_OK
+                              ? std::min(frames, playback->getNumberOfFrames(color))
+                              : 0;
+  return frames;
+}
+
+}  // namespace
+
+int recordSequenceToOni(const std::filesystem::path& folder, const std::filesystem::path& oni,
+                        const std::function<void(int, int)>& progress) {
+  const SequenceInfo sequence = SequenceFolderSource(folder).info();  // throws naming the folder
+  OpenNIUser user;
+  // OpenNI2's recorder now and then drops a frame of a device that plays as fast as it can while the
+  // machine is busy (4 of 5 frames, once in some hundred runs): the file is counted, and recorded
+  // again, the last time at the sequence's own rate.
+  int recorded = 0;
+  for (const double speed : {0.0, 0.0, 1.0}) {
+    recordOnce(folder, sequence, oni, speed, progress);
+    recorded = framesRecorded(oni, sequence.hasColor());
+    if (recorded == sequence.frame_count) break;
+  }
+  if (recorded != sequence.frame_count)
+    throw InputError(oni.string(), "holds " + std::to_string(recorded) + " of the folder's " +
+                                       std::to_string(sequence.frame_count) + " frames after three recordings",
+                     "check the folder's frames with hoi info, and free the machine's load");
   writeJsonFileAtomically(oniSequenceSidecar(oni), sequenceInfoToJson(sequence));
   return sequence.frame_count;
 }
