@@ -60,7 +60,7 @@ TEST(BenchmarkSplit, AnUnknownSplitOrFilterIsRefused) {
 TEST(BenchmarkSplit, TheDeformSplitsHoldSoftObjectsApartFromTheRigidOnes) {
   std::set<std::string> objects, names;
   std::set<unsigned> seeds;
-  for (const std::string& split : {"dev", "test"})
+  for (const char* split : {"dev", "test"})
     for (const auto& s : benchmarkSplit(split)) {
       objects.insert(s.object);
       seeds.insert(s.seed);
@@ -68,7 +68,7 @@ TEST(BenchmarkSplit, TheDeformSplitsHoldSoftObjectsApartFromTheRigidOnes) {
       EXPECT_FALSE(benchmarkListingJson({s}).at(0).contains("deformation")) << "the rigid splits' cache stamps stay";
     }
   std::set<std::string> kinds;
-  for (const std::string& split : {"dev-deform", "test-deform"}) {
+  for (const char* split : {"dev-deform", "test-deform"}) {
     const auto specs = benchmarkSplit(split);
     EXPECT_EQ(filterBenchmarkSplit(specs, "deform").size(), specs.size()) << "--filter deform keeps them all";
     for (const auto& s : specs) {
