@@ -306,8 +306,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
       double largest = 0.0;
       for (const FrameResult& r : results) largest = std::max(largest, r.object_deformation_mm);
       fmt::print("tracker: the object's deformation graph moved its nodes by {:.1f} mm in the median frame, {:.1f} mm at most "
-                 "(object.nonrigid; object_deformation_mm per frame in {})\n",
-                 median([](const FrameResult& r) { return r.object_deformation_mm; }), largest, args->out);
+                 "(object.nonrigid; object_deformation_mm and each frame's graph in {}{})\n",
+                 median([](const FrameResult& r) { return r.object_deformation_mm; }), largest, args->out,
+                 object_canonical_model.empty() ? std::string()
+                                                : ", the surface it deforms in " + object_canonical_model);
     }
     // Interrupted during the last frame, the run is whole: runFrames checkpoints only a run it stopped.
     if (g_interrupted && checkpointed_frames == results.size()) {

@@ -388,6 +388,35 @@ TEST_F(CliTest, RunUsesTheDepthTrackerByDefault) {
   EXPECT_NE(not_for_gt.err.find("--object-model"), std::string::npos) << not_for_gt.err;
 }
 
+// object.nonrigid from the CLI: each frame's deformation graph in the results, and the canonical
+// surface it warps beside the deformed model, named in the results (what the workbench draws).
+TEST_F(CliTest, RunNonRigidWritesEachFramesDeformationAndTheCanonicalSurface) {
+  const std::string seq = (dir_ / "mb").string();
+  ASSERT_EQ(run("synth --scenario movebox --frames 8 --out " + seq).exit_code, 0);
+  const std::string out = (dir_ / "n.json").string();
+  const CliResult r = run("run " + seq + " --mode bl --set object.nonrigid=true --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the object's deformation graph moved its nodes"), std::string::npos) << r.out;
+  const nlohmann::json results = nlohmann::json::parse(slurp(out));
+  ASSERT_EQ(results.value("object_canonical_model", std::string()), "n.object.canonical.ply");
+  EXPECT_TRUE(fs::exists(dir_ / "n.object.canonical.ply"));
+  EXPECT_TRUE(fs::exists(dir_ / "n.object.ply"));
+  int deformed = 0;
+  for (const auto& frame : results["frames"])
+    if (frame.contains("object_deformation")) {
+      ++deformed;
+      EXPECT_EQ(frame["object_deformation"]["positions_um"].size(), frame["object_deformation"]["translations_um"].size());
+      EXPECT_GT(frame["object_deformation"]["positions_um"].size(), 10u);
+    }
+  EXPECT_GT(deformed, 4) << "every frame after the graph was grown carries it";
+  // A rigid run has neither.
+  ASSERT_EQ(run("run " + seq + " --mode bl --frames 3 --out " + (dir_ / "r.json").string()).exit_code, 0);
+  const nlohmann::json rigid = nlohmann::json::parse(slurp(dir_ / "r.json"));
+  EXPECT_FALSE(rigid.contains("object_canonical_model"));
+  EXPECT_FALSE(rigid["frames"][2].contains("object_deformation"));
+  EXPECT_FALSE(fs::exists(dir_ / "r.object.canonical.ply"));
+}
+
 // A run stopped by a bad frame keeps its checkpoint; with the frame repaired, --resume finishes
 // it with the frames an uninterrupted run gives, and removes the checkpoint. A resume with other
 // parameters, or with nothing to resume, is refused by name.
