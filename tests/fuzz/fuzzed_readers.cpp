@@ -18,6 +18,7 @@
 #include "io/sequence_folder.h"
 #include "pipeline/parameter_registry.h"
 #include "pipeline/pipeline_options.h"
+#include "object/deformation_graph.h"
 #include "pipeline/results_io.h"
 #include "pipeline/run_checkpoint.h"
 #include "pipeline/tracking_pipeline.h"
@@ -124,7 +125,9 @@ const std::map<std::string, Reader>& readers() {
        [](const std::uint8_t* d, std::size_t n) {
          const fs::path path = write(scratch().folder / "results.json", d, n);
          readResults(path);
-         readLoadedResults(path);
+         // Each frame's deformation graph, built as the workbench builds it to draw the frame.
+         for (const FrameResult& frame : readLoadedResults(path).frames)
+           if (frame.object_deformation) DeformationGraph graph(*frame.object_deformation, "frame");
        }},
       {"labels_json",
        [](const std::uint8_t* d, std::size_t n) {
