@@ -44,15 +44,7 @@ struct PointCloudView::Impl {
   HandSurfaceLayer hand{renderer};
   ObjectSurfaceLayer object{renderer};
   DeformationGraphLayer deformation_graph{renderer, object.displacementColours()};
-  // The shown object, kept so that the deformation layers can be switched.
-  TriangleMesh object_mesh;
-  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
-  std::shared_ptr<const DeformationGraph> deformation;
   DeformationLayers deformation_layers;
-  void showObject() {
-    object.setMesh(object_mesh, object_pose, deformation.get(), deformation_layers.colours);
-    deformation_graph.setGraph(object_mesh.empty() ? nullptr : deformation.get(), object_pose, deformation_layers.graph);
-  }
   FingertipLayer tips{renderer};
   PhysicsLayer physics{renderer};
   PhysicsOverlay overlay;
@@ -173,17 +165,15 @@ void PointCloudView::setHandSurface(const TriangleMesh& mesh, const std::vector<
 }
 
 void PointCloudView::setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose,
-                                      std::shared_ptr<const DeformationGraph> deformation) {
-  // The layer refills only for another mesh (its fingerprint); the copy here keeps it for a toggle.
-  if (&mesh != &impl_->object_mesh) impl_->object_mesh = mesh;
-  impl_->object_pose = pose;
-  impl_->deformation = std::move(deformation);
-  impl_->showObject();
+                                      const DeformationGraph* deformation) {
+  impl_->object.setMesh(mesh, pose, deformation);
+  impl_->deformation_graph.setGraph(mesh.empty() ? nullptr : deformation, pose);
 }
 
 void PointCloudView::setDeformationLayers(const DeformationLayers& layers) {
   impl_->deformation_layers = layers;
-  impl_->showObject();
+  impl_->object.setColoured(layers.colours);
+  impl_->deformation_graph.setVisible(layers.graph);
 }
 
 const DeformationLayers& PointCloudView::deformationLayers() const { return impl_->deformation_layers; }

@@ -64,7 +64,7 @@ class PointCloudView : public QWidget {
   // With a deformation (object.nonrigid; may be null) `mesh` is the canonical model: it is drawn
   // through D, W = pose D, coloured by displacement, with the graph's nodes and edges.
   void setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose,
-                        std::shared_ptr<const DeformationGraph> deformation = nullptr);
+                        const DeformationGraph* deformation = nullptr);
   void setDeformationLayers(const DeformationLayers& layers);
   const DeformationLayers& deformationLayers() const;
   // The deformation graph's nodes and edges drawn, and the surface's largest displacement (mm; 0

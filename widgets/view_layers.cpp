@@ -253,7 +253,7 @@ ObjectSurfaceLayer::ObjectSurfaceLayer(vtkRenderer* renderer) {
 }
 
 void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose,
-                                 const DeformationGraph* deformation, bool colour) {
+                                 const DeformationGraph* deformation) {
   // The mesh is filled in the object's own frame when it is another mesh; the pose moves the actor.
   const std::array<double, 8> fingerprint =
       mesh.empty() ? std::array<double, 8>{}
@@ -317,10 +317,15 @@ void ObjectSurfaceLayer::setMesh(const TriangleMesh& mesh, const Eigen::Isometry
     surface_->Modified();
     warped_ = false;
   }
-  mapper_->SetScalarVisibility(deform && colour);
-  scale_bar_->SetVisibility(deform && colour);
+  setColoured(coloured_);
   actor_->SetUserMatrix(vtkMatrixOf(pose));
   actor_->SetVisibility(!mesh.empty());
+}
+
+void ObjectSurfaceLayer::setColoured(bool colour) {
+  coloured_ = colour;
+  mapper_->SetScalarVisibility(warped_ && colour);
+  scale_bar_->SetVisibility(warped_ && colour);
 }
 
 // ---------------------------------------------------------------------------------------------- deformation graph
@@ -352,7 +357,7 @@ DeformationGraphLayer::DeformationGraphLayer(vtkRenderer* renderer, vtkLookupTab
   renderer->AddActor(edges_actor_);
 }
 
-void DeformationGraphLayer::setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose, bool visible) {
+void DeformationGraphLayer::setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose) {
   vtkNew<vtkPoints> points;
   vtkNew<vtkFloatArray> displacement;
   displacement->SetName("deformation_mm");
@@ -379,9 +384,14 @@ void DeformationGraphLayer::setGraph(const DeformationGraph* graph, const Eigen:
   edges_->SetPoints(points);
   edges_->SetLines(lines);
   edges_->Modified();
-  const bool shown = visible && points->GetNumberOfPoints() > 0;
   nodes_actor_->SetUserMatrix(vtkMatrixOf(pose));
   edges_actor_->SetUserMatrix(vtkMatrixOf(pose));
+  setVisible(visible_);
+}
+
+void DeformationGraphLayer::setVisible(bool visible) {
+  visible_ = visible;
+  const bool shown = visible && nodes_->GetNumberOfPoints() > 0;
   nodes_actor_->SetVisibility(shown);
   edges_actor_->SetVisibility(shown);
 }

@@ -64,7 +64,9 @@ class ObjectSurfaceLayer {
  public:
   static constexpr double kDisplacementColourMaxMm = 10.0;
   explicit ObjectSurfaceLayer(vtkRenderer* renderer);
-  void setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose, const DeformationGraph* deformation, bool colour);
+  void setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose, const DeformationGraph* deformation);
+  // Whether a deformed surface is coloured by displacement (and the scale bar shown).
+  void setColoured(bool colour);
   // The largest displacement drawn (mm; 0 without a deformation), for tests.
   double largestDisplacementMm() const { return largest_displacement_mm_; }
   vtkLookupTable* displacementColours() const { return colours_; }
@@ -78,6 +80,7 @@ class ObjectSurfaceLayer {
   vtkNew<vtkScalarBarActor> scale_bar_;
   std::array<double, 8> fingerprint_{};  // sizes, first and last vertex of the mesh held
   bool warped_ = false;
+  bool coloured_ = true;
   double largest_displacement_mm_ = 0.0;
 };
 
@@ -87,7 +90,8 @@ class DeformationGraphLayer {
  public:
   DeformationGraphLayer(vtkRenderer* renderer, vtkLookupTable* colours);
   // Null or an empty graph hides the layer.
-  void setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose, bool visible);
+  void setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose);
+  void setVisible(bool visible);
   int nodeCount() const { return static_cast<int>(nodes_->GetNumberOfPoints()); }
   int edgeCount() const { return static_cast<int>(edges_->GetNumberOfLines()); }
 
@@ -97,6 +101,7 @@ class DeformationGraphLayer {
   vtkNew<vtkActor> nodes_actor_;
   vtkNew<vtkPolyData> edges_;
   vtkNew<vtkActor> edges_actor_;
+  bool visible_ = true;
 };
 
 // Fingertip markers, thumb..pinky: small spheres in the fingers' colours.

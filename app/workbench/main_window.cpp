@@ -218,7 +218,7 @@ void MainWindow::showPhysics(int index) {
   // object.nonrigid: the run's canonical surface through the frame's deformation, with its graph.
   const Session::ShownDeformation deformation = session_->shownDeformation(*r);
   if (deformation.graph && deformation.canonical_surface)
-    cloud_view_->setObjectSurface(*deformation.canonical_surface, r->object_pose, deformation.graph);
+    cloud_view_->setObjectSurface(*deformation.canonical_surface, r->object_pose, deformation.graph.get());
   else if (!shown_mesh.empty())
     cloud_view_->setObjectSurface(shown_mesh, r->object_pose);
   showInspector();

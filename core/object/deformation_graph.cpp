@@ -69,15 +69,21 @@ DeformationGraph::DeformationGraph(const std::vector<Eigen::Vector3d>& surface_p
   extend(surface_points);
 }
 
-DeformationGraph::DeformationGraph(const DeformationSnapshot& snapshot, const std::string& where) {
-  options_.node_spacing_m = snapshot.node_spacing_m;
-  options_.node_neighbours = snapshot.node_neighbours;
-  options_.graph_neighbours = snapshot.graph_neighbours;
+NonRigidOptions DeformationSnapshot::blendOptions(const std::string& where) const {
+  NonRigidOptions options;
+  options.node_spacing_m = node_spacing_m;
+  options.node_neighbours = node_neighbours;
+  options.graph_neighbours = graph_neighbours;
   try {
-    options_.validate();
+    options.validate();
   } catch (const InputError& e) {
     throw InputError(where + " (" + e.where() + ")", e.problem(), "write the deformation as hoi run does (docs/formats.md)");
   }
+  return options;
+}
+
+DeformationGraph::DeformationGraph(const DeformationSnapshot& snapshot, const std::string& where)
+    : options_(snapshot.blendOptions(where)) {
   nodes_ = snapshot.nodes;
   for (size_t j = 0; j < nodes_.size(); ++j) {
     DeformationNode& g = nodes_[j];

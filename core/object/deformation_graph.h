@@ -136,6 +136,9 @@ struct DeformationSnapshot {
   int node_neighbours = 4;
   int graph_neighbours = 6;
   std::vector<DeformationNode> nodes;  // neighbours left empty
+  // The options the blend and the edges take from it, validated: throws InputError naming `where`
+  // for a spacing or a neighbour count out of range.
+  NonRigidOptions blendOptions(const std::string& where) const;
 };
 
 class DeformationGraph {

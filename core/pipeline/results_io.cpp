@@ -49,17 +49,9 @@ std::shared_ptr<const DeformationSnapshot> deformationFromJson(const nlohmann::j
     throw InputError(where, "must be an object with node_spacing_m, node_neighbours, graph_neighbours, positions_um, "
                             "rotations_urad and translations_um");
   auto d = std::make_shared<DeformationSnapshot>();
-  const auto number = [&](const char* key) {
-    const auto& v = requireField(j, key, where);
-    if (!v.is_number()) throw InputError(where + ": " + key, "must be a number");
-    return v.get<double>();
-  };
-  d->node_spacing_m = number("node_spacing_m");
-  const double blend = number("node_neighbours"), edges = number("graph_neighbours");
-  for (auto [key, v] : {std::pair{"node_neighbours", blend}, std::pair{"graph_neighbours", edges}})
-    if (!(std::abs(v) < 1e6) || v != std::floor(v)) throw InputError(where + ": " + key, "must be a whole number");
-  d->node_neighbours = static_cast<int>(blend);
-  d->graph_neighbours = static_cast<int>(edges);
+  d->node_spacing_m = requireNumber(j, "node_spacing_m", where);
+  d->node_neighbours = requireInt(j, "node_neighbours", where);
+  d->graph_neighbours = requireInt(j, "graph_neighbours", where);
   // Each list holds one [x, y, z] a node, all three of the same length.
   const auto vectors = [&](const char* key, double scale) {
     const auto& list = requireField(j, key, where);
@@ -93,15 +85,7 @@ std::shared_ptr<const DeformationSnapshot> deformationFromJson(const nlohmann::j
     if (w.norm() > 1e-12) g.rotation = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix();
     g.translation = translations[k];
   }
-  NonRigidOptions blend_options;  // the spacing and the counts in their ranges
-  blend_options.node_spacing_m = d->node_spacing_m;
-  blend_options.node_neighbours = d->node_neighbours;
-  blend_options.graph_neighbours = d->graph_neighbours;
-  try {
-    blend_options.validate();
-  } catch (const InputError& e) {
-    throw InputError(where + " (" + e.where() + ")", e.problem(), "write the deformation as hoi run does (docs/formats.md)");
-  }
+  d->blendOptions(where);  // the spacing and the counts in their ranges
   return d;
 }
 }  // namespace
