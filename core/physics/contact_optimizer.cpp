@@ -290,7 +290,7 @@ ContactOptimizationResult optimizeContacts(const std::array<TipContactCandidate,
       c.normal_force_n = candidates[i].push_normal.dot(c.force);
       c.distance_before_m = candidates[i].distance_m;
       c.distance_after_m = d_tilde * unit;
-      c.refined_tip = candidates[i].surface_point - c.distance_after_m * candidates[i].push_normal;  // off the surface
+      c.refined_tip = refinedTipPosition(candidates[i], c.distance_after_m);
       result.contacts[i] = c;
     } else {
       const SupportContact& s = supports[i - kFingerCount];

@@ -30,7 +30,7 @@ struct OptimizedContact {
   double normal_force_n = 0.0;                                  // F_N,i = n_i^T A_i f_i
   double distance_before_m = 0.0;                               // d_i
   double distance_after_m = 0.0;                                // d~_i
-  Eigen::Vector3d refined_tip = Eigen::Vector3d::Zero();        // T^(r)_i = p_i + d~_i (outward normal)
+  Eigen::Vector3d refined_tip = Eigen::Vector3d::Zero();        // T^(r)_i = p_i + d~_i u_i (refinedTipPosition)
   FrictionConeBasis cone = FrictionConeBasis::Zero();
 };
 

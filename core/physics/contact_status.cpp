@@ -48,6 +48,13 @@ std::array<TipContactCandidate, kFingerCount> computeContactStatus(const HandMod
   return out;
 }
 
+Eigen::Vector3d refinedTipPosition(const TipContactCandidate& candidate, double distance_after_m) {
+  const Eigen::Vector3d off_surface = candidate.tip_point - candidate.surface_point;
+  const double length = off_surface.norm();
+  if (!(candidate.distance_m > 0.0) || !(length > 1e-9)) return candidate.surface_point - distance_after_m * candidate.push_normal;
+  return candidate.surface_point + distance_after_m * (off_surface / length);
+}
+
 ObjectDynamics computeObjectDynamics(const Eigen::Isometry3d& w_t2, const Eigen::Isometry3d& w_t1,
                                      const Eigen::Isometry3d& w_t, double dt, const MassProperties& mass,
                                      const ObjectDynamicsOptions& options, const Eigen::Vector3d& gravity_direction) {

@@ -16,6 +16,14 @@ struct TipContactCandidate {
   double distance_m = 0.0;                                   // d_i >= 0: tip-to-surface distance
 };
 
+// T^(r)_i = p_i + d~_i u_i (Eq. 5's tip position, Stage II item 5): the tip moved along the line of its
+// projection (Eq. 3) until it is d~_i from the surface. u_i is the unit direction from p_i to T, the
+// normal along which T was projected; on a smooth surface it is n_i. At an edge or a corner the normal
+// at p_i turns away from the tip, and a tip that keeps its distance (d~ = d, no force) placed along
+// n_i would jump sideways by up to 2 d sin(angle/2); along u_i it stays where it is. A tip on or in
+// the surface (d_i = 0) goes to p_i.
+Eigen::Vector3d refinedTipPosition(const TipContactCandidate& candidate, double distance_after_m);
+
 // Eq. 3: sample the tip sphere's surface, evaluate the object's signed distance (live -> canonical
 // through W^-1), take the smallest, project it onto the surface along the normal.
 std::array<TipContactCandidate, kFingerCount> computeContactStatus(const HandModel& hand, const PosedHand& posed,

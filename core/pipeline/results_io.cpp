@@ -237,7 +237,7 @@ FrameResult frameResultFromJson(const nlohmann::json& jf, double friction_mu, co
     readCoefficients(c, &t.optimized.cone_coefficients);
     const Eigen::Vector3d outward = -t.candidate.push_normal;
     if (outward.norm() > 0.5) t.optimized.cone = frictionConeBasis(t.candidate.push_normal, friction_mu);
-    t.optimized.refined_tip = t.candidate.surface_point + t.optimized.distance_after_m * outward;
+    t.optimized.refined_tip = refinedTipPosition(t.candidate, t.optimized.distance_after_m);
     t.confidence.confidence = c.value("confidence", 0.0);
     t.confidence.supporting_points = c.value("supporting_points", 0);
     t.slide.branch = parseSlideBranch(c.value("slide_branch", std::string("allowed")), cw);

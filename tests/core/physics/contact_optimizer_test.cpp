@@ -82,6 +82,24 @@ TEST(ContactOptimizer, ANeededTipIsPulledIntoContactAndAnUnneededOneStaysAway) {
   EXPECT_LT(r.residual_torque.norm(), 2e-3);
 }
 
+// A tip the solution does not need keeps its distance, and so its place: its T^(r) is its kinematic
+// tip point even where the normal at its projection does not point at it (an edge or a corner of the
+// fused model, or a coarse distance field far from the surface).
+TEST(ContactOptimizer, AnUnneededTipIsLeftWhereTheKinematicsPutIt) {
+  std::array<TipContactCandidate, kFingerCount> c;
+  c[0] = candidate({-0.04, 0, 0}, {1, 0, 0}, 0.0);
+  c[1] = candidate({0.04, 0, 0}, {-1, 0, 0}, 0.0);
+  for (int f = 2; f < 5; ++f) {
+    c[f] = candidate({0.0, -0.035, 0.01 * f}, {0, 1, 0}, 0.03);
+    c[f].tip_point = c[f].surface_point + 0.03 * Eigen::Vector3d(0.6, -0.8, 0.0);  // beside the normal
+  }
+  const ContactOptimizationResult r = optimizeContacts(c, atRest(), ContactOptimizerOptions());
+  for (int f = 2; f < 5; ++f) {
+    ASSERT_LT(r.contacts[f].force.norm(), 1e-9) << fingerNames()[f];
+    EXPECT_LT((r.contacts[f].refined_tip - c[f].tip_point).norm(), 1e-9) << fingerNames()[f];
+  }
+}
+
 // Only E_tac and E_smo (Eqs. 10-11) depend on d~, and together they are a quadratic in it whose
 // minimum lies between 0 and d: no solution may move a tip further from the surface than the
 // kinematics put it (with feedback, such a step accumulates frame after frame). Random grasps of a

@@ -62,5 +62,35 @@ TEST(ContactStatus, TipAboveABoxFaceProjectsOntoIt) {
   EXPECT_NEAR((status[1].tip_point - c).norm(), r, 1e-9);
 }
 
+// Stage II item 5: T^(r) = p + d~ u, u from the projection p towards the tip. A tip beyond a box's
+// edge projects onto the edge, where the normal at p is not the direction to the tip: placed along
+// that normal, a tip that keeps its distance (d~ = d, no force) would jump sideways. Along u it
+// stays where the kinematics put it, and d~ = 0 puts it on p.
+TEST(ContactStatus, ATipThatKeepsItsDistanceStaysWhereItIsEvenBeyondAnEdge) {
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const PosedHand posed = hand.pose(hand.restPose());
+  const auto box = makeBox(Eigen::Vector3d(0.02, 0.02, 0.02), 0.0);
+  const int s = hand.fingertipSphere(1);
+  const double r = hand.spheres()[s].radius;
+  const Eigen::Vector3d c = posed.centres[s];
+  // The box's top edge along z (x = -0.02, y = -0.02 in its frame) lies 20 mm below and 20 mm
+  // beside the tip sphere's centre: the nearest point of the box is on that edge.
+  const Eigen::Isometry3d W =
+      rigidFromAxisAngle(Eigen::Vector3d::Zero(), c + Eigen::Vector3d(0.02 + 0.02, 0.02 + 0.02, 0.0));
+  const auto status = computeContactStatus(hand, posed, *box, W, ContactStatusOptions());
+  const TipContactCandidate& tip = status[1];
+  EXPECT_NEAR(tip.distance_m, std::sqrt(2.0) * 0.02 - r, 1e-3);
+  EXPECT_LT((refinedTipPosition(tip, tip.distance_m) - tip.tip_point).norm(), 1e-9);
+  EXPECT_LT((refinedTipPosition(tip, 0.0) - tip.surface_point).norm(), 1e-12);
+  const Eigen::Vector3d halfway = refinedTipPosition(tip, 0.5 * tip.distance_m);
+  EXPECT_NEAR((halfway - tip.surface_point).norm(), 0.5 * tip.distance_m, 1e-9);
+  EXPECT_NEAR((halfway - tip.tip_point).norm(), 0.5 * tip.distance_m, 1e-9);
+  // A tip on the surface has no direction of its own: it keeps the surface's normal.
+  TipContactCandidate touching = tip;
+  touching.distance_m = 0.0;
+  touching.tip_point = touching.surface_point;
+  EXPECT_LT((refinedTipPosition(touching, 0.0) - touching.surface_point).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace hoi
