@@ -44,7 +44,6 @@ struct PointCloudView::Impl {
   HandSurfaceLayer hand{renderer};
   ObjectSurfaceLayer object{renderer};
   DeformationGraphLayer deformation_graph{renderer, object.displacementColours()};
-  DeformationLayers deformation_layers;
   FingertipLayer tips{renderer};
   PhysicsLayer physics{renderer};
   PhysicsOverlay overlay;
@@ -171,12 +170,13 @@ void PointCloudView::setObjectSurface(const TriangleMesh& mesh, const Eigen::Iso
 }
 
 void PointCloudView::setDeformationLayers(const DeformationLayers& layers) {
-  impl_->deformation_layers = layers;
   impl_->object.setColoured(layers.colours);
   impl_->deformation_graph.setVisible(layers.graph);
 }
 
-const DeformationLayers& PointCloudView::deformationLayers() const { return impl_->deformation_layers; }
+DeformationLayers PointCloudView::deformationLayers() const {
+  return {impl_->deformation_graph.visible(), impl_->object.coloured()};
+}
 int PointCloudView::deformationNodeCount() const { return impl_->deformation_graph.nodeCount(); }
 int PointCloudView::deformationEdgeCount() const { return impl_->deformation_graph.edgeCount(); }
 double PointCloudView::shownDeformationMm() const { return impl_->object.largestDisplacementMm(); }

@@ -66,7 +66,7 @@ class PointCloudView : public QWidget {
   void setObjectSurface(const TriangleMesh& mesh, const Eigen::Isometry3d& pose,
                         const DeformationGraph* deformation = nullptr);
   void setDeformationLayers(const DeformationLayers& layers);
-  const DeformationLayers& deformationLayers() const;
+  DeformationLayers deformationLayers() const;  // as the layers hold them
   // The deformation graph's nodes and edges drawn, and the surface's largest displacement (mm; 0
   // for a rigid object), for tests.
   int deformationNodeCount() const;

@@ -59,7 +59,7 @@ class HandSurfaceLayer {
 // The object's model (blue, translucent), filled once per mesh in its own frame and moved by its pose;
 // a fused surface above 20000 triangles is drawn simplified on a 5 mm grid. With a deformation
 // (object.nonrigid) the mesh is the canonical one: its drawn vertices go through D, coloured by how
-// far D moved them (0 blue .. kDisplacementColourMaxMm red, with a scale bar) where `colour` holds.
+// far D moved them (0 blue .. kDisplacementColourMaxMm red, with a scale bar) while coloured().
 class ObjectSurfaceLayer {
  public:
   static constexpr double kDisplacementColourMaxMm = 10.0;
@@ -67,6 +67,7 @@ class ObjectSurfaceLayer {
   void setMesh(const TriangleMesh& mesh, const Eigen::Isometry3d& pose, const DeformationGraph* deformation);
   // Whether a deformed surface is coloured by displacement (and the scale bar shown).
   void setColoured(bool colour);
+  bool coloured() const { return coloured_; }
   // The largest displacement drawn (mm; 0 without a deformation), for tests.
   double largestDisplacementMm() const { return largest_displacement_mm_; }
   vtkLookupTable* displacementColours() const { return colours_; }
@@ -92,6 +93,7 @@ class DeformationGraphLayer {
   // Null or an empty graph hides the layer.
   void setGraph(const DeformationGraph* graph, const Eigen::Isometry3d& pose);
   void setVisible(bool visible);
+  bool visible() const { return visible_; }
   int nodeCount() const { return static_cast<int>(nodes_->GetNumberOfPoints()); }
   int edgeCount() const { return static_cast<int>(edges_->GetNumberOfLines()); }
 

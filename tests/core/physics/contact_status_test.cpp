@@ -46,16 +46,25 @@ TEST(ObjectDynamics, NaNPoseIsAClearError) {
   EXPECT_THROW(computeObjectDynamics(bad, bad, bad, 0.03, mass, ObjectDynamicsOptions()), InputError);
 }
 
-TEST(ContactStatus, TipAboveABoxFaceProjectsOntoIt) {
+// The default hand at rest and a 40 mm box (sharp edges) placed relative to its index fingertip
+// sphere (centre c, radius r).
+class ContactStatus : public ::testing::Test {
+ protected:
+  // The contact status with the box's centre at c + offset (camera y down: +y is below).
+  std::array<TipContactCandidate, kFingerCount> statusWithBoxAt(const Eigen::Vector3d& offset) const {
+    const Eigen::Isometry3d W = rigidFromAxisAngle(Eigen::Vector3d::Zero(), c + offset);
+    return computeContactStatus(hand, posed, *box, W, ContactStatusOptions());
+  }
   const HandModel hand = HandModel::makeDefaultRightHand();
   const PosedHand posed = hand.pose(hand.restPose());
-  const auto box = makeBox(Eigen::Vector3d(0.02, 0.02, 0.02), 0.0);
-  // Place the box 6 mm below the index fingertip sphere (camera y down: +y is below).
-  const int s = hand.fingertipSphere(1);
-  const double r = hand.spheres()[s].radius;
-  const Eigen::Vector3d c = posed.centres[s];
-  const Eigen::Isometry3d W = rigidFromAxisAngle(Eigen::Vector3d::Zero(), c + Eigen::Vector3d(0, r + 0.006 + 0.02, 0));
-  const auto status = computeContactStatus(hand, posed, *box, W, ContactStatusOptions());
+  const std::unique_ptr<ObjectShape> box = makeBox(Eigen::Vector3d(0.02, 0.02, 0.02), 0.0);
+  const double r = hand.spheres()[hand.fingertipSphere(1)].radius;
+  const Eigen::Vector3d c = posed.centres[hand.fingertipSphere(1)];
+};
+
+TEST_F(ContactStatus, TipAboveABoxFaceProjectsOntoIt) {
+  // Place the box 6 mm below the index fingertip sphere.
+  const auto status = statusWithBoxAt(Eigen::Vector3d(0, r + 0.006 + 0.02, 0));
   EXPECT_NEAR(status[1].distance_m, 0.006, 2e-4);
   EXPECT_TRUE(status[1].push_normal.isApprox(Eigen::Vector3d(0, 1, 0), 1e-6));
   EXPECT_NEAR(status[1].surface_point.y(), c.y() + r + 0.006, 1e-6);
@@ -66,18 +75,10 @@ TEST(ContactStatus, TipAboveABoxFaceProjectsOntoIt) {
 // edge projects onto the edge, where the normal at p is not the direction to the tip: placed along
 // that normal, a tip that keeps its distance (d~ = d, no force) would jump sideways. Along u it
 // stays where the kinematics put it, and d~ = 0 puts it on p.
-TEST(ContactStatus, ATipThatKeepsItsDistanceStaysWhereItIsEvenBeyondAnEdge) {
-  const HandModel hand = HandModel::makeDefaultRightHand();
-  const PosedHand posed = hand.pose(hand.restPose());
-  const auto box = makeBox(Eigen::Vector3d(0.02, 0.02, 0.02), 0.0);
-  const int s = hand.fingertipSphere(1);
-  const double r = hand.spheres()[s].radius;
-  const Eigen::Vector3d c = posed.centres[s];
+TEST_F(ContactStatus, ATipThatKeepsItsDistanceStaysWhereItIsEvenBeyondAnEdge) {
   // The box's top edge along z (x = -0.02, y = -0.02 in its frame) lies 20 mm below and 20 mm
   // beside the tip sphere's centre: the nearest point of the box is on that edge.
-  const Eigen::Isometry3d W =
-      rigidFromAxisAngle(Eigen::Vector3d::Zero(), c + Eigen::Vector3d(0.02 + 0.02, 0.02 + 0.02, 0.0));
-  const auto status = computeContactStatus(hand, posed, *box, W, ContactStatusOptions());
+  const auto status = statusWithBoxAt(Eigen::Vector3d(0.02 + 0.02, 0.02 + 0.02, 0.0));
   const TipContactCandidate& tip = status[1];
   EXPECT_NEAR(tip.distance_m, std::sqrt(2.0) * 0.02 - r, 1e-3);
   EXPECT_LT((refinedTipPosition(tip, tip.distance_m) - tip.tip_point).norm(), 1e-9);
