@@ -221,7 +221,8 @@ class HandEnergy {
   void addTemporal(const HandPose& theta, NormalEquations& eq) const {
     if (options_.temporal_weight <= 0.0) return;
     for (int i = 0; i < kHandDofCount; ++i) {
-      const double unit = i < 3 ? 1000.0 : 1.0;  // wrist translation in mm
+      // mm: the wrist's translation, and the joints below the wrist's global turn by their lever.
+      const double unit = i < 3 ? 1000.0 : i < 6 ? 1.0 : options_.temporal_joint_lever_mm;
       RowJacobian J = RowJacobian::Zero();
       J[i] = unit;
       eq.add(unit * (theta[i] - previous_[i]), J, options_.temporal_weight / kHandDofCount);

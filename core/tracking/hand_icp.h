@@ -54,7 +54,12 @@ struct HandIcpOptions {
   int arm_seen_points = 20;
   double silhouette_weight = 0.01;   // per pixel; stronger pulls fingers into their neighbours' silhouettes (tests/core/tracking/hand_icp_test.cpp)
   double limit_weight = 100.0;
-  double temporal_weight = 2.0;      // per radian (per mm for the wrist translation: x 0.001)
+  double temporal_weight = 2.0;      // per mm of the wrist's translation, per radian of its turn
+  // The temporal term counts a turn of the wrist's flexion or of a finger joint as the motion of a
+  // point this far from the joint (mm per radian), so that a finger's pose weighs like the wrist's
+  // position (docs/tracker.md, "One frame", 7). At 1 a radian weighs like a millimetre: a finger
+  // the depth does not see is then held by nothing.
+  double temporal_joint_lever_mm = 1.0;
   double collision_weight = 1.0;
   double pose_prior_weight = 0.0;    // E_prior, per squared standard deviation (0: off)
   // E_prior moves only the fingers with fewer of the (subsampled) hand points nearest to them than
@@ -78,6 +83,8 @@ struct HandIcpOptions {
     f.real("silhouette_weight", self.silhouette_weight, 0.0, 1e6, "Stage I: weight of the model-to-silhouette term");
     f.real("limit_weight", self.limit_weight, 0.0, 1e8, "Stage I: weight of the joint limits");
     f.real("temporal_weight", self.temporal_weight, 0.0, 1e6, "Stage I: weight of the temporal smoothness");
+    f.real("temporal_joint_lever_mm", self.temporal_joint_lever_mm, 0.0, 1e4,
+           "Stage I: the temporal term counts a turn of the wrist flexion or a finger joint as the motion of a point this far away (mm per radian)");
     f.real("pose_prior_weight", self.pose_prior_weight, 0.0, 1e6,
            "Stage I: weight of the learned finger-pose prior (resources/hand_pose_prior.json; 0: off)");
     f.integer("pose_prior_hidden_points", self.pose_prior_hidden_points, 0, 100000,

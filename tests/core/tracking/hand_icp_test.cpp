@@ -29,15 +29,25 @@ HandIcpInput inputFrom(const test::RenderedFrame& frame, const PinholeIntrinsics
   return input;
 }
 
-TEST(HandIcp, PullsAPerturbedHandBackOntoItsDepth) {
-  const PinholeIntrinsics camera = sr300CameraRig().depth;
-  const HandModel hand = HandModel::makeDefaultRightHand();
-  HandPose truth = hand.restPose();
-  for (int f = 1; f < kFingerCount; ++f) truth[fingerDofBase(f) + 1] = 0.3;
+// The open hand with the four fingers a little bent, and its render without object or table.
+HandPose bentFingers(const HandModel& hand) {
+  HandPose theta = hand.restPose();
+  for (int f = 1; f < kFingerCount; ++f) theta[fingerDofBase(f) + 1] = 0.3;
+  return theta;
+}
+
+test::RenderedFrame renderHandAlone(const PinholeIntrinsics& camera, const HandModel& hand, const HandPose& theta) {
   const auto box = makeObjectByName("box");
   Eigen::Isometry3d away = Eigen::Isometry3d::Identity();
   away.translation() = Eigen::Vector3d(0, 0, -5);  // behind the camera: not in the picture
-  const test::RenderedFrame frame = test::renderTrackingScene(camera, &hand, truth, *box, away, 0.0);
+  return test::renderTrackingScene(camera, &hand, theta, *box, away, 0.0);
+}
+
+TEST(HandIcp, PullsAPerturbedHandBackOntoItsDepth) {
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const HandPose truth = bentFingers(hand);
+  const test::RenderedFrame frame = renderHandAlone(camera, hand, truth);
   const HandIcpInput input = inputFrom(frame, camera);
   ASSERT_GT(input.points.size(), 500u);
 
@@ -57,6 +67,45 @@ TEST(HandIcp, PullsAPerturbedHandBackOntoItsDepth) {
   EXPECT_LT(result.energy_after, result.energy_before);
   EXPECT_LT(result.data_rms_mm, 1.5);
   EXPECT_TRUE(hand.limits().contains(result.theta));
+}
+
+// A finger the segmentation lost (its pixels are not hand, its depth is there) is pulled into its
+// neighbours' silhouette and onto their points. With the temporal term's turns in radians it is
+// held by nothing; counted as the motion of a point a lever away, it stays near its last pose.
+TEST(HandIcp, TheTemporalTermHoldsAFingerTheDepthDoesNotShow) {
+  const PinholeIntrinsics camera = sr300CameraRig().depth;
+  const HandModel hand = HandModel::makeDefaultRightHand();
+  const HandPose truth = bentFingers(hand);
+  const test::RenderedFrame frame = renderHandAlone(camera, hand, truth);
+  HandIcpInput input = inputFrom(frame, camera);
+  // The index finger's pixels (those its blocks explain) leave the mask and the points.
+  const PosedHand posed = hand.pose(truth);
+  const auto fingerOf = [&](const Eigen::Vector3d& p) {
+    const HandSurfaceQuery q = hand.querySurface(posed, p);
+    const int dof = hand.joints()[hand.spheres()[hand.blocks()[q.block].spheres[0]].joint].dof;
+    return dof >= fingerDofBase(0) ? (dof - fingerDofBase(0)) / 4 : -1;
+  };
+  input.points.clear();
+  for (int v = 0; v < frame.depth_m.rows; ++v)
+    for (int u = 0; u < frame.depth_m.cols; ++u) {
+      if (!input.hand_mask.at<std::uint8_t>(v, u)) continue;
+      const Eigen::Vector3d p = camera.backProject(u, v, frame.depth_m.at<float>(v, u));
+      if (fingerOf(p) == 1)
+        input.hand_mask.at<std::uint8_t>(v, u) = 0;
+      else
+        input.points.push_back(p.cast<float>());
+    }
+  const auto indexTipMovedMm = [&](double lever_mm) {
+    HandIcpOptions options;
+    options.max_iterations = 30;
+    options.silhouette_weight = 0.1;
+    options.temporal_joint_lever_mm = lever_mm;
+    const HandIcpResult result = trackHand(hand, truth, truth, input, options);
+    return 1000.0 * (hand.pose(result.theta).centres[hand.fingertipSphere(1)] - posed.centres[hand.fingertipSphere(1)]).norm();
+  };
+  const double in_radians = indexTipMovedMm(1.0), by_lever = indexTipMovedMm(30.0);
+  EXPECT_GT(in_radians, 10.0);
+  EXPECT_LT(by_lever, 0.25 * in_radians) << "in radians " << in_radians;
 }
 
 TEST(HandIcp, NoDataKeepsThePoseAndNaNIsRejected) {
