@@ -58,8 +58,9 @@ struct HandIcpOptions {
   // The temporal term counts a turn of the wrist's flexion or of a finger joint as the motion of a
   // point this far from the joint (mm per radian), so that a finger's pose weighs like the wrist's
   // position (docs/tracker.md, "One frame", 7). At 1 a radian weighs like a millimetre: a finger
-  // the depth does not see is then held by nothing.
-  double temporal_joint_lever_mm = 1.0;
+  // the depth does not see is then held by nothing. The tracker uses 1 in a frame after one whose
+  // fit was not healthy (the start, a lost frame).
+  double temporal_joint_lever_mm = 20.0;
   double collision_weight = 1.0;
   double pose_prior_weight = 0.0;    // E_prior, per squared standard deviation (0: off)
   // E_prior moves only the fingers with fewer of the (subsampled) hand points nearest to them than

@@ -458,6 +458,11 @@ KinematicEstimate KinematicTracker::track(const Frame& frame, double depth_scale
     reacquire_left_ = options_.reacquire_frames;
   } else {
     HandIcpOptions icp_options = options_.hand_icp;
+    // The temporal term holds the fingers (hand_icp.temporal_joint_lever_mm) only where the last
+    // frame's fit was healthy: after the start or a lost frame the fingers are a guess, and held
+    // there they do not find the data (docs/tracker.md, "One frame", 7).
+    const bool last_fit_healthy = last_healthy_theta_ && *last_healthy_theta_ == theta_previous_;
+    if (!last_fit_healthy) icp_options.temporal_joint_lever_mm = 1.0;
     if (reacquire_left_ > 0) {
       // The hand moved on while it was not seen: the last estimate is no prior for where it is now.
       icp_options.temporal_weight = 0.0;

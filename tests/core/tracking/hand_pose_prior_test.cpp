@@ -142,6 +142,7 @@ TEST(HandPosePrior, AHiddenFingerFollowsTheSeenOnesInTheHandIcp) {
   HandIcpOptions options;
   options.max_iterations = 30;
   options.silhouette_weight = 0.0;
+  options.temporal_joint_lever_mm = 1.0;  // the prior against a temporal term that barely holds the fingers
   const HandPosePrior prior = learnHandPosePrior(graspingHands(2000, 4), threeComponents(), "test hands");
   input.pose_prior = &prior;
   const auto ringTipError = [&](const HandPose& theta) {

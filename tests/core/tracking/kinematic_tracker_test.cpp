@@ -361,7 +361,11 @@ TEST(KinematicTracker, AMovingHandIsFollowedAndReacquiredAfterADropout) {
   EXPECT_GT(followed[13], 10.0);  // the dropout: four frames of 3.6 mm unseen
   EXPECT_LT(followed[14], 1.5);   // re-acquired in the first frame back
   EXPECT_LT(followed.back(), 1.5);
-  EXPECT_GT(held_back[16], 10.0);  // without re-acquiring, the stale prior holds it back
+  // Without re-acquiring, the stale prior holds it back: 3.7 mm three frames later, against 0.4.
+  // (The temporal term's finger lever leaves the data's pull to the wrist; in radians it was
+  // 10 mm and more.)
+  EXPECT_GT(held_back[17], 3.0);
+  EXPECT_GT(held_back[17], 4.0 * followed[17]);
 }
 
 // `--init truth-each-frame`: every frame starts from the truth of the frame before, its wrist moved
