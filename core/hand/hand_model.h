@@ -21,6 +21,8 @@ using HandPose = Eigen::Matrix<double, kHandDofCount, 1>;  // theta
 const std::array<std::string, kFingerCount>& fingerNames();
 // theta index of finger f's first DOF (abduction); flexions follow.
 inline constexpr int fingerDofBase(int finger) { return 8 + 4 * finger; }
+// The finger (0 thumb .. 4 pinky) whose joint theta index `dof` is, -1 for the wrist's DOFs.
+inline constexpr int fingerOfDof(int dof) { return dof >= fingerDofBase(0) ? (dof - fingerDofBase(0)) / 4 : -1; }
 
 struct HandJoint {
   enum class Type { kRotation, kTranslation };

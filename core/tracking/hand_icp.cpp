@@ -62,11 +62,8 @@ class HandEnergy {
       const size_t arm_stride = std::max<size_t>(1, input.arm_points.size() / options.max_arm_points);
       for (size_t i = 0; i < input.arm_points.size(); i += arm_stride) arm_points_.push_back(input.arm_points[i].cast<double>());
     }
-    finger_of_sphere_.assign(hand.spheres().size(), -1);
-    for (size_t s = 0; s < hand.spheres().size(); ++s) {
-      const int dof = hand.joints()[hand.spheres()[s].joint].dof;
-      if (dof >= fingerDofBase(0)) finger_of_sphere_[s] = (dof - fingerDofBase(0)) / 4;
-    }
+    finger_of_sphere_.reserve(hand.spheres().size());
+    for (const auto& sphere : hand.spheres()) finger_of_sphere_.push_back(fingerOfDof(hand.joints()[sphere.joint].dof));
     // Finger-finger pairs, skipping the knuckle spheres (their overlap is part of the palm).
     for (size_t a = 0; a < hand.spheres().size(); ++a)
       for (size_t b = a + 1; b < hand.spheres().size(); ++b)

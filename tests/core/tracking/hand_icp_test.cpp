@@ -82,8 +82,7 @@ TEST(HandIcp, TheTemporalTermHoldsAFingerTheDepthDoesNotShow) {
   const PosedHand posed = hand.pose(truth);
   const auto fingerOf = [&](const Eigen::Vector3d& p) {
     const HandSurfaceQuery q = hand.querySurface(posed, p);
-    const int dof = hand.joints()[hand.spheres()[hand.blocks()[q.block].spheres[0]].joint].dof;
-    return dof >= fingerDofBase(0) ? (dof - fingerDofBase(0)) / 4 : -1;
+    return fingerOfDof(hand.joints()[hand.spheres()[hand.blocks()[q.block].spheres[0]].joint].dof);
   };
   input.points.clear();
   for (int v = 0; v < frame.depth_m.rows; ++v)
